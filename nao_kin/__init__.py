@@ -1,0 +1,27 @@
+"""The body: the Nao V5 head, bottom camera and left arm on Pinocchio.
+
+Batched forward kinematics, the pinhole camera, head gaze; everything in the
+torso frame (x forward, y left, z up), SI units.
+"""
+
+from nao_kin.camera import PinholeCamera
+from nao_kin.chain import SerialChain
+from nao_kin.errors import InputError, JointLimitError, NaoKinError, URDFError
+from nao_kin.model import ARM_JOINTS, HEAD_JOINTS, NaoModel
+from nao_kin.paths import default_urdf_path
+from nao_kin.transforms import invert_pose, transform_points
+
+__all__ = [
+    "ARM_JOINTS",
+    "HEAD_JOINTS",
+    "InputError",
+    "JointLimitError",
+    "NaoKinError",
+    "NaoModel",
+    "PinholeCamera",
+    "SerialChain",
+    "URDFError",
+    "default_urdf_path",
+    "invert_pose",
+    "transform_points",
+]

@@ -1,0 +1,88 @@
+"""Boundary checks for array arguments: convert once, check shape and values, raise clearly."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from nao_kin import _kernels
+from nao_kin.errors import InputError, JointLimitError
+
+#: Angles this close outside a limit (rad) are accepted as on the limit (round-off).
+LIMIT_TOLERANCE_RAD = 1e-9
+
+
+def as_array(
+    x: object, trailing: tuple[int, ...], name: str, check_finite: bool = True
+) -> np.ndarray:
+    """``x`` as a float64 array whose last axes are ``trailing``, all finite.
+
+    Parameters
+    ----------
+    x : array-like, shape (..., *trailing)
+    trailing : tuple of int
+        Required trailing shape, e.g. ``(3,)`` for points, ``(4, 4)`` for poses.
+    name : str
+        Argument name used in the error message.
+    check_finite : bool
+        Check for NaN/inf here (callers that check limits do it in that pass).
+
+    Returns
+    -------
+    numpy.ndarray, float64
+
+    Raises
+    ------
+    InputError
+        On a wrong shape, a non-numeric input, or NaN/inf values.
+    """
+    try:
+        a = np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be numeric, got {type(x).__name__}: {exc}") from None
+    k = len(trailing)
+    if a.ndim < k or a.shape[a.ndim - k:] != trailing:
+        want = "(..., " + ", ".join(map(str, trailing)) + ")"
+        raise InputError(f"{name} must have shape {want}, got shape {a.shape}")
+    if check_finite and not np.isfinite(a).all():
+        bad = int(np.count_nonzero(~np.isfinite(a)))
+        raise InputError(f"{name} holds {bad} NaN or inf value(s); pass finite numbers")
+    return a
+
+
+def check_limits(
+    q: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    names: tuple[str, ...],
+    clip: bool,
+) -> np.ndarray:
+    """Check joint angles ``q`` (..., n) against limits; clamp instead when ``clip``.
+
+    NaN and inf are rejected too (one fused pass over the data).
+
+    Raises
+    ------
+    InputError
+        On NaN or inf.
+    JointLimitError
+        Naming the first offending joint, its value and its limits.
+    """
+    n = q.shape[-1]
+    flat = q.reshape(-1, n)
+    if clip:
+        if not np.isfinite(flat).all():
+            raise InputError("joint angles hold NaN or inf; pass finite numbers")
+        return np.clip(q, lower, upper)
+    bad = _kernels.first_outside(flat, lower, upper, LIMIT_TOLERANCE_RAD)
+    if bad >= 0:
+        row, col = divmod(int(bad), n)
+        value = flat[row, col]
+        if not np.isfinite(value):
+            raise InputError(
+                f"{names[col]} is {value} in sample {row}; joint angles must be finite"
+            )
+        raise JointLimitError(
+            names[col], value, lower[col], upper[col],
+            hint=f"sample {row} of {flat.shape[0]}; pass clip=True to clamp",
+        )
+    return q

@@ -1,0 +1,186 @@
+"""numba kernels for batched serial-chain kinematics.
+
+A chain is ``T = F_1 Rot(a_1, q_1) F_2 Rot(a_2, q_2) ... F_n Rot(a_n, q_n) E``:
+``F_k`` the fixed placement of joint ``k`` in its parent's frame (rotation
+``fixed_R[k]``, translation ``fixed_t[k]``), ``a_k`` its unit axis, ``E`` the
+end frame in the last joint's frame. The numbers all come from the Pinocchio
+model (see :mod:`nao_kin.chain`); nothing here knows the robot.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_TWO_OVER_PI = 2.0 / math.pi
+_PIO2_HI = 1.5707963267341256e00  # pi/2 to 33 bits (Cody-Waite reduction, as fdlibm)
+_PIO2_LO = 6.0771005065061922e-11  # pi/2 - _PIO2_HI
+# Taylor coefficients; on |r| <= pi/4 the truncation error is below 5e-17.
+_S3, _S5, _S7 = -1.0 / 6, 1.0 / 120, -1.0 / 5040
+_S9, _S11, _S13, _S15 = 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800, -1.0 / 1307674368000
+_C2, _C4, _C6, _C8 = -0.5, 1.0 / 24, -1.0 / 720, 1.0 / 40320
+_C10, _C12, _C14, _C16 = -1.0 / 3628800, 1.0 / 479001600, -1.0 / 87178291200, 1.0 / 20922789888000
+
+
+@numba.njit(inline="always", cache=True, fastmath=True)
+def sincos(x):  # pragma: no cover - jitted
+    """``(sin(x), cos(x))`` to within 3e-16 for joint-sized angles (|x| < 1e5).
+
+    Quadrant reduction by ``pi/2`` in two parts (Cody-Waite), polynomials on
+    ``[-pi/4, pi/4]``, and the quadrant applied arithmetically (no branches),
+    so that a loop around it vectorizes. Inputs must be finite (checked at the
+    boundary).
+    """
+    n = np.floor(x * _TWO_OVER_PI + 0.5)
+    r = (x - n * _PIO2_HI) - n * _PIO2_LO
+    z = r * r
+    s = r + r * z * (_S3 + z * (_S5 + z * (_S7 + z * (_S9 + z * (_S11 + z * (_S13 + z * _S15))))))
+    c = 1.0 + z * (
+        _C2 + z * (_C4 + z * (_C6 + z * (_C8 + z * (_C10 + z * (_C12 + z * (_C14 + z * _C16))))))
+    )
+    quadrant = np.int64(n)
+    swap = np.float64(quadrant & 1)
+    sign_s = 1.0 - 2.0 * np.float64((quadrant >> 1) & 1)
+    sign_c = 1.0 - 2.0 * np.float64(((quadrant + 1) >> 1) & 1)
+    return sign_s * (s + swap * (c - s)), sign_c * (c + swap * (s - c))
+
+
+@numba.njit(cache=True)
+def first_outside(q, lower, upper, tol):  # pragma: no cover - jitted
+    """Flat index of the first entry of ``q`` (n, k) outside its column's limits, or -1.
+
+    NaN counts as outside. A branch-free counting pass (which vectorizes)
+    comes first; the search runs only when something is wrong.
+    """
+    n, k = q.shape
+    flat = q.reshape(n * k)
+    lo = np.empty(k)
+    hi = np.empty(k)
+    for j in range(k):
+        lo[j] = lower[j] - tol
+        hi[j] = upper[j] + tol
+    bad = 0
+    for i in range(n):
+        for j in range(k):
+            x = flat[i * k + j]
+            bad += (x >= lo[j]) & (x <= hi[j])
+    if bad == n * k:
+        return -1
+    for i in range(n):
+        for j in range(k):
+            x = q[i, j]
+            if not (x >= lo[j] and x <= hi[j]):
+                return i * k + j
+    return -1
+
+
+_BLOCK = 256
+
+
+@numba.njit(cache=True, fastmath=True)
+def chain_positions(qT, fixed_R, fixed_t, axes, end_t, out):  # pragma: no cover - jitted
+    """End-point positions of a chain for every column of ``qT``.
+
+    Works on blocks of samples, joint by joint, so that the inner loop runs
+    over samples and vectorizes.
+
+    Parameters
+    ----------
+    qT : ndarray, shape (k, n), C-contiguous
+        Joint angles, one column per sample (transposed for contiguous access).
+    fixed_R : ndarray, shape (k, 3, 3)
+    fixed_t, axes : ndarray, shape (k, 3)
+    end_t : ndarray, shape (3,)
+    out : ndarray, shape (n, 3), written in place
+    """
+    k, n = qT.shape
+    v0 = np.empty(_BLOCK)
+    v1 = np.empty(_BLOCK)
+    v2 = np.empty(_BLOCK)
+    for b0 in range(0, n, _BLOCK):
+        m = min(_BLOCK, n - b0)
+        for i in range(m):
+            v0[i] = end_t[0]
+            v1[i] = end_t[1]
+            v2[i] = end_t[2]
+        for j in range(k - 1, -1, -1):
+            a0, a1, a2 = axes[j, 0], axes[j, 1], axes[j, 2]
+            t0, t1, t2 = fixed_t[j, 0], fixed_t[j, 1], fixed_t[j, 2]
+            R = fixed_R[j]
+            R00, R01, R02 = R[0, 0], R[0, 1], R[0, 2]
+            R10, R11, R12 = R[1, 0], R[1, 1], R[1, 2]
+            R20, R21, R22 = R[2, 0], R[2, 1], R[2, 2]
+            for i in range(m):
+                s, c = sincos(qT[j, b0 + i])
+                x0, x1, x2 = v0[i], v1[i], v2[i]
+                # Rodrigues: Rot(a, q) x = c x + s (a x x) + (1 - c)(a . x) a
+                d = (a0 * x0 + a1 * x1 + a2 * x2) * (1.0 - c)
+                w0 = c * x0 + s * (a1 * x2 - a2 * x1) + d * a0
+                w1 = c * x1 + s * (a2 * x0 - a0 * x2) + d * a1
+                w2 = c * x2 + s * (a0 * x1 - a1 * x0) + d * a2
+                v0[i] = t0 + R00 * w0 + R01 * w1 + R02 * w2
+                v1[i] = t1 + R10 * w0 + R11 * w1 + R12 * w2
+                v2[i] = t2 + R20 * w0 + R21 * w1 + R22 * w2
+        for i in range(m):
+            out[b0 + i, 0] = v0[i]
+            out[b0 + i, 1] = v1[i]
+            out[b0 + i, 2] = v2[i]
+
+
+@numba.njit(cache=True, fastmath=True)
+def chain_poses(q, fixed_R, fixed_t, axes, end_R, end_t, out):  # pragma: no cover - jitted
+    """End-frame poses (homogeneous 4x4) of a chain for every row of ``q``.
+
+    Parameters
+    ----------
+    q : ndarray, shape (n, k)
+    fixed_R, end_R : ndarray, shape (k, 3, 3) and (3, 3)
+    fixed_t, axes : ndarray, shape (k, 3)
+    end_t : ndarray, shape (3,)
+    out : ndarray, shape (n, 4, 4), written in place
+    """
+    n, k = q.shape
+    M = np.empty((3, 3))
+    P = np.empty((3, 3))
+    R = np.empty((3, 3))
+    R2 = np.empty((3, 3))
+    p = np.empty(3)
+    for i in range(n):
+        R[:, :] = end_R
+        p[:] = end_t
+        for j in range(k - 1, -1, -1):
+            s, c = sincos(q[i, j])
+            a = axes[j]
+            # Rodrigues: Rot = c I + s [a]x + (1 - c) a a^T
+            for r in range(3):
+                for col in range(3):
+                    M[r, col] = (1.0 - c) * a[r] * a[col]
+                M[r, r] += c
+            M[0, 1] -= s * a[2]
+            M[0, 2] += s * a[1]
+            M[1, 0] += s * a[2]
+            M[1, 2] -= s * a[0]
+            M[2, 0] -= s * a[1]
+            M[2, 1] += s * a[0]
+            F = fixed_R[j]
+            for r in range(3):
+                for col in range(3):
+                    P[r, col] = F[r, 0] * M[0, col] + F[r, 1] * M[1, col] + F[r, 2] * M[2, col]
+            p0 = fixed_t[j, 0] + P[0, 0] * p[0] + P[0, 1] * p[1] + P[0, 2] * p[2]
+            p1 = fixed_t[j, 1] + P[1, 0] * p[0] + P[1, 1] * p[1] + P[1, 2] * p[2]
+            p2 = fixed_t[j, 2] + P[2, 0] * p[0] + P[2, 1] * p[1] + P[2, 2] * p[2]
+            p[0] = p0
+            p[1] = p1
+            p[2] = p2
+            for r in range(3):
+                for col in range(3):
+                    R2[r, col] = P[r, 0] * R[0, col] + P[r, 1] * R[1, col] + P[r, 2] * R[2, col]
+            R[:, :] = R2
+        for r in range(3):
+            for col in range(3):
+                out[i, r, col] = R[r, col]
+            out[i, r, 3] = p[r]
+            out[i, 3, r] = 0.0
+        out[i, 3, 3] = 1.0

@@ -1,0 +1,159 @@
+"""Serial chains read off a Pinocchio model, evaluated in batches.
+
+:class:`SerialChain` takes the joint placements, axes and the end frame's
+placement from the Pinocchio model, so the model stays the single source of
+truth for every dimension; the batched evaluation is the closed-form product
+of those transforms, compiled with numba (:mod:`nao_kin._kernels`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from nao_kin import _kernels
+from nao_kin.errors import URDFError
+
+_AXIS_OF = {
+    "JointModelRX": (1.0, 0.0, 0.0),
+    "JointModelRY": (0.0, 1.0, 0.0),
+    "JointModelRZ": (0.0, 0.0, 1.0),
+}
+
+
+def _joint_axis(joint: pin.JointModel, name: str) -> np.ndarray:
+    short = joint.shortname()
+    if short in _AXIS_OF:
+        return np.array(_AXIS_OF[short])
+    if short == "JointModelRevoluteUnaligned":
+        axis = np.array(joint.extract().axis, dtype=float)
+        return axis / np.linalg.norm(axis)
+    raise URDFError(f"joint {name!r} is of type {short}; only revolute joints are supported")
+
+
+@dataclass(frozen=True)
+class SerialChain:
+    """The kinematic chain from the model's root frame to one frame.
+
+    ``T_root_end(q) = F_1 Rot(a_1, q_1) ... F_n Rot(a_n, q_n) E``, where the
+    ``n`` active joints are the ones named; other joints on the path are held
+    at zero and folded into the fixed transforms.
+
+    Attributes
+    ----------
+    joint_names : tuple of str
+        The active joints, root to tip.
+    end_frame : str
+        The frame whose pose the chain gives.
+    fixed_R : ndarray, shape (n, 3, 3)
+    fixed_t : ndarray, shape (n, 3)
+        Placement of each active joint in the previous active joint's frame (m).
+    axes : ndarray, shape (n, 3)
+        Unit rotation axis of each active joint, in its own frame.
+    end_R : ndarray, shape (3, 3)
+    end_t : ndarray, shape (3,)
+        The end frame in the last active joint's frame (m).
+    """
+
+    joint_names: tuple[str, ...]
+    end_frame: str
+    fixed_R: np.ndarray
+    fixed_t: np.ndarray
+    axes: np.ndarray
+    end_R: np.ndarray
+    end_t: np.ndarray
+
+    @classmethod
+    def from_model(
+        cls, model: pin.Model, joint_names: tuple[str, ...], end_frame: str
+    ) -> SerialChain:
+        """Read the chain to ``end_frame`` with ``joint_names`` active.
+
+        Raises
+        ------
+        URDFError
+            If a joint or the frame is missing, or the joints are not all on
+            the path from the root to the frame, in that order.
+        """
+        if not model.existFrame(end_frame):
+            raise URDFError(f"the URDF has no frame {end_frame!r}; add it to the URDF")
+        frame = model.frames[model.getFrameId(end_frame)]
+        path = []  # joint ids, tip to root (excluding the universe)
+        jid = frame.parentJoint
+        while jid > 0:
+            path.append(jid)
+            jid = model.parents[jid]
+        path.reverse()
+        names_on_path = [model.names[j] for j in path]
+        for name in joint_names:
+            if not model.existJointName(name):
+                raise URDFError(f"the URDF has no joint {name!r}; add it to the URDF")
+            if name not in names_on_path:
+                raise URDFError(f"joint {name!r} is not on the path to frame {end_frame!r}")
+        active = [names_on_path.index(n) for n in joint_names]
+        if active != sorted(active):
+            raise URDFError(f"joints {joint_names} are not in root-to-tip order")
+
+        fixed_R, fixed_t, axes = [], [], []
+        acc = pin.SE3.Identity()  # accumulated fixed transform since the last active joint
+        for pos, jid in enumerate(path):
+            acc = acc * model.jointPlacements[jid]
+            if pos in active:
+                fixed_R.append(acc.rotation.copy())
+                fixed_t.append(acc.translation.copy())
+                axes.append(_joint_axis(model.joints[jid], model.names[jid]))
+                acc = pin.SE3.Identity()
+            # a passive joint at q = 0 adds no motion: its placement stays in ``acc``
+        end = acc * frame.placement
+        k = len(joint_names)
+        return cls(
+            joint_names=tuple(joint_names),
+            end_frame=end_frame,
+            fixed_R=np.ascontiguousarray(np.array(fixed_R).reshape(k, 3, 3)),
+            fixed_t=np.ascontiguousarray(np.array(fixed_t).reshape(k, 3)),
+            axes=np.ascontiguousarray(np.array(axes).reshape(k, 3)),
+            end_R=np.ascontiguousarray(end.rotation),
+            end_t=np.ascontiguousarray(end.translation),
+        )
+
+    @property
+    def n_joints(self) -> int:
+        """Number of active joints."""
+        return len(self.joint_names)
+
+    def positions(self, q: np.ndarray) -> np.ndarray:
+        """End-frame origin in the root frame.
+
+        Parameters
+        ----------
+        q : ndarray, shape (..., n_joints), rad, already validated
+
+        Returns
+        -------
+        ndarray, shape (..., 3), m
+        """
+        flat = np.asarray(q, dtype=np.float64).reshape(-1, self.n_joints)
+        qT = np.ascontiguousarray(flat.T)
+        out = np.empty((flat.shape[0], 3))
+        _kernels.chain_positions(qT, self.fixed_R, self.fixed_t, self.axes, self.end_t, out)
+        return out.reshape(q.shape[:-1] + (3,))
+
+    def poses(self, q: np.ndarray) -> np.ndarray:
+        """End-frame pose in the root frame (maps end coordinates to root coordinates).
+
+        Parameters
+        ----------
+        q : ndarray, shape (..., n_joints), rad, already validated
+
+        Returns
+        -------
+        ndarray, shape (..., 4, 4)
+        """
+        flat = np.ascontiguousarray(q, dtype=np.float64).reshape(-1, self.n_joints)
+        out = np.empty((flat.shape[0], 4, 4))
+        _kernels.chain_poses(
+            flat, self.fixed_R, self.fixed_t, self.axes, self.end_R, self.end_t, out
+        )
+        return out.reshape(q.shape[:-1] + (4, 4))
