@@ -140,7 +140,8 @@ class NaoModel:
         try:
             return self._chains[frame]
         except KeyError:
-            raise URDFError(f"no chain for frame {frame!r}; known: {sorted(self._chains)}") from None
+            known = sorted(self._chains)
+            raise URDFError(f"no chain for frame {frame!r}; known: {known}") from None
 
     # -------------------------------------------------------------- kinematics
     def hand_position(self, q_arm: object, clip: bool = False) -> np.ndarray:
