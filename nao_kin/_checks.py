@@ -58,7 +58,7 @@ def check_limits(
 ) -> np.ndarray:
     """Check joint angles ``q`` (..., n) against limits; clamp instead when ``clip``.
 
-    NaN and inf are rejected too (one fused pass over the data).
+    NaN and inf are rejected too.
 
     Raises
     ------
@@ -67,22 +67,48 @@ def check_limits(
     JointLimitError
         Naming the first offending joint, its value and its limits.
     """
-    n = q.shape[-1]
-    flat = q.reshape(-1, n)
+    flat = q.reshape(-1, q.shape[-1])
     if clip:
         if not np.isfinite(flat).all():
             raise InputError("joint angles hold NaN or inf; pass finite numbers")
         return np.clip(q, lower, upper)
-    bad = _kernels.first_outside(flat, lower, upper, LIMIT_TOLERANCE_RAD)
-    if bad >= 0:
-        row, col = divmod(int(bad), n)
-        value = flat[row, col]
-        if not np.isfinite(value):
-            raise InputError(
-                f"{names[col]} is {value} in sample {row}; joint angles must be finite"
-            )
-        raise JointLimitError(
-            names[col], value, lower[col], upper[col],
-            hint=f"sample {row} of {flat.shape[0]}; pass clip=True to clamp",
-        )
+    raise_if_outside(flat, lower, upper, names)
     return q
+
+
+def transposed_within_limits(
+    q: np.ndarray, lower: np.ndarray, upper: np.ndarray, names: tuple[str, ...]
+) -> np.ndarray:
+    """Checked joint angles, transposed: ``(k, n)`` from ``q`` of shape ``(..., k)``.
+
+    The fast path of :func:`check_limits` for the batched kinematics: one pass
+    copies and checks.
+
+    Raises
+    ------
+    InputError, JointLimitError
+        As :func:`check_limits`.
+    """
+    flat = np.ascontiguousarray(q).reshape(-1, q.shape[-1])
+    qT = np.empty((flat.shape[1], flat.shape[0]))
+    if _kernels.transpose_count_outside(flat, lower, upper, LIMIT_TOLERANCE_RAD, qT):
+        raise_if_outside(flat, lower, upper, names)
+    return qT
+
+
+def raise_if_outside(
+    flat: np.ndarray, lower: np.ndarray, upper: np.ndarray, names: tuple[str, ...]
+) -> None:
+    """Raise for the first entry of ``flat`` (m, k) that is non-finite or outside its limits."""
+    bad = _kernels.first_outside(flat, lower, upper, LIMIT_TOLERANCE_RAD)
+    if bad < 0:
+        return
+    n = flat.shape[1]
+    row, col = divmod(int(bad), n)
+    value = flat[row, col]
+    if not np.isfinite(value):
+        raise InputError(f"{names[col]} is {value} in sample {row}; joint angles must be finite")
+    raise JointLimitError(
+        names[col], value, lower[col], upper[col],
+        hint=f"sample {row} of {flat.shape[0]}; pass clip=True to clamp",
+    )

@@ -48,30 +48,32 @@ def sincos(x):  # pragma: no cover - jitted
 
 
 @numba.njit(cache=True)
-def first_outside(q, lower, upper, tol):  # pragma: no cover - jitted
-    """Flat index of the first entry of ``q`` (n, k) outside its column's limits, or -1.
+def transpose_count_outside(q, lower, upper, tol, qT):  # pragma: no cover - jitted
+    """Copy ``q`` (n, k) into ``qT`` (k, n) and count entries outside their limits.
 
-    NaN counts as outside. A branch-free counting pass (which vectorizes)
-    comes first; the search runs only when something is wrong.
+    One pass serves both the limit check and the transposed layout that
+    :func:`chain_positions` reads; NaN counts as outside.
     """
     n, k = q.shape
-    flat = q.reshape(n * k)
-    lo = np.empty(k)
-    hi = np.empty(k)
-    for j in range(k):
-        lo[j] = lower[j] - tol
-        hi[j] = upper[j] + tol
     bad = 0
-    for i in range(n):
-        for j in range(k):
-            x = flat[i * k + j]
-            bad += (x >= lo[j]) & (x <= hi[j])
-    if bad == n * k:
-        return -1
+    for j in range(k):
+        lo = lower[j] - tol
+        hi = upper[j] + tol
+        for i in range(n):
+            x = q[i, j]
+            qT[j, i] = x
+            bad += not ((x >= lo) & (x <= hi))
+    return bad
+
+
+@numba.njit(cache=True)
+def first_outside(q, lower, upper, tol):  # pragma: no cover - jitted
+    """Flat index of the first entry of ``q`` (n, k) outside its column's limits, or -1."""
+    n, k = q.shape
     for i in range(n):
         for j in range(k):
             x = q[i, j]
-            if not (x >= lo[j] and x <= hi[j]):
+            if not (x >= lower[j] - tol and x <= upper[j] + tol):
                 return i * k + j
     return -1
 

@@ -135,10 +135,24 @@ class SerialChain:
         ndarray, shape (..., 3), m
         """
         flat = np.asarray(q, dtype=np.float64).reshape(-1, self.n_joints)
-        qT = np.ascontiguousarray(flat.T)
-        out = np.empty((flat.shape[0], 3))
+        return self.positions_transposed(np.ascontiguousarray(flat.T)).reshape(
+            q.shape[:-1] + (3,)
+        )
+
+    def positions_transposed(self, qT: np.ndarray) -> np.ndarray:
+        """:meth:`positions` for angles laid out one column per sample.
+
+        Parameters
+        ----------
+        qT : ndarray, shape (n_joints, n), C-contiguous, validated
+
+        Returns
+        -------
+        ndarray, shape (n, 3), m
+        """
+        out = np.empty((qT.shape[1], 3))
         _kernels.chain_positions(qT, self.fixed_R, self.fixed_t, self.axes, self.end_t, out)
-        return out.reshape(q.shape[:-1] + (3,))
+        return out
 
     def poses(self, q: np.ndarray) -> np.ndarray:
         """End-frame pose in the root frame (maps end coordinates to root coordinates).

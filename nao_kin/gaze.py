@@ -131,5 +131,12 @@ def look_at(geometry: GazeGeometry, p_torso: np.ndarray) -> tuple[np.ndarray, np
     pitch_free = np.where(too_close, phi, best)
     pitch = np.clip(pitch_free, geometry.lower[1], geometry.upper[1])
     q = np.stack([yaw, pitch], axis=-1)
-    clipped = (yaw != yaw_free) | (pitch != pitch_free) | too_close | (lam_best <= 0)
+    # a point exactly on a limit stays "not clipped" despite round-off
+    tol = 1e-9
+    clipped = (
+        (np.abs(yaw - yaw_free) > tol)
+        | (np.abs(pitch - pitch_free) > tol)
+        | too_close
+        | (lam_best <= 0)
+    )
     return q, clipped

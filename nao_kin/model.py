@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from nao_kin._checks import as_array, check_limits
+from nao_kin._checks import as_array, check_limits, transposed_within_limits
 from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry
@@ -157,7 +157,12 @@ class NaoModel:
         -------
         ndarray, shape (..., 3), m
         """
-        return self._chains[HAND_FRAME].positions(self.check_arm(q_arm, clip))
+        chain = self._chains[HAND_FRAME]
+        if clip:
+            return chain.positions(self.check_arm(q_arm, clip=True))
+        q = as_array(q_arm, (4,), "q_arm", check_finite=False)
+        qT = transposed_within_limits(q, self.arm_lower, self.arm_upper, self.arm_joints)
+        return chain.positions_transposed(qT).reshape(q.shape[:-1] + (3,))
 
     def marker_pose(self, q_arm: object, clip: bool = False) -> np.ndarray:
         """Pose of the hand marker in the torso frame, shape ``(..., 4, 4)``.
