@@ -1,0 +1,50 @@
+"""The brain: self-organizing maps, Hebbian association between two maps, map metrics.
+
+Robot-independent: numpy and numba only; nothing here imports ``nao_kin``,
+``babbling`` or ``eval``.
+
+>>> import numpy as np
+>>> from som import HebbianAssociation, SelfOrganizingMap
+>>> rng = np.random.default_rng(0)
+>>> Y = rng.uniform(-1, 1, (2000, 2))            # "postures"
+>>> X = np.column_stack([np.cos(Y[:, 0]), np.sin(Y[:, 0]) + Y[:, 1]])  # "hand positions"
+>>> model = HebbianAssociation(SelfOrganizingMap(8, 8, n_iterations=3000),
+...                            SelfOrganizingMap(8, 8, n_iterations=3000),
+...                            random_state=0).fit(X, Y)
+>>> model.predict(X[:5]).shape
+(5, 2)
+"""
+
+from som.errors import (
+    NotFittedError,
+    SomDataError,
+    SomError,
+    SomFileError,
+    SomFormatError,
+    SomParameterError,
+    SomTrainingError,
+    UnlinkedUnitError,
+)
+from som.grid import Grid
+from som.hebbian import HebbianAssociation
+from som.io import load
+from som.map import SelfOrganizingMap
+from som.scaling import Standardizer
+from som.schedule import annealed
+
+__all__ = [
+    "Grid",
+    "HebbianAssociation",
+    "NotFittedError",
+    "SelfOrganizingMap",
+    "SomDataError",
+    "SomError",
+    "SomFileError",
+    "SomFormatError",
+    "SomParameterError",
+    "SomTrainingError",
+    "Standardizer",
+    "UnlinkedUnitError",
+    "annealed",
+    "load",
+]

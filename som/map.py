@@ -1,0 +1,332 @@
+"""A 2-D self-organizing map, trained online as in the paper (or in batch)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from som import _kernels as K
+from som._base import ParamsMixin
+from som._validation import (
+    RandomState,
+    check_data,
+    check_float,
+    check_int,
+    check_option,
+    check_random_state,
+)
+from som.errors import SomParameterError, SomTrainingError
+from som.grid import TOPOLOGIES, Grid
+from som.init import INITS, initial_weights
+from som.schedule import annealed
+
+NEIGHBORHOODS = ("gaussian", "paper", "printed")
+UPDATES = ("kohonen", "printed")
+TRAININGS = ("batch", "online")
+
+
+class SelfOrganizingMap(ParamsMixin):
+    """A Kohonen self-organizing map on a 2-D grid (scikit-learn estimator contract).
+
+    The defaults follow the paper (section 3.1, Table of parameters in
+    NAO_FACTS.md) where it is clear and the standard Kohonen forms where the
+    printed formulas are in error; each deviation is a named option.
+
+    Training (``training="online"``, the paper): ``n_iterations`` times, draw one
+    sample ``x`` at random (with replacement) from the *whole* training set,
+    find the winner ``i = argmin_j |x - w_j|`` (Euclidean), and update every unit::
+
+        w_j += eta(t) * h(i, j) * (x - w_j)                    (update="kohonen")
+        h(i, j) = exp(-|r_i - r_j|^2 / (2 pi sigma(t)^2))    (neighborhood="paper")
+
+    with ``r`` the units' grid positions (:mod:`som.grid`). ``eta`` and ``sigma``
+    stay at ``learning_rate`` and ``sigma`` for the first ``anneal_start``
+    fraction of the iterations, then fall exponentially to ``learning_rate_end``
+    and ``sigma_end`` (:mod:`som.schedule`).
+
+    Parameters
+    ----------
+    rows, cols : int
+        Grid size (>= 1 each); the map has ``rows * cols`` units.
+    n_iterations : int, default 20000
+        Online iterations (one sample each), as in the paper.
+    learning_rate : float in (0, 1], default 0.9
+        ``eta`` during the hold phase.
+    sigma : float > 0, default 0.7
+        Neighbourhood spread during the hold phase, in grid spacings.
+    random_state : None, int, SeedSequence or Generator
+        Seeds the initialization and the sample draws. Same int, same data:
+        identical weights.
+    learning_rate_end : float in (0, learning_rate], default 0.01
+        ``eta`` at the last iteration (the paper gives no end value).
+    sigma_end : float in (0, sigma], default 0.1
+        ``sigma`` at the last iteration (the paper gives no end value; 0.1
+        leaves the last updates to the winner alone).
+    anneal_start : float in [0, 1], default 0.5
+        Fraction of the iterations held constant before annealing (paper: half).
+    neighborhood : {"paper", "gaussian", "printed"}, default "paper"
+        ``"paper"``: Gaussian of the squared grid distance over ``2 pi sigma^2``
+        (the printed denominator kept, its weight-space typo corrected; at
+        sigma 0.7 a neighbour at distance 1 gets 0.72). ``"gaussian"``: the
+        standard ``exp(-|r_i - r_j|^2 / (2 sigma^2))``. ``"printed"``: the formula
+        as printed, ``exp((|w_i|^2 - |w_j|^2) / (2 pi sigma^2))`` in weight space
+        (online only; it can exceed 1).
+    update : {"kohonen", "printed"}, default "kohonen"
+        ``"kohonen"``: ``w += eta h (x - w)``. ``"printed"``: the printed sign,
+        ``w += eta h (w - x)``, which pushes units away from the data and
+        diverges (fit then raises :class:`~som.errors.SomTrainingError`).
+    topology : {"rectangular", "hexagonal"}, default "rectangular"
+        Grid layout (:class:`som.grid.Grid`).
+    init : {"random", "sample", "pca"}, default "random"
+        Initial weights (:mod:`som.init`): uniform within the data's range,
+        random training samples, or the plane of the first two principal components.
+    training : {"online", "batch"}, default "online"
+        ``"batch"``: ``n_epochs`` passes of the batch SOM (every unit moves to the
+        neighbourhood-weighted mean of the samples won around it), with
+        ``sigma`` on the same hold-then-anneal schedule over the epochs; the
+        learning rate plays no part. Deterministic given the initialization.
+    n_epochs : int, default 10
+        Epochs of batch training (ignored online).
+
+    Attributes
+    ----------
+    weights_ : ndarray, shape (rows * cols, n_features)
+        Unit weights; unit ``j`` sits at row ``j // cols``, column ``j % cols``.
+    n_features_in_ : int
+        Dimension of the training data.
+    n_iter_ : int
+        Online iterations (or batch epochs) run so far.
+    """
+
+    def __init__(
+        self,
+        rows: int,
+        cols: int,
+        *,
+        n_iterations: int = 20000,
+        learning_rate: float = 0.9,
+        sigma: float = 0.7,
+        random_state: RandomState = None,
+        learning_rate_end: float = 0.01,
+        sigma_end: float = 0.1,
+        anneal_start: float = 0.5,
+        neighborhood: str = "paper",
+        update: str = "kohonen",
+        topology: str = "rectangular",
+        init: str = "random",
+        training: str = "online",
+        n_epochs: int = 10,
+    ) -> None:
+        self.rows = rows
+        self.cols = cols
+        self.n_iterations = n_iterations
+        self.learning_rate = learning_rate
+        self.sigma = sigma
+        self.random_state = random_state
+        self.learning_rate_end = learning_rate_end
+        self.sigma_end = sigma_end
+        self.anneal_start = anneal_start
+        self.neighborhood = neighborhood
+        self.update = update
+        self.topology = topology
+        self.init = init
+        self.training = training
+        self.n_epochs = n_epochs
+        self._validate_params()
+
+    # ------------------------------------------------------------------ params
+    def _validate_params(self) -> None:
+        Grid(self.rows, self.cols, self.topology)
+        check_int(self.n_iterations, "n_iterations")
+        check_int(self.n_epochs, "n_epochs")
+        check_float(self.learning_rate, "learning_rate", 0.0, 1.0)
+        check_float(self.learning_rate_end, "learning_rate_end", 0.0, float(self.learning_rate))
+        check_float(self.sigma, "sigma")
+        check_float(self.sigma_end, "sigma_end", 0.0, float(self.sigma))
+        check_float(self.anneal_start, "anneal_start", 0.0, 1.0, low_open=False)
+        check_option(self.neighborhood, "neighborhood", NEIGHBORHOODS)
+        check_option(self.update, "update", UPDATES)
+        check_option(self.topology, "topology", TOPOLOGIES)
+        check_option(self.init, "init", INITS)
+        check_option(self.training, "training", TRAININGS)
+        check_random_state(self.random_state)
+        if self.training == "batch" and "printed" in (self.neighborhood, self.update):
+            raise SomParameterError(
+                "training='batch' needs neighborhood in ['gaussian', 'paper'] and "
+                "update='kohonen'; the printed forms are online rules"
+            )
+
+    @property
+    def grid(self) -> Grid:
+        """The map's :class:`~som.grid.Grid`."""
+        return Grid(self.rows, self.cols, self.topology)
+
+    @property
+    def n_units(self) -> int:
+        """Number of units, ``rows * cols``."""
+        return self.rows * self.cols
+
+    # ---------------------------------------------------------------- training
+    def fit(self, X: object, y: object = None) -> SelfOrganizingMap:
+        """Initialize from ``X`` and train (``y`` is ignored).
+
+        Parameters
+        ----------
+        X : array-like, shape (n_samples, n_features)
+            Training data, finite, at least one sample.
+
+        Returns
+        -------
+        self
+        """
+        self._validate_params()
+        X = check_data(X)
+        rng = check_random_state(self.random_state)
+        self._initialize(X, rng)
+        if self.training == "batch":
+            self._train_batch(X)
+        else:
+            self._train_online(X, rng.integers(0, X.shape[0], size=self.n_iterations))
+        return self
+
+    def partial_fit(self, X: object, y: object = None) -> SelfOrganizingMap:
+        """Present every row of ``X`` once, in order, continuing the online schedule.
+
+        An unfitted map is first initialized from ``X``. Iterations past
+        ``n_iterations`` use the end values. Always online, whatever ``training``.
+
+        Parameters
+        ----------
+        X : array-like, shape (n_samples, n_features)
+
+        Returns
+        -------
+        self
+        """
+        self._validate_params()
+        if not hasattr(self, "weights_"):
+            X = check_data(X)
+            self._initialize(X, check_random_state(self.random_state))
+        X = check_data(X, n_features=self.n_features_in_)
+        self._train_online(X, np.arange(X.shape[0]))
+        return self
+
+    def _initialize(self, X: np.ndarray, rng: np.random.Generator) -> None:
+        self.weights_ = np.ascontiguousarray(initial_weights(X, self.grid, self.init, rng))
+        self.n_features_in_ = X.shape[1]
+        self.n_iter_ = 0
+
+    def _schedule(self, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(eta, c)`` for the next ``n_steps`` online iterations, ``c = 1 / (k sigma^2)``."""
+        steps = np.arange(self.n_iter_, self.n_iter_ + n_steps)
+        eta = annealed(self.learning_rate, self.learning_rate_end, self.n_iterations, steps,
+                       self.anneal_start)
+        sigma = annealed(self.sigma, self.sigma_end, self.n_iterations, steps, self.anneal_start)
+        return eta, 1.0 / (self._sigma_factor() * sigma**2)
+
+    def _sigma_factor(self) -> float:
+        return 2.0 if self.neighborhood == "gaussian" else 2.0 * np.pi
+
+    def _geometry(self) -> tuple[int, bool, float, int, float]:
+        """``(cols, hexagonal, y_step, mode, sign)`` as the kernels take them."""
+        grid = self.grid
+        mode = K.PRINTED if self.neighborhood == "printed" else K.GRID
+        sign = -1.0 if self.update == "printed" else 1.0
+        return grid.cols, grid.hexagonal, grid.y_step, mode, sign
+
+    def _workspace(self) -> tuple[np.ndarray, ...]:
+        return K.workspace(self.n_units, self.rows, self.cols)
+
+    def _train_online(self, X: np.ndarray, idx: np.ndarray) -> None:
+        eta, c = self._schedule(idx.shape[0])
+        W = np.ascontiguousarray(self.weights_.T)
+        K.train_online(W, X, idx.astype(np.int64), eta, c, *self._geometry(), self._workspace())
+        self._set_trained(W, idx.shape[0])
+
+    def _set_trained(self, W_feature_major: np.ndarray, n_steps: int) -> None:
+        """Store weights trained by a kernel; raise if they diverged."""
+        self.weights_ = np.ascontiguousarray(W_feature_major.T)
+        self.n_iter_ += int(n_steps)
+        if not np.isfinite(self.weights_).all():
+            raise SomTrainingError(
+                f"training diverged: non-finite weights after {self.n_iter_} iterations "
+                f"(neighborhood={self.neighborhood!r}, update={self.update!r}); the printed "
+                "forms diverge, use neighborhood='paper' and update='kohonen'"
+            )
+
+    def _train_batch(self, X: np.ndarray) -> None:
+        d2 = self.grid.sq_distances()
+        epochs = np.arange(self.n_epochs)
+        sigma = annealed(self.sigma, self.sigma_end, self.n_epochs, epochs, self.anneal_start)
+        W = self.weights_.copy()
+        for s in sigma:
+            sums, counts = K.winner_sums(np.ascontiguousarray(W.T), X)
+            h = np.exp(-d2 / (self._sigma_factor() * s**2))
+            num, den = h @ sums, h @ counts
+            hit = den > 0.0
+            W[hit] = num[hit] / den[hit, None]
+        self._set_trained(W.T, self.n_epochs)
+
+    # ----------------------------------------------------------------- queries
+    def _query(self, X: object) -> tuple[np.ndarray, np.ndarray]:
+        """Validated ``X`` and the weights feature-major, for the kernels."""
+        self._check_fitted("weights_")
+        X = check_data(X, n_features=self.n_features_in_)
+        return X, np.ascontiguousarray(self.weights_.T)
+
+    def predict(self, X: object) -> np.ndarray:
+        """Best-matching unit of each sample.
+
+        Parameters
+        ----------
+        X : array-like, shape (n_samples, n_features)
+
+        Returns
+        -------
+        ndarray of int64, shape (n_samples,)
+            Unit indices into ``weights_`` (first one on ties).
+        """
+        X, W = self._query(X)
+        return K.best_units(W, X)[0]
+
+    def transform(self, X: object) -> np.ndarray:
+        """Euclidean distance of each sample to every unit, shape (n_samples, n_units)."""
+        X, W = self._query(X)
+        return np.sqrt(K.all_sq_distances(W, X))
+
+    def winner_distance(self, X: object) -> np.ndarray:
+        """Distance of each sample to its best-matching unit's weights, shape (n_samples,)."""
+        X, W = self._query(X)
+        return np.sqrt(K.best_units(W, X)[1])
+
+    def quantization_error(self, X: object) -> float:
+        """Mean distance between the samples and their best-matching units' weights."""
+        return float(self.winner_distance(X).mean())
+
+    def topographic_error(self, X: object) -> float:
+        """Fraction of samples whose two best-matching units are not grid neighbours.
+
+        Neighbours: the 8 surrounding units on a rectangular grid, the 6 on a
+        hexagonal one (:attr:`som.grid.Grid.neighbour_radius`). A one-unit map
+        has no pairs and scores 0.
+        """
+        X, W = self._query(X)
+        if self.n_units < 2:
+            return 0.0
+        first, second = K.two_best_units(W, X)
+        return float(np.mean(~self.grid.are_neighbours(first, second)))
+
+    # ------------------------------------------------------------- persistence
+    def save(self, path: str | Path) -> Path:
+        """Write the fitted map to ``path`` (``.npz`` with JSON metadata, atomic)."""
+        from som.io import save_map
+
+        return save_map(self, path)
+
+    @classmethod
+    def load(cls, path: str | Path) -> SelfOrganizingMap:
+        """Read a map written by :meth:`save`, validating it."""
+        from som.io import load_map
+
+        return load_map(path)
