@@ -140,12 +140,13 @@ def _map_record(m: SelfOrganizingMap) -> tuple[dict, np.ndarray]:
              "n_iter_": m.n_iter_}, m.weights_)
 
 
-def _map_from_record(record: object, weights: np.ndarray | None, path: object) -> SelfOrganizingMap:
+def _map_from_record(record: object, arrays: dict, name: str, path: object) -> SelfOrganizingMap:
+    """A fitted map from its metadata record and its weights ``arrays[name]``."""
     if not isinstance(record, dict):
         raise SomFormatError(f"{path}: map record missing")
     m = _build(SelfOrganizingMap, record.get("params"), path)
     dim = _int(record, "n_features_in_", path)
-    m.weights_ = _array({"w": weights}, "w", (m.n_units, dim), path).copy()
+    m.weights_ = _array(arrays, name, (m.n_units, dim), path).copy()
     m.n_features_in_ = dim
     m.n_iter_ = _int(record, "n_iter_", path)
     return m
@@ -163,7 +164,7 @@ def load_map(path: str | Path) -> SelfOrganizingMap:
 
 
 def _restore_map(meta: dict, arrays: dict, path: object) -> SelfOrganizingMap:
-    return _map_from_record(meta.get("map"), arrays.get("weights"), path)
+    return _map_from_record(meta.get("map"), arrays, "weights", path)
 
 
 # ----------------------------------------------------------- the association
@@ -188,8 +189,8 @@ def load_association(path: str | Path) -> HebbianAssociation:
 
 
 def _restore_association(meta: dict, arrays: dict, path: object) -> HebbianAssociation:
-    a = _map_from_record(meta.get("input_map"), arrays.get("input_weights"), path)
-    b = _map_from_record(meta.get("output_map"), arrays.get("output_weights"), path)
+    a = _map_from_record(meta.get("input_map"), arrays, "input_weights", path)
+    b = _map_from_record(meta.get("output_map"), arrays, "output_weights", path)
     params = meta.get("params")
     h = _build(HebbianAssociation, {**(params or {}), "input_map": a, "output_map": b}, path)
     h.raw_links_ = _array(arrays, "raw_links", (a.n_units, b.n_units), path).copy()
