@@ -63,6 +63,16 @@ class ParamsMixin:
         for name in self._param_names():
             value = getattr(self, name)
             default = sig.parameters[name].default
-            if default is inspect.Parameter.empty or value is not default and value != default:
+            if default is inspect.Parameter.empty or _differs(value, default):
                 shown.append(f"{name}={value!r}")
         return f"{type(self).__name__}({', '.join(shown)})"
+
+
+def _differs(value: object, default: object) -> bool:
+    """Whether a parameter differs from its default (arrays compare as different)."""
+    if value is default:
+        return False
+    try:
+        return bool(value != default)
+    except (TypeError, ValueError):
+        return True

@@ -42,6 +42,10 @@ class HebbianAssociation(ParamsMixin):
     Readout (``predict``): the input winner's strongest link names an output
     unit whose weights are returned (``readout="winner"``, the paper).
 
+    With ``training="batch"`` maps, both maps are trained first and the links
+    then grow over ``n_iterations`` random draws presented to the trained maps
+    (with the maps' final neighbourhood for ``link_scope="neighborhood"``).
+
     Parameters
     ----------
     input_map, output_map : SelfOrganizingMap

@@ -44,7 +44,7 @@ def write_model(path: str | Path, kind: str, meta: dict, arrays: dict[str, np.nd
     path = Path(path)
     header = {"format": FORMAT, "format_version": FORMAT_VERSION, "kind": kind,
               "package_version": package_version(), **meta}
-    payload = {_META: np.array(json.dumps(header, sort_keys=True))}
+    payload = {_META: np.array(json.dumps(header, sort_keys=True, default=_plain))}
     payload.update({k: np.ascontiguousarray(v) for k, v in arrays.items()})
     if path.is_dir():
         raise SomFileError(f"{path} is a directory; pass a file name such as {path / 'model.npz'}")
@@ -64,6 +64,13 @@ def write_model(path: str | Path, kind: str, meta: dict, arrays: dict[str, np.nd
             raise SomFileError(f"cannot write {path}: {exc}") from exc
         raise
     return path
+
+
+def _plain(value: object) -> object:
+    """JSON fallback for numpy scalars and arrays among the parameters."""
+    if isinstance(value, np.ndarray | np.generic):
+        return value.tolist()
+    raise TypeError(f"cannot store a {type(value).__name__} in the model metadata")
 
 
 def read_model(path: str | Path, kind: str | None = None) -> tuple[dict, dict[str, np.ndarray]]:

@@ -29,9 +29,10 @@ TRAININGS = ("batch", "online")
 class SelfOrganizingMap(ParamsMixin):
     """A Kohonen self-organizing map on a 2-D grid (scikit-learn estimator contract).
 
-    The defaults follow the paper (section 3.1, Table of parameters in
+    The defaults follow the paper (sections 3.1-3.2; parameters and errata in
     NAO_FACTS.md) where it is clear and the standard Kohonen forms where the
-    printed formulas are in error; each deviation is a named option.
+    printed formulas are in error; each deviation is a named option (see
+    docs/som.md for the mapping).
 
     Training (``training="online"``, the paper): ``n_iterations`` times, draw one
     sample ``x`` at random (with replacement) from the *whole* training set,

@@ -52,6 +52,16 @@ def test_map_round_trip(pairs, tmp_path):
     assert (back.n_iter_, back.n_features_in_) == (500, 3)
 
 
+def test_numpy_typed_parameters_are_stored_as_plain_json(pairs, tmp_path):
+    maps = [SelfOrganizingMap(np.int64(3), 3, n_iterations=np.int64(200)) for _ in range(2)]
+    h = HebbianAssociation(*maps, activation="gaussian", hebbian_rate=np.float32(0.02),
+                           activation_width=np.array([0.05, 0.5]), random_state=np.int64(4))
+    h.fit(*pairs)
+    back = HebbianAssociation.load(h.save(tmp_path / "np.npz"))
+    assert back.activation_width == [0.05, 0.5] and back.random_state == 4
+    assert np.array_equal(back.predict(pairs[0]), h.predict(pairs[0]))
+
+
 def test_file_holds_json_metadata_and_no_pickle(model, tmp_path):
     path = model.save(tmp_path / "m.npz")
     with np.load(path, allow_pickle=False) as npz:
