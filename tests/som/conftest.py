@@ -44,11 +44,6 @@ def spiral() -> np.ndarray:
     return curve + 0.01 * rng.standard_normal(curve.shape)
 
 
-def initial_qe(X: np.ndarray, weights: np.ndarray) -> float:
-    """Quantization error of ``X`` on the given weights, computed plainly."""
-    return float(np.linalg.norm(X[:, None, :] - weights[None], axis=-1).min(axis=1).mean())
-
-
 @pytest.fixture(scope="session")
 def square() -> np.ndarray:
     """3,000 points uniform in the unit square."""

@@ -8,15 +8,14 @@ import pytest
 from som import Grid, SelfOrganizingMap, SomTrainingError
 from som.init import initial_weights
 
-from .conftest import initial_qe
-
 
 @pytest.mark.parametrize("training", ["online", "batch"])
 def test_training_drives_the_quantization_error_far_below_the_initial_one(spiral, training):
     m = SelfOrganizingMap(8, 8, n_iterations=4000, training=training, n_epochs=15,
                           random_state=5).fit(spiral)
     w0 = initial_weights(spiral, m.grid, "random", np.random.default_rng(5))
-    assert m.quantization_error(spiral) < 0.4 * initial_qe(spiral, w0)
+    qe0 = np.linalg.norm(spiral[:, None, :] - w0[None], axis=-1).min(axis=1).mean()
+    assert m.quantization_error(spiral) < 0.4 * qe0
 
 
 def _mean_weight_distance(weights, grid, low, high):
