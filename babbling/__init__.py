@@ -1,0 +1,70 @@
+"""The experience: motor babbling, the camera that watches it, and the datasets it yields.
+
+``babble(minutes, seed, strategy, config)`` simulates a session of the Nao's
+left arm babbling while its head tracks the marker on its hand, and returns a
+:class:`BabblingDataset` whose ``X`` (estimated marker positions, torso frame,
+m) and ``Y`` (measured arm joints, rad) train the maps. Real robot logs enter
+through :meth:`BabblingDataset.from_arrays` and :meth:`BabblingDataset.from_csv`;
+datasets are saved as Parquet with their provenance. See ``docs/babbling.md``.
+"""
+
+from babbling.config import BabblingConfig, Config, ObservationConfig, TrackingConfig
+from babbling.dataset import BabblingDataset, DatasetSummary
+from babbling.errors import (
+    BabblingError,
+    ConfigError,
+    CorruptFileError,
+    DataError,
+    DatasetFileError,
+    ForeignFileError,
+    SchemaVersionError,
+)
+from babbling.frames import Frames
+from babbling.io import SCHEMA_VERSION, load, read_metadata, save
+from babbling.observation import FrameStatus, Observation, ObservationNoise, Observer
+from babbling.session import babble
+from babbling.strategies import (
+    RandomTargets,
+    RandomWalk,
+    StrategyConfig,
+    Uniform,
+    get_strategy,
+    register_strategy,
+    strategy_names,
+)
+from babbling.workspace import bounding_box, occupied_voxels
+
+__all__ = [
+    "SCHEMA_VERSION",
+    "BabblingConfig",
+    "BabblingDataset",
+    "BabblingError",
+    "Config",
+    "ConfigError",
+    "CorruptFileError",
+    "DataError",
+    "DatasetFileError",
+    "DatasetSummary",
+    "ForeignFileError",
+    "FrameStatus",
+    "Frames",
+    "Observation",
+    "ObservationConfig",
+    "ObservationNoise",
+    "Observer",
+    "RandomTargets",
+    "RandomWalk",
+    "SchemaVersionError",
+    "StrategyConfig",
+    "TrackingConfig",
+    "Uniform",
+    "babble",
+    "bounding_box",
+    "get_strategy",
+    "load",
+    "occupied_voxels",
+    "read_metadata",
+    "register_strategy",
+    "save",
+    "strategy_names",
+]

@@ -1,0 +1,224 @@
+"""The sequential part of the observation model, compiled with numba (``cache=True``).
+
+Frame ``k``'s head posture depends on whether, and where, the marker was seen
+in frame ``k - 1``, so the head, the camera and the detector run as one loop
+over the frames. Everything that does not depend on the head (the arm's
+kinematics, every random draw) is computed before, batched.
+
+The head kinematics here is the closed form for the Nao's head (HeadYaw about
+z, then HeadPitch about y through the same point, the camera in the head's
+x-z plane): ``T_torso_cam = Trans(neck) Rz(yaw) Ry(pitch) E``. Those premises
+are checked when :class:`nao_kin.gaze.GazeGeometry` is built from the model;
+tests compare both functions with ``NaoModel.camera_pose`` and
+``NaoModel.look_at``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numba
+import numpy as np
+
+#: Frame status codes, as stored (see :class:`babbling.observation.FrameStatus`).
+DETECTED, DEPTH, OUT_OF_IMAGE, GRAZING, DROPOUT = 0, 1, 2, 3, 4
+#: What the head does when the marker is lost.
+HOLD, SEARCH = 0, 1
+
+
+class TrackingParams(NamedTuple):
+    """Scalars of the loop (SI units, pixels), built by :class:`babbling.observation.Observer`."""
+
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+    width: float
+    height: float
+    marker_side_m: float
+    margin_px: float
+    depth_min_m: float
+    depth_max_m: float
+    cos_max_view: float
+    dropout_base: float
+    exposure_s: float
+    blur_scale_px: float
+    corner_noise_px: float
+    frame_rate_hz: float
+    max_step_yaw_rad: float
+    max_step_pitch_rad: float
+    on_lost: int
+    search_delay_frames: int
+    search_yaw_rad: float
+    search_pitch_rad: float
+    continuous: bool
+    tracking: bool
+    has_normal: bool
+
+
+@numba.njit(cache=True)
+def head_pose(yaw, pitch, neck, end_R, end_t, R, t):  # pragma: no cover - jitted
+    """``T_torso_cam`` at one head posture, written into ``R`` (3, 3) and ``t`` (3,)."""
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    # M = Rz(yaw) Ry(pitch)
+    m00, m01, m02 = cy * cp, -sy, cy * sp
+    m10, m11, m12 = sy * cp, cy, sy * sp
+    m20, m21, m22 = -sp, 0.0, cp
+    for c in range(3):
+        e0, e1, e2 = end_R[0, c], end_R[1, c], end_R[2, c]
+        R[0, c] = m00 * e0 + m01 * e1 + m02 * e2
+        R[1, c] = m10 * e0 + m11 * e1 + m12 * e2
+        R[2, c] = m20 * e0 + m21 * e1 + m22 * e2
+    e0, e1, e2 = end_t[0], end_t[1], end_t[2]
+    t[0] = neck[0] + m00 * e0 + m01 * e1 + m02 * e2
+    t[1] = neck[1] + m10 * e0 + m11 * e1 + m12 * e2
+    t[2] = neck[2] + m20 * e0 + m21 * e1 + m22 * e2
+
+
+@numba.njit(cache=True)
+def look_at(px, py, pz, neck, center, axis, lower, upper):  # pragma: no cover - jitted
+    """Head angles ``(yaw, pitch)`` centring the torso point ``p``, clipped to the limits.
+
+    The scalar form of :func:`nao_kin.gaze.look_at` (see its docstring for the
+    geometry): the two roots ``theta = phi +/- delta`` are formed from their
+    cosines and sines by the angle-sum identities, so that one ``atan2`` gives
+    the chosen root, already wrapped to ``(-pi, pi]``.
+    """
+    dx, dy, dz = px - neck[0], py - neck[1], pz - neck[2]
+    yaw = min(max(math.atan2(dy, dx), lower[0]), upper[0])
+    r = math.cos(yaw) * dx + math.sin(yaw) * dy
+    cx, cz = center[0], center[1]
+    ux, uz = axis[0], axis[1]
+    k = cx * uz - cz * ux
+    A = r * uz - dz * ux
+    B = -(dz * uz + r * ux)
+    rho = math.hypot(A, B)
+    if rho <= abs(k):  # too close to the pitch axis to centre: face it
+        pitch = math.atan2(B, A)
+    else:
+        c_phi, s_phi = A / rho, B / rho
+        c_del = min(max(k / rho, -1.0), 1.0)
+        s_del = math.sqrt(1.0 - c_del * c_del)
+        best_c, best_s = 1.0, 0.0
+        lam_best = -math.inf
+        for sign in (1.0, -1.0):
+            c = c_phi * c_del - sign * s_phi * s_del  # cos(phi + sign delta)
+            s = s_phi * c_del + sign * c_phi * s_del  # sin(phi + sign delta)
+            hx = c * r - s * dz  # the point in the head frame
+            hz = s * r + c * dz
+            lam = (hx - cx) * ux + (hz - cz) * uz  # distance along the optical axis
+            if lam > lam_best:
+                best_c, best_s = c, s
+                lam_best = lam
+        pitch = math.atan2(best_s, best_c)
+    pitch = min(max(pitch, lower[1]), upper[1])
+    return yaw, pitch
+
+
+@numba.njit(cache=True)
+def track(
+    p_torso, n_torso, head_noise, est_noise, u_drop, q_head0,
+    neck, end_R, end_t, center, axis, lower, upper, prm,
+    head_true, head_meas, uv, depth, p_est, status,
+):  # pragma: no cover - jitted
+    """Run head tracking and the marker detector over all frames.
+
+    Parameters
+    ----------
+    p_torso, n_torso : ndarray, shape (n, 3)
+        True marker centre (m) and unit normal in the torso frame.
+    head_noise : ndarray, shape (n, 2), rad
+        Head encoder errors (already scaled).
+    est_noise : ndarray, shape (n, 3)
+        Standard normal draws: lateral x, lateral y, depth.
+    u_drop : ndarray, shape (n,)
+        Uniform draws in [0, 1) for the dropout.
+    q_head0 : ndarray, shape (2,), rad
+    neck, end_R, end_t, center, axis, lower, upper : head geometry and limits
+    prm : TrackingParams
+    head_true, head_meas, uv, depth, p_est, status : outputs, written in place
+        shapes (n, 2), (n, 2), (n, 2), (n,), (n, 3), (n,); ``p_est`` is NaN
+        where the marker was not detected, ``uv`` NaN behind the camera.
+    """
+    n = p_torso.shape[0]
+    R = np.empty((3, 3))
+    t = np.empty(3)
+    Rm = np.empty((3, 3))
+    tm = np.empty(3)
+    f = 0.5 * (prm.fx + prm.fy)
+    half_diag = prm.marker_side_m * math.sqrt(0.5) * f
+    yaw, pitch = q_head0[0], q_head0[1]
+    target_yaw, target_pitch = yaw, pitch
+    missing = 0
+    prev_u, prev_v = math.nan, math.nan
+    for i in range(n):
+        head_true[i, 0], head_true[i, 1] = yaw, pitch
+        yaw_m = min(max(yaw + head_noise[i, 0], lower[0]), upper[0])
+        pitch_m = min(max(pitch + head_noise[i, 1], lower[1]), upper[1])
+        head_meas[i, 0], head_meas[i, 1] = yaw_m, pitch_m
+        head_pose(yaw, pitch, neck, end_R, end_t, R, t)
+        d0, d1, d2 = p_torso[i, 0] - t[0], p_torso[i, 1] - t[1], p_torso[i, 2] - t[2]
+        x = R[0, 0] * d0 + R[1, 0] * d1 + R[2, 0] * d2  # p_cam = R^T (p - t)
+        y = R[0, 1] * d0 + R[1, 1] * d1 + R[2, 1] * d2
+        z = R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2
+        depth[i] = z
+        if z > 0.0:
+            u = prm.fx * x / z + prm.cx
+            v = prm.fy * y / z + prm.cy
+        else:
+            u, v = math.nan, math.nan
+        uv[i, 0], uv[i, 1] = u, v
+        code = DETECTED
+        if not (z >= prm.depth_min_m and z <= prm.depth_max_m):
+            code = DEPTH
+        else:
+            m = half_diag / z + prm.margin_px
+            if not (u >= m and u < prm.width - m and v >= m and v < prm.height - m):
+                code = OUT_OF_IMAGE
+            elif prm.has_normal:
+                n0, n1, n2 = n_torso[i, 0], n_torso[i, 1], n_torso[i, 2]
+                nx = R[0, 0] * n0 + R[1, 0] * n1 + R[2, 0] * n2
+                ny = R[0, 1] * n0 + R[1, 1] * n1 + R[2, 1] * n2
+                nz = R[0, 2] * n0 + R[1, 2] * n1 + R[2, 2] * n2
+                facing = -(nx * x + ny * y + nz * z) / math.sqrt(x * x + y * y + z * z)
+                if facing < prm.cos_max_view:
+                    code = GRAZING
+            if code == DETECTED:
+                speed = 0.0
+                if prm.continuous and i > 0 and prev_u == prev_u:
+                    speed = math.hypot(u - prev_u, v - prev_v) * prm.frame_rate_hz
+                blur = speed * prm.exposure_s / prm.blur_scale_px
+                p_miss = prm.dropout_base + (1.0 - prm.dropout_base) * (
+                    1.0 - math.exp(-blur * blur))
+                if u_drop[i] < p_miss:
+                    code = DROPOUT
+        prev_u, prev_v = u, v
+        status[i] = code
+        if code == DETECTED:
+            # lateral noise across the line of sight, depth noise along it
+            s_lat = 0.5 * z * prm.corner_noise_px / f
+            s_dep = z * z * prm.corner_noise_px / (f * prm.marker_side_m)
+            scale = 1.0 + s_dep * est_noise[i, 2] / z
+            ex = x * scale + s_lat * est_noise[i, 0]
+            ey = y * scale + s_lat * est_noise[i, 1]
+            ez = z * scale
+            head_pose(yaw_m, pitch_m, neck, end_R, end_t, Rm, tm)
+            for r in range(3):
+                p_est[i, r] = tm[r] + Rm[r, 0] * ex + Rm[r, 1] * ey + Rm[r, 2] * ez
+            target_yaw, target_pitch = look_at(
+                p_est[i, 0], p_est[i, 1], p_est[i, 2], neck, center, axis, lower, upper)
+            missing = 0
+        else:
+            for r in range(3):
+                p_est[i, r] = math.nan
+            missing += 1
+            if prm.on_lost == SEARCH and missing > prm.search_delay_frames:
+                target_yaw, target_pitch = prm.search_yaw_rad, prm.search_pitch_rad
+            else:
+                target_yaw, target_pitch = yaw, pitch
+        if prm.tracking:
+            yaw += min(max(target_yaw - yaw, -prm.max_step_yaw_rad), prm.max_step_yaw_rad)
+            pitch += min(max(target_pitch - pitch, -prm.max_step_pitch_rad),
+                         prm.max_step_pitch_rad)

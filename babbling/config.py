@@ -1,0 +1,270 @@
+"""Configurations of a babbling session: frozen dataclasses that validate on construction.
+
+Every configuration derives from :class:`Config`, which gives the round trip
+to plain dicts (:meth:`Config.to_dict` / :meth:`Config.from_dict`, so that a
+configuration can be stored next to the data it made) and :meth:`Config.replace`.
+A configuration that exists is valid: ``__post_init__`` checks every field and
+raises :class:`~babbling.errors.ConfigError` saying what is wrong.
+
+The defaults and their sources are listed in ``docs/babbling.md``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from nao_kin import NaoModel
+
+from babbling._validate import (
+    check_bool,
+    check_float,
+    check_int,
+    check_option,
+    check_posture,
+    check_vector,
+)
+from babbling.errors import ConfigError
+
+#: Resolutions the Nao's cameras deliver (px).
+RESOLUTIONS = ((160, 120), (320, 240), (640, 480), (1280, 960))
+#: What the head does when the marker is lost.
+ON_LOST = ("hold", "search")
+
+
+@functools.lru_cache(maxsize=1)
+def default_model() -> NaoModel:
+    """The project's Nao model (loaded once); configurations check joint limits against it."""
+    return NaoModel.load()
+
+
+def _plain(value: object) -> object:
+    if isinstance(value, Config):
+        return value.to_dict()
+    if isinstance(value, (tuple, list)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _tuples(value: object) -> object:
+    if isinstance(value, list):
+        return tuple(_tuples(v) for v in value)
+    return value
+
+
+class Config:
+    """Base of the frozen configuration dataclasses: dict round trip and ``replace``."""
+
+    def to_dict(self) -> dict:
+        """Plain-dict form: numbers, strings, bools, None, lists and nested dicts (JSON-ready)."""
+        return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self)}
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> Config:
+        """Build from :meth:`to_dict`'s form; missing keys take their defaults.
+
+        Raises
+        ------
+        ConfigError
+            On unknown keys (the message lists the valid ones) or invalid values.
+        """
+        if not isinstance(d, Mapping):
+            raise ConfigError(f"{cls.__name__}.from_dict needs a mapping, got {type(d).__name__}")
+        names = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(d) - set(names))
+        if unknown:
+            raise ConfigError(f"{cls.__name__} has no field(s) {unknown}; valid: {names}")
+        hints = typing.get_type_hints(cls)
+        kwargs = {}
+        for key, value in d.items():
+            hint = hints.get(key)
+            if isinstance(hint, type) and issubclass(hint, Config) and isinstance(value, Mapping):
+                kwargs[key] = hint.from_dict(value)
+            else:
+                kwargs[key] = _tuples(value)
+        return cls(**kwargs)
+
+    def replace(self, **changes: object) -> Config:
+        """A copy with some fields changed (validated like a new one)."""
+        return dataclasses.replace(self, **changes)
+
+    def _set(self, name: str, value: object) -> None:
+        """Store the canonical form of a field during ``__post_init__`` (frozen)."""
+        object.__setattr__(self, name, value)
+
+
+def _check_sub(value: object, name: str, cls: type) -> None:
+    if not isinstance(value, cls):
+        raise ConfigError(f"{name} must be a {cls.__name__}, got {type(value).__name__}")
+
+
+@dataclass(frozen=True)
+class ObservationConfig(Config):
+    """The bottom camera, the marker detector's gates and noise, the head encoders.
+
+    Attributes
+    ----------
+    resolution_px : (int, int)
+        Image width and height; one of :data:`RESOLUTIONS`. Focal lengths
+        follow from the published field of view (543.5 px at 640x480).
+    marker_side_m : float
+        Side of the square marker on the back of the hand (30 mm).
+    margin_px : float
+        Extra margin beyond the marker's projected half-diagonal: the whole
+        marker must lie this far inside the image border.
+    depth_min_m, depth_max_m : float
+        Depth range (optical z) in which the detector works.
+    max_view_angle_rad : float
+        Largest angle between the marker's normal and the line of sight to the
+        camera at which it is still detected (70 deg).
+    corner_noise_px : float
+        Standard deviation of the marker-corner pixel noise; gives the depth
+        noise ``z^2 sigma/(f s)`` and the lateral noise ``0.5 z sigma/f``.
+    dropout_base : float
+        Probability that a visible, still marker is missed anyway.
+    exposure_s : float
+        Exposure time; the blur length is image speed times exposure.
+    blur_scale_px : float
+        Blur length at which the extra miss probability reaches 1 - 1/e:
+        ``p_miss = base + (1 - base) (1 - exp(-blur/blur_scale))``.
+    head_encoder_noise_rad : float
+        Standard deviation of the head joint encoders (>= 0).
+    """
+
+    resolution_px: tuple[int, int] = (640, 480)
+    marker_side_m: float = 0.030
+    margin_px: float = 2.0
+    depth_min_m: float = 0.10
+    depth_max_m: float = 1.0
+    max_view_angle_rad: float = math.radians(70.0)
+    corner_noise_px: float = 0.3
+    dropout_base: float = 0.02
+    exposure_s: float = 0.010
+    blur_scale_px: float = 12.0
+    head_encoder_noise_rad: float = 0.0017
+
+    def __post_init__(self) -> None:
+        res = tuple(check_int(v, "resolution_px", 1) for v in _pair(self.resolution_px, "resolution_px"))
+        if res not in RESOLUTIONS:
+            raise ConfigError(f"resolution_px {res} is not a Nao camera mode; choose {RESOLUTIONS}")
+        self._set("resolution_px", res)
+        self._set("marker_side_m", check_float(self.marker_side_m, "marker_side_m", 0, 1))
+        self._set("margin_px", check_float(self.margin_px, "margin_px", 0, 1e4, low_open=False))
+        self._set("depth_min_m", check_float(self.depth_min_m, "depth_min_m", 0, 100))
+        self._set("depth_max_m", check_float(self.depth_max_m, "depth_max_m", 0, 100))
+        if self.depth_max_m <= self.depth_min_m:
+            raise ConfigError(
+                f"depth range [{self.depth_min_m}, {self.depth_max_m}] m is empty; "
+                "give depth_min_m < depth_max_m"
+            )
+        self._set(
+            "max_view_angle_rad",
+            check_float(self.max_view_angle_rad, "max_view_angle_rad", 0, math.pi / 2),
+        )
+        self._set(
+            "corner_noise_px",
+            check_float(self.corner_noise_px, "corner_noise_px", 0, 100, low_open=False),
+        )
+        self._set(
+            "dropout_base",
+            check_float(self.dropout_base, "dropout_base", 0, 1, low_open=False, high_open=True),
+        )
+        self._set("exposure_s", check_float(self.exposure_s, "exposure_s", 0, 1, low_open=False))
+        self._set("blur_scale_px", check_float(self.blur_scale_px, "blur_scale_px", 0, 1e6))
+        self._set(
+            "head_encoder_noise_rad",
+            check_float(self.head_encoder_noise_rad, "head_encoder_noise_rad", 0, 1,
+                        low_open=False),
+        )
+
+
+@dataclass(frozen=True)
+class TrackingConfig(Config):
+    """How the head follows the marker.
+
+    While the marker was detected in the previous frame, the head turns
+    towards the head angles that centre its estimated position (``look_at``),
+    at most ``max_speed_rad_s`` per joint. When it is lost, the head holds
+    still; with ``on_lost="search"`` it returns to ``search_posture_rad`` once
+    the marker has been missing for ``search_delay_s``.
+
+    Attributes
+    ----------
+    enabled : bool
+        False keeps the head still at its initial posture.
+    max_speed_rad_s : (float, float)
+        Speed limits of HeadYaw and HeadPitch (the motors allow 8.3 and 7.2).
+    on_lost : {"hold", "search"}
+    search_delay_s : float
+        How long the marker must be missing before the search starts (>= 0).
+    search_posture_rad : (float, float)
+        [HeadYaw, HeadPitch] of the search posture, within the head limits:
+        by default the gaze at the middle of the default babbling workspace.
+    initial_posture_rad : (float, float) or None
+        Head angles at the start; None looks at the marker's first position.
+    """
+
+    enabled: bool = True
+    max_speed_rad_s: tuple[float, float] = (1.5, 1.5)
+    on_lost: str = "search"
+    search_delay_s: float = 0.5
+    search_posture_rad: tuple[float, float] = (0.51, -0.23)
+    initial_posture_rad: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        m = default_model()
+        self._set("enabled", check_bool(self.enabled, "enabled"))
+        self._set("max_speed_rad_s", check_vector(self.max_speed_rad_s, "max_speed_rad_s", 2,
+                                                  0, 100))
+        self._set("on_lost", check_option(self.on_lost, "on_lost", ON_LOST))
+        self._set("search_delay_s", check_float(self.search_delay_s, "search_delay_s", 0, 3600,
+                                                low_open=False))
+        self._set("search_posture_rad", check_posture(
+            self.search_posture_rad, "search_posture_rad", m.head_joints, m.head_lower,
+            m.head_upper))
+        if self.initial_posture_rad is not None:
+            self._set("initial_posture_rad", check_posture(
+                self.initial_posture_rad, "initial_posture_rad", m.head_joints, m.head_lower,
+                m.head_upper))
+
+
+@dataclass(frozen=True)
+class BabblingConfig(Config):
+    """Everything about a session except the strategy (which has its own configuration).
+
+    Attributes
+    ----------
+    frame_rate_hz : float
+        Camera frame rate; one record per frame (the Nao's camera: 30 fps).
+    arm_encoder_noise_rad : float
+        Standard deviation of the arm joint encoders (>= 0).
+    arm_lag_frames : int
+        How many frames the arm's real (and measured) posture lags the
+        command (servo delay, >= 0).
+    observation : ObservationConfig
+    tracking : TrackingConfig
+    """
+
+    frame_rate_hz: float = 30.0
+    arm_encoder_noise_rad: float = 0.0017
+    arm_lag_frames: int = 1
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+    tracking: TrackingConfig = field(default_factory=TrackingConfig)
+
+    def __post_init__(self) -> None:
+        self._set("frame_rate_hz", check_float(self.frame_rate_hz, "frame_rate_hz", 0, 1000))
+        self._set("arm_encoder_noise_rad", check_float(
+            self.arm_encoder_noise_rad, "arm_encoder_noise_rad", 0, 1, low_open=False))
+        self._set("arm_lag_frames", check_int(self.arm_lag_frames, "arm_lag_frames", 0))
+        _check_sub(self.observation, "observation", ObservationConfig)
+        _check_sub(self.tracking, "tracking", TrackingConfig)
+
+
+def _pair(value: object, name: str) -> tuple:
+    if isinstance(value, (str, bytes)) or not isinstance(value, (tuple, list)) or len(value) != 2:
+        raise ConfigError(f"{name} must be a pair of numbers, got {value!r}")
+    return tuple(value)

@@ -1,0 +1,274 @@
+"""The observation model: a head that tracks, a camera that sees, a detector that errs.
+
+:class:`Observer` watches any moving point given in the torso frame (the
+hand's marker during babbling; an object moved by a person in the pointing
+experiment) through the bottom camera, with
+
+- **head tracking**: while the marker was detected in the previous frame, the
+  head turns towards the posture that centres its *estimated* position
+  (``look_at``), speed-limited and within the head limits; when it is lost
+  the head holds still, or returns to a search posture (``TrackingConfig``);
+- **gating**: a frame is a detection only if the marker lies in front of the
+  camera within the depth range, wholly inside the image (a margin of its
+  projected half-diagonal plus ``margin_px``), and faces the camera within
+  ``max_view_angle_rad``; then random dropout with probability
+  ``base + (1 - base)(1 - exp(-blur/blur_scale))``, ``blur`` being the
+  marker's image speed times the exposure;
+- **noise**: corner pixel noise ``sigma`` gives the pose estimate a depth
+  error along the line of sight of ``z^2 sigma/(f s)`` and a lateral error of
+  ``0.5 z sigma/f`` (Abawi et al. 2004, see NAO_FACTS.md); head encoder
+  noise; the estimate is mapped to the torso frame with the *measured* head
+  angles, as the robot would.
+
+The sequential loop is :func:`babbling._tracking.track` (numba); every random
+draw is made up front by :meth:`Observer.draw_noise`, so that any other
+implementation fed the same draws gives the same frames.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+from nao_kin import NaoModel, PinholeCamera
+from nao_kin.gaze import GazeGeometry
+from nao_kin.model import CAMERA_FRAME
+
+from babbling import _tracking
+from babbling.config import ObservationConfig, TrackingConfig, default_model
+from babbling.errors import DataError
+
+
+class FrameStatus(IntEnum):
+    """Why a frame is, or is not, a detection (stored per frame)."""
+
+    DETECTED = _tracking.DETECTED
+    #: Behind the camera, or outside the detector's depth range.
+    DEPTH = _tracking.DEPTH
+    #: Not wholly inside the image.
+    OUT_OF_IMAGE = _tracking.OUT_OF_IMAGE
+    #: Seen at too grazing an angle (or from behind).
+    GRAZING = _tracking.GRAZING
+    #: Visible, but missed (base rate plus motion blur).
+    DROPOUT = _tracking.DROPOUT
+    #: Not detected, reason not recorded (real robot logs).
+    UNKNOWN = 5
+
+
+@dataclass(frozen=True)
+class ObservationNoise:
+    """Every random draw of an observation, made before the loop.
+
+    Attributes
+    ----------
+    head_rad : ndarray, shape (n, 2)
+        Head encoder errors (rad).
+    estimate : ndarray, shape (n, 3)
+        Standard normal draws for the pose estimate: lateral x, lateral y, depth.
+    dropout_u : ndarray, shape (n,)
+        Uniform draws in [0, 1): a visible frame is missed when below the
+        miss probability.
+    """
+
+    head_rad: np.ndarray
+    estimate: np.ndarray
+    dropout_u: np.ndarray
+
+    def __len__(self) -> int:
+        return self.dropout_u.shape[0]
+
+    def head(self, n: int) -> ObservationNoise:
+        """The draws of the first ``n`` frames."""
+        return ObservationNoise(self.head_rad[:n], self.estimate[:n], self.dropout_u[:n])
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the camera and the head did in each frame.
+
+    Attributes
+    ----------
+    head_true_rad, head_meas_rad : ndarray, shape (n, 2)
+        Real and measured [HeadYaw, HeadPitch] (rad).
+    uv_px : ndarray, shape (n, 2)
+        Where the marker's centre projects (px); NaN when behind the camera.
+    depth_m : ndarray, shape (n,)
+        The marker's depth (optical z, m); negative behind the camera.
+    p_est_torso_m : ndarray, shape (n, 3)
+        Estimated marker position in the torso frame (m); NaN where not detected.
+    status : ndarray of int8, shape (n,)
+        A :class:`FrameStatus` per frame.
+    """
+
+    head_true_rad: np.ndarray
+    head_meas_rad: np.ndarray
+    uv_px: np.ndarray
+    depth_m: np.ndarray
+    p_est_torso_m: np.ndarray
+    status: np.ndarray
+
+    @property
+    def detected(self) -> np.ndarray:
+        """Boolean mask of the detections, shape (n,)."""
+        return self.status == FrameStatus.DETECTED
+
+
+class Observer:
+    """The head, the bottom camera and the marker detector of one configuration.
+
+    Parameters
+    ----------
+    config : ObservationConfig
+    tracking : TrackingConfig
+    frame_rate_hz : float
+    model : NaoModel, optional
+        The project's model by default.
+    """
+
+    def __init__(
+        self,
+        config: ObservationConfig | None = None,
+        tracking: TrackingConfig | None = None,
+        frame_rate_hz: float = 30.0,
+        model: NaoModel | None = None,
+    ) -> None:
+        self.config = ObservationConfig() if config is None else config
+        self.tracking = TrackingConfig() if tracking is None else tracking
+        self.frame_rate_hz = float(frame_rate_hz)
+        self.model = default_model() if model is None else model
+        self.camera = PinholeCamera.nao_bottom(*self.config.resolution_px)
+        chain = self.model.chain(CAMERA_FRAME)
+        self.gaze = GazeGeometry.from_chain(chain, self.model.head_lower, self.model.head_upper)
+        self._end_R = np.ascontiguousarray(chain.end_R)
+        self._end_t = np.ascontiguousarray(chain.end_t)
+
+    @property
+    def focal_px(self) -> float:
+        """Mean focal length (px), used by the noise model."""
+        return 0.5 * (self.camera.fx + self.camera.fy)
+
+    def depth_sigma_m(self, depth_m: np.ndarray) -> np.ndarray:
+        """Standard deviation of the depth estimate, ``z^2 sigma_px / (f s)`` (m)."""
+        c = self.config
+        return np.asarray(depth_m) ** 2 * c.corner_noise_px / (self.focal_px * c.marker_side_m)
+
+    def lateral_sigma_m(self, depth_m: np.ndarray) -> np.ndarray:
+        """Standard deviation of each lateral coordinate, ``0.5 z sigma_px / f`` (m)."""
+        return 0.5 * np.asarray(depth_m) * self.config.corner_noise_px / self.focal_px
+
+    def draw_noise(self, n_frames: int, rng: np.random.Generator) -> ObservationNoise:
+        """All random draws for ``n_frames`` frames, in a fixed order."""
+        head = rng.standard_normal((n_frames, 2)) * self.config.head_encoder_noise_rad
+        estimate = rng.standard_normal((n_frames, 3))
+        dropout_u = rng.random(n_frames)
+        return ObservationNoise(head, estimate, dropout_u)
+
+    def params(self, continuous: bool, has_normal: bool) -> _tracking.TrackingParams:
+        """The loop's scalars for this configuration."""
+        c, tr, cam = self.config, self.tracking, self.camera
+        dt = 1.0 / self.frame_rate_hz
+        return _tracking.TrackingParams(
+            fx=cam.fx, fy=cam.fy, cx=cam.cx, cy=cam.cy,
+            width=float(cam.width), height=float(cam.height),
+            marker_side_m=c.marker_side_m, margin_px=c.margin_px,
+            depth_min_m=c.depth_min_m, depth_max_m=c.depth_max_m,
+            cos_max_view=math.cos(c.max_view_angle_rad),
+            dropout_base=c.dropout_base, exposure_s=c.exposure_s,
+            blur_scale_px=c.blur_scale_px, corner_noise_px=c.corner_noise_px,
+            frame_rate_hz=self.frame_rate_hz,
+            max_step_yaw_rad=tr.max_speed_rad_s[0] * dt,
+            max_step_pitch_rad=tr.max_speed_rad_s[1] * dt,
+            on_lost=_tracking.SEARCH if tr.on_lost == "search" else _tracking.HOLD,
+            search_delay_frames=int(round(tr.search_delay_s * self.frame_rate_hz)),
+            search_yaw_rad=tr.search_posture_rad[0],
+            search_pitch_rad=tr.search_posture_rad[1],
+            continuous=bool(continuous), tracking=tr.enabled, has_normal=bool(has_normal),
+        )
+
+    def initial_head(self, p0_torso: np.ndarray) -> np.ndarray:
+        """Head angles at the first frame, shape (2,): configured, or looking at ``p0_torso``."""
+        if self.tracking.initial_posture_rad is not None:
+            return np.array(self.tracking.initial_posture_rad)
+        return self.model.look_at(p0_torso)[0]
+
+    def observe(
+        self,
+        p_torso: object,
+        normal_torso: object | None = None,
+        *,
+        noise: ObservationNoise | None = None,
+        rng: np.random.Generator | None = None,
+        continuous: bool = True,
+    ) -> Observation:
+        """Watch a moving point, one frame per row.
+
+        Parameters
+        ----------
+        p_torso : array-like, shape (n, 3), m
+            The marker's centre in the torso frame, frame by frame.
+        normal_torso : array-like, shape (n, 3), optional
+            Its unit normal (the side that must face the camera); None skips
+            the viewing-angle gate (a marker that always faces the camera).
+        noise : ObservationNoise, optional
+            The draws to use; otherwise drawn from ``rng``.
+        rng : numpy.random.Generator, optional
+            Needed when ``noise`` is not given.
+        continuous : bool
+            False when consecutive rows are not one continuous motion (no
+            motion blur then).
+
+        Returns
+        -------
+        Observation
+
+        Raises
+        ------
+        DataError
+            On wrong shapes, non-finite positions, or missing randomness.
+        """
+        p = _points(p_torso, "p_torso")
+        n = p.shape[0]
+        if normal_torso is None:
+            normals = np.zeros((n, 3))
+        else:
+            normals = _points(normal_torso, "normal_torso")
+            if normals.shape != p.shape:
+                raise DataError(f"normal_torso has shape {normals.shape}, p_torso {p.shape}")
+        if noise is None:
+            if rng is None:
+                raise DataError("pass rng (a numpy.random.Generator) or noise")
+            noise = self.draw_noise(n, rng)
+        elif len(noise) != n:
+            raise DataError(f"noise holds {len(noise)} frames, p_torso {n}")
+        out = Observation(
+            head_true_rad=np.empty((n, 2)), head_meas_rad=np.empty((n, 2)),
+            uv_px=np.empty((n, 2)), depth_m=np.empty(n), p_est_torso_m=np.empty((n, 3)),
+            status=np.empty(n, dtype=np.int8),
+        )
+        if n == 0:
+            return out
+        g = self.gaze
+        _tracking.track(
+            p, normals, np.ascontiguousarray(noise.head_rad),
+            np.ascontiguousarray(noise.estimate), np.ascontiguousarray(noise.dropout_u),
+            self.initial_head(p[0]), g.neck_torso, self._end_R, self._end_t,
+            g.center_head, g.axis_head, g.lower, g.upper,
+            self.params(continuous, normal_torso is not None),
+            out.head_true_rad, out.head_meas_rad, out.uv_px, out.depth_m,
+            out.p_est_torso_m, out.status,
+        )
+        return out
+
+
+def _points(x: object, name: str) -> np.ndarray:
+    try:
+        a = np.ascontiguousarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise DataError(f"{name} must be numeric, got {type(x).__name__}: {exc}") from None
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise DataError(f"{name} must have shape (n, 3), got {a.shape}")
+    if not np.isfinite(a).all():
+        raise DataError(f"{name} holds NaN or inf; pass finite positions (m)")
+    return a

@@ -1,0 +1,141 @@
+"""The babbling pipeline written the obvious way: one frame at a time, with Pinocchio.
+
+This is the yardstick for :func:`babbling.babble`: fed the same draws
+(:class:`~babbling.session.SessionDraws`) it must give the same frames, and
+``nao-pointing bench`` times the two side by side. Per frame it calls
+``pinocchio.forwardKinematics`` and ``updateFramePlacement`` for the marker,
+hand and camera frames, projects with :class:`nao_kin.PinholeCamera`, and
+turns the head with :meth:`nao_kin.NaoModel.look_at`. It is slow (tens of
+microseconds per frame) and is not used to make datasets.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+from nao_kin import NaoModel
+from nao_kin.model import CAMERA_FRAME, HAND_FRAME, MARKER_FRAME
+
+from babbling.config import BabblingConfig
+from babbling.frames import Frames
+from babbling.observation import FrameStatus, Observer
+from babbling.session import SessionDraws
+
+
+def _q_index(model: pin.Model, names: tuple[str, ...]) -> list[int]:
+    return [model.joints[model.getJointId(n)].idx_q for n in names]
+
+
+def babble_frames_per_frame(
+    draws: SessionDraws,
+    config: BabblingConfig,
+    continuous: bool,
+    model: NaoModel,
+) -> Frames:
+    """Run the session of ``draws`` frame by frame.
+
+    Parameters
+    ----------
+    draws : SessionDraws
+        Commands and noise, e.g. from :func:`babbling.session.draw_session`.
+    config : BabblingConfig
+    continuous : bool
+        The strategy's ``continuous`` flag (motion blur on or off).
+    model : NaoModel
+
+    Returns
+    -------
+    Frames
+        As :func:`babbling.babble` makes them from the same draws.
+    """
+    obs_cfg, trk = config.observation, config.tracking
+    observer = Observer(obs_cfg, trk, config.frame_rate_hz, model)
+    cam = observer.camera
+    f = observer.focal_px
+    pm = model.model
+    data = pm.createData()
+    arm_idx = _q_index(pm, model.arm_joints)
+    head_idx = _q_index(pm, model.head_joints)
+    fid = {name: pm.getFrameId(name) for name in (MARKER_FRAME, HAND_FRAME, CAMERA_FRAME)}
+    q = pin.neutral(pm)
+    n = draws.arm_cmd_rad.shape[0]
+    dt = 1.0 / config.frame_rate_hz
+    step = np.array(trk.max_speed_rad_s) * dt
+    delay = int(round(trk.search_delay_s * config.frame_rate_hz))
+    cos_max = math.cos(obs_cfg.max_view_angle_rad)
+    noise = draws.observation
+    cols = Frames.empty_like_real(n)
+    head = None
+    target = None
+    missing = 0
+    prev_uv = None
+    for k in range(n):
+        q_arm = draws.arm_cmd_rad[max(k - config.arm_lag_frames, 0)]
+        q[arm_idx] = q_arm
+        if head is None:  # the first frame: look at the marker (or the configured posture)
+            q[head_idx] = 0.0
+            pin.forwardKinematics(pm, data, q)
+            p0 = pin.updateFramePlacement(pm, data, fid[MARKER_FRAME]).translation
+            head = observer.initial_head(p0.copy())
+            target = head.copy()
+        q[head_idx] = head
+        pin.forwardKinematics(pm, data, q)
+        marker = pin.updateFramePlacement(pm, data, fid[MARKER_FRAME])
+        hand = pin.updateFramePlacement(pm, data, fid[HAND_FRAME])
+        camera = pin.updateFramePlacement(pm, data, fid[CAMERA_FRAME])
+        p_cam = camera.actInv(marker.translation)
+        n_cam = camera.rotation.T @ marker.rotation[:, 2]
+        head_meas = np.clip(head + noise.head_rad[k], model.head_lower, model.head_upper)
+        z = p_cam[2]
+        uv = cam.project(p_cam)[0] if z > 0 else np.full(2, np.nan)
+
+        if not obs_cfg.depth_min_m <= z <= obs_cfg.depth_max_m:
+            status = FrameStatus.DEPTH
+        elif not cam.in_image(uv, obs_cfg.marker_side_m * math.sqrt(0.5) * f / z
+                              + obs_cfg.margin_px):
+            status = FrameStatus.OUT_OF_IMAGE
+        elif -float(n_cam @ p_cam) / float(np.linalg.norm(p_cam)) < cos_max:
+            status = FrameStatus.GRAZING
+        else:
+            moving = continuous and prev_uv is not None and not np.isnan(prev_uv).any()
+            blur_px = (float(np.linalg.norm(uv - prev_uv)) * config.frame_rate_hz
+                       * obs_cfg.exposure_s) if moving else 0.0
+            miss = obs_cfg.dropout_base + (1 - obs_cfg.dropout_base) * (
+                1 - math.exp(-((blur_px / obs_cfg.blur_scale_px) ** 2)))
+            status = FrameStatus.DROPOUT if noise.dropout_u[k] < miss else FrameStatus.DETECTED
+        prev_uv = uv
+
+        cols["t_s"][k] = k * dt
+        cols["arm_cmd_rad"][k] = draws.arm_cmd_rad[k]
+        cols["arm_meas_rad"][k] = np.clip(q_arm + draws.arm_noise_rad[k], model.arm_lower,
+                                          model.arm_upper)
+        cols["head_true_rad"][k] = head
+        cols["head_meas_rad"][k] = head_meas
+        cols["hand_true_m"][k] = hand.translation
+        cols["marker_true_m"][k] = marker.translation
+        cols["uv_px"][k] = uv
+        cols["depth_m"][k] = z
+        cols["status"][k] = status
+
+        if status == FrameStatus.DETECTED:
+            sigma_depth = z * z * obs_cfg.corner_noise_px / (f * obs_cfg.marker_side_m)
+            sigma_lateral = 0.5 * z * obs_cfg.corner_noise_px / f
+            e = noise.estimate[k]
+            p_est_cam = p_cam * (1.0 + sigma_depth * e[2] / z)
+            p_est_cam[:2] += sigma_lateral * e[:2]
+            q[head_idx] = head_meas
+            pin.forwardKinematics(pm, data, q)
+            camera_meas = pin.updateFramePlacement(pm, data, fid[CAMERA_FRAME])
+            p_est = camera_meas.act(p_est_cam)
+            cols["marker_est_m"][k] = p_est
+            target = model.look_at(p_est)[0]
+            missing = 0
+        else:
+            missing += 1
+            lost_long = trk.on_lost == "search" and missing > delay
+            target = np.array(trk.search_posture_rad) if lost_long else head.copy()
+        if trk.enabled:
+            head = head + np.clip(target - head, -step, step)
+    return Frames(**cols)
