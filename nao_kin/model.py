@@ -164,6 +164,14 @@ class NaoModel:
         qT = transposed_within_limits(q, self.arm_lower, self.arm_upper, self.arm_joints)
         return chain.positions_transposed(qT).reshape(q.shape[:-1] + (3,))
 
+    def marker_position(self, q_arm: object, clip: bool = False) -> np.ndarray:
+        """Centre of the hand marker in the torso frame, ``(..., 3)`` m.
+
+        The point the camera measures during babbling, so the point a map
+        trained on babbling data learns to place.
+        """
+        return self._chains[MARKER_FRAME].positions(self.check_arm(q_arm, clip))
+
     def marker_pose(self, q_arm: object, clip: bool = False) -> np.ndarray:
         """Pose of the hand marker in the torso frame, shape ``(..., 4, 4)``.
 

@@ -37,6 +37,7 @@ def test_hand_and_marker_match_pinocchio(nao):
     ref_marker = pinocchio_frames(nao, q_full, "LMarker")
     assert np.abs(nao.hand_position(q) - ref_hand[:, :3, 3]).max() <= 1e-12
     assert np.abs(nao.marker_pose(q) - ref_marker).max() <= 1e-12
+    assert np.abs(nao.marker_position(q) - ref_marker[:, :3, 3]).max() <= 1e-12
 
 
 def test_camera_matches_pinocchio(nao):
