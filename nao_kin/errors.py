@@ -39,3 +39,11 @@ class JointLimitError(InputError):
 
 class URDFError(NaoKinError):
     """The URDF file is missing, unreadable, or lacks a required joint or frame."""
+
+
+class ViewerError(NaoKinError):
+    """The meshcat viewer cannot start, reach its server, or write its output.
+
+    Also raised when meshcat is not installed (the message says what to install)
+    and when a closed viewer is used.
+    """
