@@ -1,18 +1,21 @@
 """The body: the Nao V5 head, bottom camera and left arm on Pinocchio.
 
-Batched forward kinematics, the pinhole camera, head gaze; everything in the
+Batched forward kinematics, the pinhole camera, head gaze, the meshcat viewer
+(meshcat imported only when a viewer is made); everything in the
 torso frame (x forward, y left, z up), SI units.
 """
 
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
-from nao_kin.errors import InputError, JointLimitError, NaoKinError, URDFError
+from nao_kin.errors import InputError, JointLimitError, NaoKinError, URDFError, ViewerError
 from nao_kin.model import ARM_JOINTS, HEAD_JOINTS, NaoModel
 from nao_kin.paths import default_urdf_path
 from nao_kin.transforms import invert_pose, transform_points
+from nao_kin.viewer import ArmViewer
 
 __all__ = [
     "ARM_JOINTS",
+    "ArmViewer",
     "HEAD_JOINTS",
     "InputError",
     "JointLimitError",
@@ -21,6 +24,7 @@ __all__ = [
     "PinholeCamera",
     "SerialChain",
     "URDFError",
+    "ViewerError",
     "default_urdf_path",
     "invert_pose",
     "transform_points",
