@@ -74,10 +74,15 @@ def sample_segments(
     ndarray, shape (n, k), rad
     """
     starts = np.concatenate(([0.0], np.cumsum(T + dwell_s)))
-    j = np.clip(np.searchsorted(starts, t_s, side="right") - 1, 0, len(T) - 1)
-    tau = np.minimum(t_s - starts[j], T[j])
-    s = ramp(tau, V[j], A[j], T[j])
-    return waypoints[j] + s[:, None] * np.diff(waypoints, axis=0)[j]
+    j = np.searchsorted(starts, t_s, side="right") - 1
+    np.clip(j, 0, len(T) - 1, out=j)
+    T_j = np.take(T, j)
+    tau = np.minimum(t_s - np.take(starts, j), T_j)
+    s = ramp(tau, np.take(V, j), np.take(A, j), T_j)
+    q = np.take(np.diff(waypoints, axis=0), j, axis=0)  # np.take: much faster than q[j]
+    q *= s[:, None]
+    q += np.take(waypoints, j, axis=0)
+    return q
 
 
 def ramp(tau: np.ndarray, V: np.ndarray, A: np.ndarray, T: np.ndarray) -> np.ndarray:

@@ -45,6 +45,7 @@ class TrackingParams(NamedTuple):
     exposure_s: float
     blur_scale_px: float
     corner_noise_px: float
+    lateral_noise_factor: float
     frame_rate_hz: float
     max_step_yaw_rad: float
     max_step_pitch_rad: float
@@ -87,14 +88,18 @@ def look_at(px, py, pz, neck, center, axis, lower, upper):  # pragma: no cover -
     the chosen root, already wrapped to ``(-pi, pi]``.
     """
     dx, dy, dz = px - neck[0], py - neck[1], pz - neck[2]
-    yaw = min(max(math.atan2(dy, dx), lower[0]), upper[0])
-    r = math.cos(yaw) * dx + math.sin(yaw) * dy
+    yaw_free = math.atan2(dy, dx)
+    yaw = min(max(yaw_free, lower[0]), upper[0])
+    if yaw == yaw_free:  # r = cos(yaw) dx + sin(yaw) dy, the horizontal distance
+        r = math.sqrt(dx * dx + dy * dy)
+    else:
+        r = math.cos(yaw) * dx + math.sin(yaw) * dy
     cx, cz = center[0], center[1]
     ux, uz = axis[0], axis[1]
     k = cx * uz - cz * ux
     A = r * uz - dz * ux
     B = -(dz * uz + r * ux)
-    rho = math.hypot(A, B)
+    rho = math.sqrt(A * A + B * B)
     if rho <= abs(k):  # too close to the pitch axis to centre: face it
         pitch = math.atan2(B, A)
     else:
@@ -188,7 +193,8 @@ def track(
             if code == DETECTED:
                 speed = 0.0
                 if prm.continuous and i > 0 and prev_u == prev_u:
-                    speed = math.hypot(u - prev_u, v - prev_v) * prm.frame_rate_hz
+                    du, dv = u - prev_u, v - prev_v
+                    speed = math.sqrt(du * du + dv * dv) * prm.frame_rate_hz
                 blur = speed * prm.exposure_s / prm.blur_scale_px
                 p_miss = prm.dropout_base + (1.0 - prm.dropout_base) * (
                     1.0 - math.exp(-blur * blur))
@@ -198,7 +204,7 @@ def track(
         status[i] = code
         if code == DETECTED:
             # lateral noise across the line of sight, depth noise along it
-            s_lat = 0.5 * z * prm.corner_noise_px / f
+            s_lat = prm.lateral_noise_factor * z * prm.corner_noise_px / f
             s_dep = z * z * prm.corner_noise_px / (f * prm.marker_side_m)
             scale = 1.0 + s_dep * est_noise[i, 2] / z
             ex = x * scale + s_lat * est_noise[i, 0]

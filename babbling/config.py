@@ -123,7 +123,11 @@ class ObservationConfig(Config):
         camera at which it is still detected (70 deg).
     corner_noise_px : float
         Standard deviation of the marker-corner pixel noise; gives the depth
-        noise ``z^2 sigma/(f s)`` and the lateral noise ``0.5 z sigma/f``.
+        noise ``z^2 sigma/(f s)`` along the line of sight and the lateral noise
+        ``c z sigma/f`` across it.
+    lateral_noise_factor : float
+        The ``c`` above: 0.5, the centre of four corners averages their noise
+        (NAO_FACTS.md's formula; its example figures imply about 1.1).
     dropout_base : float
         Probability that a visible, still marker is missed anyway.
     exposure_s : float
@@ -142,6 +146,7 @@ class ObservationConfig(Config):
     depth_max_m: float = 1.0
     max_view_angle_rad: float = math.radians(70.0)
     corner_noise_px: float = 0.3
+    lateral_noise_factor: float = 0.5
     dropout_base: float = 0.02
     exposure_s: float = 0.010
     blur_scale_px: float = 12.0
@@ -169,6 +174,8 @@ class ObservationConfig(Config):
             "corner_noise_px",
             check_float(self.corner_noise_px, "corner_noise_px", 0, 100, low_open=False),
         )
+        self._set("lateral_noise_factor", check_float(
+            self.lateral_noise_factor, "lateral_noise_factor", 0, 100, low_open=False))
         self._set(
             "dropout_base",
             check_float(self.dropout_base, "dropout_base", 0, 1, low_open=False, high_open=True),

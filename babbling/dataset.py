@@ -100,8 +100,8 @@ class BabblingDataset:
         ):
             raise DataError(f"seed must be an int or None, got {self.seed!r}")
         det = self.frames.detected
-        X = self.frames.marker_est_m[det]
-        Y = self.frames.arm_meas_rad[det]
+        X = np.compress(det, self.frames.marker_est_m, axis=0)  # faster than [det] on 2-D
+        Y = np.compress(det, self.frames.arm_meas_rad, axis=0)
         if not (np.isfinite(X).all() and np.isfinite(Y).all()):
             raise DataError("detected frames must have finite marker estimates and joints")
         if self.frames.n > 1 and not (np.diff(self.frames.t_s) > 0).all():

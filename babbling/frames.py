@@ -74,11 +74,32 @@ class Frames:
     status: np.ndarray
 
     def __post_init__(self) -> None:
+        self._freeze(copy=True)
+
+    @classmethod
+    def adopt(cls, **arrays: np.ndarray) -> Frames:
+        """Frames that take over freshly made arrays without copying them.
+
+        The arrays become read-only; use it only for arrays nobody else
+        writes to (the session's own results). The constructor copies.
+        """
+        names = [f.name for f in fields(cls)]
+        if sorted(arrays) != sorted(names):
+            raise DataError(f"Frames needs exactly the arrays {names}, got {sorted(arrays)}")
+        obj = object.__new__(cls)
+        for name, value in arrays.items():
+            object.__setattr__(obj, name, value)
+        obj._freeze(copy=False)
+        return obj
+
+    def _freeze(self, copy: bool) -> None:
+        """Check shapes, convert (copying if asked or needed) and make the arrays read-only."""
         n = None
         for f in fields(self):
             width = len(COLUMNS[f.name])
             dtype = np.int8 if f.name == "status" else np.float64
-            a = np.array(getattr(self, f.name), dtype=dtype, copy=True)
+            value = getattr(self, f.name)
+            a = np.array(value, dtype=dtype) if copy else np.ascontiguousarray(value, dtype=dtype)
             ok = a.ndim == 1 if width == 1 else (a.ndim == 2 and a.shape[1] == width)
             if not ok:
                 want = "(n,)" if width == 1 else f"(n, {width})"

@@ -16,7 +16,7 @@ experiment) through the bottom camera, with
   marker's image speed times the exposure;
 - **noise**: corner pixel noise ``sigma`` gives the pose estimate a depth
   error along the line of sight of ``z^2 sigma/(f s)`` and a lateral error of
-  ``0.5 z sigma/f`` (Abawi et al. 2004, see NAO_FACTS.md); head encoder
+  ``0.5 z sigma/f`` (the factor is configurable) (Abawi et al. 2004, see NAO_FACTS.md); head encoder
   noise; the estimate is mapped to the torso frame with the *measured* head
   angles, as the robot would.
 
@@ -155,8 +155,9 @@ class Observer:
         return np.asarray(depth_m) ** 2 * c.corner_noise_px / (self.focal_px * c.marker_side_m)
 
     def lateral_sigma_m(self, depth_m: np.ndarray) -> np.ndarray:
-        """Standard deviation of each lateral coordinate, ``0.5 z sigma_px / f`` (m)."""
-        return 0.5 * np.asarray(depth_m) * self.config.corner_noise_px / self.focal_px
+        """Standard deviation of each lateral coordinate, ``c z sigma_px / f`` (m, c = 0.5)."""
+        c = self.config
+        return c.lateral_noise_factor * np.asarray(depth_m) * c.corner_noise_px / self.focal_px
 
     def draw_noise(self, n_frames: int, rng: np.random.Generator) -> ObservationNoise:
         """All random draws for ``n_frames`` frames, in a fixed order."""
@@ -177,6 +178,7 @@ class Observer:
             cos_max_view=math.cos(c.max_view_angle_rad),
             dropout_base=c.dropout_base, exposure_s=c.exposure_s,
             blur_scale_px=c.blur_scale_px, corner_noise_px=c.corner_noise_px,
+            lateral_noise_factor=c.lateral_noise_factor,
             frame_rate_hz=self.frame_rate_hz,
             max_step_yaw_rad=tr.max_speed_rad_s[0] * dt,
             max_step_pitch_rad=tr.max_speed_rad_s[1] * dt,

@@ -121,7 +121,7 @@ def babble_frames_per_frame(
 
         if status == FrameStatus.DETECTED:
             sigma_depth = z * z * obs_cfg.corner_noise_px / (f * obs_cfg.marker_side_m)
-            sigma_lateral = 0.5 * z * obs_cfg.corner_noise_px / f
+            sigma_lateral = obs_cfg.lateral_noise_factor * z * obs_cfg.corner_noise_px / f
             e = noise.estimate[k]
             p_est_cam = p_cam * (1.0 + sigma_depth * e[2] / z)
             p_est_cam[:2] += sigma_lateral * e[:2]

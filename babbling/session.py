@@ -110,9 +110,13 @@ def arm_motion(
         within the mechanical range).
     """
     q_cmd = draws.arm_cmd_rad
-    idx = np.maximum(np.arange(q_cmd.shape[0]) - lag_frames, 0)
-    q_true = q_cmd[idx]
-    q_meas = np.clip(q_true + draws.arm_noise_rad, model.arm_lower, model.arm_upper)
+    lag = min(lag_frames, q_cmd.shape[0])
+    q_true = np.empty_like(q_cmd)
+    q_true[:lag] = q_cmd[0]
+    q_true[lag:] = q_cmd[: q_cmd.shape[0] - lag]
+    q_meas = q_true + draws.arm_noise_rad
+    np.maximum(q_meas, model.arm_lower, out=q_meas)
+    np.minimum(q_meas, model.arm_upper, out=q_meas)
     return q_true, q_meas
 
 
@@ -207,7 +211,7 @@ def session_frames(
 ) -> Frames:
     """Assemble the per-frame records."""
     n = q_meas.shape[0]
-    return Frames(
+    return Frames.adopt(
         t_s=np.arange(n) / frame_rate_hz,
         arm_cmd_rad=draws.arm_cmd_rad,
         arm_meas_rad=q_meas,

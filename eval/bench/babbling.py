@@ -1,0 +1,71 @@
+"""Synthetic babbling: the whole vectorized + numba session against a per-frame Pinocchio pipeline."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from babbling.config import BabblingConfig, default_model
+from babbling.observation import Observer
+from babbling.reference import babble_frames_per_frame
+from babbling.session import babble, draw_session, n_frames_for
+from babbling.strategies import get_strategy
+from eval.bench._core import BenchRow, best_time_s
+
+NAME = "babbling"
+GOAL_RATE = 1_000_000
+GOAL_RATIO = 10.0
+
+
+def run(quick: bool = False) -> list[BenchRow]:
+    """Time a 40-minute session (72,000 frames) and the per-frame pipeline on its first frames.
+
+    Ours is everything :func:`babbling.babble` does: strategy, all random
+    draws, arm kinematics, head tracking, camera gating and noise, and the
+    dataset. The baseline gets the same commands and draws (made outside its
+    timing) and runs kinematics, camera and head frame by frame with
+    ``pinocchio.forwardKinematics`` + ``updateFramePlacement``; its output is
+    checked against ours.
+    """
+    minutes, n_loop = (2.0, 300) if quick else (40.0, 3_000)
+    model = default_model()
+    config = BabblingConfig()
+    strategy = get_strategy("random_targets")
+    babble(0.1, seed=0)  # load the numba cache outside the timing
+    t_ours = best_time_s(lambda: babble(minutes, seed=0), repeat=3 if quick else 7)
+    dataset = babble(minutes, seed=0)
+    n = n_frames_for(minutes, config.frame_rate_hz)
+    observer = Observer(config.observation, config.tracking, config.frame_rate_hz, model)
+    draws = draw_session(n, 0, strategy, config, observer, model).head(n_loop)
+    frames_loop = None
+
+    def loop() -> None:
+        nonlocal frames_loop
+        frames_loop = babble_frames_per_frame(draws, config, strategy.continuous, model)
+
+    t_loop = best_time_s(loop, repeat=1 if quick else 2)
+    ref = dataset.frames.take(slice(0, n_loop))
+    same_status = bool(np.array_equal(ref.status, frames_loop.status))
+    det = ref.detected
+    max_diff = float(np.abs(ref.marker_est_m[det] - frames_loop.marker_est_m[det]).max())
+    ours, base = n / t_ours, n_loop / t_loop
+    return [
+        BenchRow(
+            name="babbling session",
+            unit="frames",
+            ours="vectorized FK + numba head-tracking loop",
+            ours_per_s=ours,
+            baseline="per-frame Pinocchio pipeline",
+            baseline_per_s=base,
+            goal=f">= {GOAL_RATE:.0e}/s and >= {GOAL_RATIO:.0f}x",
+            goal_met=bool(ours >= GOAL_RATE and ours / base >= GOAL_RATIO),
+            extra={
+                "n_frames": n,
+                "session_s": t_ours,
+                "n_detections": dataset.n_detections,
+                "detection_rate": dataset.detection_rate,
+                "n_frames_baseline": n_loop,
+                "same_status": same_status,
+                "max_abs_diff_m": max_diff,
+            },
+        )
+    ]
