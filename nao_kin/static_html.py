@@ -1,19 +1,25 @@
-"""Writing a static scene: one self-contained HTML file, replaced atomically.
+"""Static scenes: one self-contained HTML file, written atomically, and read back.
 
-meshcat's static export inlines its JavaScript and the scene's commands, so
-the file opens offline in any browser. It is written to a temporary file in
-the same folder and renamed into place: an interrupted write leaves the old
-file or none, never half a page.
+meshcat's static export inlines its JavaScript and the scene's commands
+(msgpack, base64-encoded in ``data:`` URLs), so the file opens offline in any
+browser. :func:`save_html` writes it to a temporary file in the same folder
+and renames it into place: an interrupted write leaves the old file or none,
+never half a page. :func:`scene_commands` decodes the commands again, to
+check what a file holds without a browser.
 """
 
 from __future__ import annotations
 
+import base64
 import contextlib
 import os
+import re
 import tempfile
 from pathlib import Path
 
 from nao_kin.errors import ViewerError
+
+_COMMAND = re.compile(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)')
 
 
 def save_html(path: str | os.PathLike, html: str) -> Path:
@@ -30,6 +36,7 @@ def save_html(path: str | os.PathLike, html: str) -> Path:
     tmp = None
     try:
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a page is for sharing
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(html)
             f.flush()
@@ -42,6 +49,32 @@ def save_html(path: str | os.PathLike, html: str) -> Path:
         _unlink_quietly(tmp)
         raise
     return path
+
+
+def scene_commands(html: str) -> list[dict]:
+    """The meshcat commands of a static page, in the order the page runs them.
+
+    Parameters
+    ----------
+    html : str
+        A page written by :func:`save_html` (or meshcat's ``static_html()``).
+
+    Returns
+    -------
+    list of dict
+        Each a decoded command: ``type`` (``set_object``, ``set_transform``,
+        ``set_property``, ``set_animation``, ...), ``path`` and its payload;
+        array data stay ``umsgpack.Ext`` (``.data`` holds the bytes).
+    """
+    import umsgpack  # meshcat's own dependency
+
+    return [umsgpack.unpackb(base64.b64decode(m)) for m in _COMMAND.findall(html)]
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def _unlink_quietly(path: str | None) -> None:
