@@ -1,0 +1,192 @@
+"""``nao-pointing view``: the static path, the inputs it draws, and a clean stop on a signal."""
+
+import csv
+import os
+import queue
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("meshcat", reason="the viewer needs meshcat: pip install 'meshcat>=0.3.2'")
+
+from eval.cli import main  # noqa: E402
+from nao_kin import NaoModel  # noqa: E402
+from nao_kin.static_html import scene_commands  # noqa: E402
+
+TAGS = ("som15", "som5", "ik")
+
+
+def objects(html_path: Path) -> dict[str, dict]:
+    cmds = scene_commands(html_path.read_text())
+    return {c["path"]: c for c in cmds if c["type"] == "set_object"}
+
+
+def n_points(cmd: dict) -> int:
+    array = cmd["object"]["geometries"][0]["data"]["attributes"]["position"]["array"]
+    return len(array.data) // 12  # float32 x, y, z
+
+
+def animation(html_path: Path) -> dict[str, dict]:
+    cmds = scene_commands(html_path.read_text())
+    anims = [c for c in cmds if c["type"] == "set_animation"]
+    return {a["path"]: a["clip"] for a in anims[-1]["animations"]} if anims else {}
+
+
+def write_pointing_csv(directory: Path, n: int = 20) -> np.ndarray:
+    """A pointing.csv as issue 6 writes it; returns the som15 postures."""
+    nao = NaoModel.load()
+    rng = np.random.default_rng(3)
+    q = rng.uniform(nao.arm_lower, nao.arm_upper, (n, 4))
+    hand = nao.hand_position(q)
+    target = hand + rng.normal(0.0, 0.01, (n, 3))
+    header = ["t_s", "target_x_m", "target_y_m", "target_z_m", "reachable"]
+    for tag in TAGS:
+        header += [f"{tag}_q{k}" for k in range(4)]
+        header += [f"{tag}_hand_x_m", f"{tag}_hand_y_m", f"{tag}_hand_z_m",
+                   f"{tag}_error_mm", f"{tag}_pointing_deg"]
+    with (directory / "pointing.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for i in range(n):
+            row = [i / 10.0, *target[i], int(i % 5 != 0)]
+            for tag in TAGS:
+                if tag == "ik" and i % 5 == 0:  # no IK answer for an unreachable target
+                    row += ["nan"] * 9
+                else:
+                    row += [*q[i], *hand[i], 12.5, 3.0]
+            w.writerow(row)
+    return q
+
+
+def test_static_writes_the_page_and_prints_its_path(tmp_path, capsys):
+    out = tmp_path / "view.html"
+    assert main(["view", "--static", str(out)]) == 0
+    assert capsys.readouterr().out.strip() == str(out)
+    objs = objects(out)
+    assert "/meshcat/nao/visuals/LBicep_0/shape" in objs
+    assert "/meshcat/overlays/frustum/lines" in objs
+
+
+def test_pointing_run_is_animated_with_target_and_ray(tmp_path):
+    q = write_pointing_csv(tmp_path)
+    out = tmp_path / "pointing.html"
+    assert main(["view", "--pointing", str(tmp_path), "--static", str(out)]) == 0
+    objs = objects(out)
+    assert n_points(objs["/meshcat/overlays/target_path/cloud"]) == len(q)
+    assert {"/meshcat/overlays/target/sphere", "/meshcat/overlays/ray/line"} <= set(objs)
+    clips = animation(out)
+    hand = {t["name"]: t["keys"] for t in clips["/meshcat/nao/visuals/LHand_0"]["tracks"]}
+    np.testing.assert_allclose([k["value"] for k in hand[".position"]],
+                               NaoModel.load().hand_position(q), atol=1e-6)
+    assert clips["/meshcat/nao/visuals/LHand_0"]["fps"] == pytest.approx(10.0)
+    assert "/meshcat/overlays/ray" in clips and "/meshcat/overlays/target" in clips
+
+
+@pytest.mark.parametrize("content, match", [
+    (None, "does not exist"),
+    ("t_s,target_x_m\n0,0\n", "lacks the column"),
+])
+def test_bad_pointing_folder_exits_2(tmp_path, capsys, content, match):
+    if content is not None:
+        (tmp_path / "pointing.csv").write_text(content)
+    assert main(["view", "--pointing", str(tmp_path), "--static", str(tmp_path / "x.html")]) == 2
+    assert match in capsys.readouterr().err
+    assert not (tmp_path / "x.html").exists()
+
+
+def test_dataset_is_drawn(tmp_path):
+    babbling = pytest.importorskip("babbling", reason="--dataset needs the babbling package")
+    if not (hasattr(babbling, "babble") and hasattr(babbling.BabblingDataset, "save")):
+        pytest.skip("babbling.babble / BabblingDataset.save are not there yet")
+    ds = babbling.babble(minutes=0.1, seed=0)
+    path = ds.save(tmp_path / "babble.parquet")
+    out = tmp_path / "dataset.html"
+    assert main(["view", "--dataset", str(path), "--static", str(out)]) == 0
+    objs = objects(out)
+    assert n_points(objs["/meshcat/overlays/babbling/cloud"]) == len(ds.X)
+    missed = int((~np.asarray(ds.frames.detected)).sum())
+    if missed:
+        assert "/meshcat/overlays/missed/cloud" in objs
+    assert "/meshcat/nao/visuals/LHand_0" in animation(out)
+
+
+def test_model_lattices_are_drawn(tmp_path):
+    som = pytest.importorskip("som", reason="--model needs the som package")
+    if not hasattr(som, "HebbianAssociation") or not hasattr(som, "SelfOrganizingMap"):
+        pytest.skip("som.HebbianAssociation is not there yet")
+    nao = NaoModel.load()
+    rng = np.random.default_rng(4)
+    Y = rng.uniform(nao.arm_lower, nao.arm_upper, (300, 4))
+    X = nao.hand_position(Y)
+    model = som.HebbianAssociation(
+        som.SelfOrganizingMap(3, 4, n_iterations=300, random_state=0),
+        som.SelfOrganizingMap(2, 5, n_iterations=300, random_state=1), random_state=0,
+    ).fit(X, Y)
+    path = model.save(tmp_path / "model.npz")
+    out = tmp_path / "model.html"
+    assert main(["view", "--model", str(path), "--static", str(out)]) == 0
+    objs = objects(out)
+    assert n_points(objs["/meshcat/overlays/input_map/units"]) == 12
+    assert n_points(objs["/meshcat/overlays/output_map/units"]) == 10
+    assert n_points(objs["/meshcat/overlays/input_map/edges"]) == 2 * (3 * 3 + 2 * 4)
+
+
+# ------------------------------------------------------------------ signals
+def children(pid: int) -> list[int]:
+    """Process ids whose parent is ``pid`` (Linux /proc)."""
+    out = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid and fields[0] not in ("Z", "X"):
+                out.append(int(entry))
+    return out
+
+
+def gone(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] in ("Z", "X")
+    except OSError:
+        return True
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads child processes from /proc")
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_signal_stops_the_live_viewer_and_its_server(tmp_path, signum):
+    err = (tmp_path / "stderr.txt").open("w")
+    proc = subprocess.Popen([sys.executable, "-m", "eval.cli", "view"], stdout=subprocess.PIPE,
+                            stderr=err, stdin=subprocess.DEVNULL, text=True)
+    lines: queue.Queue = queue.Queue()
+    threading.Thread(target=lambda: lines.put(proc.stdout.readline()), daemon=True).start()
+    servers: list[int] = []
+    try:
+        url = lines.get(timeout=90)
+        assert url.startswith("http://"), (url, (tmp_path / "stderr.txt").read_text())
+        servers = children(proc.pid)
+        assert len(servers) == 1, "the live viewer should run one meshcat server"
+        proc.send_signal(signum)
+        assert proc.wait(timeout=30) == 128 + signum
+        deadline = time.monotonic() + 10
+        while not gone(servers[0]) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert gone(servers[0]), "the meshcat server outlived the command"
+        assert signal.Signals(signum).name in (tmp_path / "stderr.txt").read_text()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for pid in servers:
+            if not gone(pid):
+                os.kill(pid, signal.SIGKILL)
+        err.close()
