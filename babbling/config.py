@@ -18,8 +18,6 @@ import typing
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from nao_kin import NaoModel
-
 from babbling._validate import (
     check_bool,
     check_float,
@@ -29,6 +27,7 @@ from babbling._validate import (
     check_vector,
 )
 from babbling.errors import ConfigError
+from nao_kin import NaoModel
 
 #: Resolutions the Nao's cameras deliver (px).
 RESOLUTIONS = ((160, 120), (320, 240), (640, 480), (1280, 960))
@@ -153,7 +152,8 @@ class ObservationConfig(Config):
     head_encoder_noise_rad: float = 0.0017
 
     def __post_init__(self) -> None:
-        res = tuple(check_int(v, "resolution_px", 1) for v in _pair(self.resolution_px, "resolution_px"))
+        pair = _pair(self.resolution_px, "resolution_px")
+        res = tuple(check_int(v, "resolution_px", 1) for v in pair)
         if res not in RESOLUTIONS:
             raise ConfigError(f"resolution_px {res} is not a Nao camera mode; choose {RESOLUTIONS}")
         self._set("resolution_px", res)

@@ -57,7 +57,7 @@ class DatasetSummary:
     status_counts: dict = field(default_factory=dict)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class BabblingDataset:
     """Every frame of a babbling session (synthetic or a robot's log) and its training pairs.
 
@@ -110,6 +110,13 @@ class BabblingDataset:
         Y.flags.writeable = False
         object.__setattr__(self, "_X", X)
         object.__setattr__(self, "_Y", Y)
+
+    def __repr__(self) -> str:
+        name = None if self.strategy is None else self.strategy.name
+        return (
+            f"BabblingDataset(source={self.source!r}, strategy={name!r}, seed={self.seed}, "
+            f"n_frames={self.n_frames}, n_detections={self.n_detections})"
+        )
 
     # ----------------------------------------------------------------- data
     @property

@@ -11,9 +11,9 @@ import hashlib
 from dataclasses import dataclass, fields
 
 import numpy as np
-from nao_kin import ARM_JOINTS, HEAD_JOINTS
 
 from babbling.errors import DataError
+from nao_kin import ARM_JOINTS, HEAD_JOINTS
 
 _XYZ = ("x", "y", "z")
 
@@ -35,7 +35,7 @@ COLUMNS: dict[str, tuple[str, ...]] = {
 DETECTED_COLUMN = "detected"
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Frames:
     """One row per camera frame, in time order; arrays are read-only float64 (status int8).
 
@@ -110,6 +110,9 @@ class Frames:
                 raise DataError(f"Frames.{f.name} has {a.shape[0]} rows, t_s has {n}")
             a.flags.writeable = False
             object.__setattr__(self, f.name, a)
+
+    def __repr__(self) -> str:
+        return f"Frames(n={self.n}, detected={int(self.detected.sum())})"
 
     @property
     def n(self) -> int:

@@ -12,13 +12,13 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
-from nao_kin import ARM_JOINTS
 
 from babbling.config import default_model
 from babbling.dataset import BabblingDataset
 from babbling.errors import DataError, DatasetFileError
 from babbling.frames import Frames
 from babbling.observation import FrameStatus
+from nao_kin import ARM_JOINTS
 
 #: Length and angle units a log may use, with their factor to SI.
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3}

@@ -32,13 +32,13 @@ from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
-from nao_kin import NaoModel, PinholeCamera
-from nao_kin.gaze import GazeGeometry
-from nao_kin.model import CAMERA_FRAME
 
 from babbling import _tracking
 from babbling.config import ObservationConfig, TrackingConfig, default_model
 from babbling.errors import DataError
+from nao_kin import NaoModel, PinholeCamera
+from nao_kin.gaze import GazeGeometry
+from nao_kin.model import CAMERA_FRAME
 
 
 class FrameStatus(IntEnum):

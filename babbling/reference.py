@@ -15,13 +15,13 @@ import math
 
 import numpy as np
 import pinocchio as pin
-from nao_kin import NaoModel
-from nao_kin.model import CAMERA_FRAME, HAND_FRAME, MARKER_FRAME
 
 from babbling.config import BabblingConfig
 from babbling.frames import Frames
 from babbling.observation import FrameStatus, Observer
 from babbling.session import SessionDraws
+from nao_kin import NaoModel
+from nao_kin.model import CAMERA_FRAME, HAND_FRAME, MARKER_FRAME
 
 
 def _q_index(model: pin.Model, names: tuple[str, ...]) -> list[int]:

@@ -15,9 +15,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from nao_kin import NaoModel
-from nao_kin.errors import NaoKinError
-from nao_kin.model import MARKER_FRAME
 
 from babbling.config import BabblingConfig, default_model
 from babbling.dataset import BabblingDataset
@@ -25,6 +22,9 @@ from babbling.errors import ConfigError
 from babbling.frames import Frames
 from babbling.observation import Observation, ObservationNoise, Observer
 from babbling.strategies import StrategyConfig, get_strategy
+from nao_kin import NaoModel
+from nao_kin.errors import NaoKinError
+from nao_kin.model import MARKER_FRAME
 
 #: Stages reported to ``progress``, in order.
 STAGES = ("strategy", "kinematics", "camera", "dataset")
@@ -91,7 +91,9 @@ def draw_session(
     try:
         model.check_arm(q_cmd)
     except NaoKinError as exc:
-        raise ConfigError(f"strategy {strategy.name!r} commanded an invalid posture: {exc}") from None
+        raise ConfigError(
+            f"strategy {strategy.name!r} commanded an invalid posture: {exc}"
+        ) from None
     arm_noise = np.random.default_rng(s_arm).standard_normal((n_frames, 4))
     arm_noise *= config.arm_encoder_noise_rad
     obs_noise = observer.draw_noise(n_frames, np.random.default_rng(s_obs))

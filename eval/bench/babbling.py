@@ -1,4 +1,4 @@
-"""Synthetic babbling: the whole vectorized + numba session against a per-frame Pinocchio pipeline."""
+"""Synthetic babbling: the vectorized + numba session against a per-frame Pinocchio pipeline."""
 
 from __future__ import annotations
 
