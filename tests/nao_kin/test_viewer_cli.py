@@ -103,7 +103,8 @@ def test_bad_pointing_folder_exits_2(tmp_path, capsys, content, match):
 def test_dataset_is_drawn(tmp_path):
     babbling = pytest.importorskip("babbling", reason="--dataset needs the babbling package")
     if not (hasattr(babbling, "babble") and hasattr(babbling.BabblingDataset, "save")):
-        pytest.skip("babbling.babble / BabblingDataset.save are not there yet")
+        pytest.skip("babbling.babble / BabblingDataset.save not importable (not written yet, "
+                    "or a stale editable install sees babbling as a namespace package)")
     ds = babbling.babble(minutes=0.1, seed=0)
     path = ds.save(tmp_path / "babble.parquet")
     out = tmp_path / "dataset.html"
