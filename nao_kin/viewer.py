@@ -78,12 +78,7 @@ class ArmViewer:
         If meshcat is not installed, the server does not start, or no server
         answers at ``zmq_url``.
 
-    Examples
-    --------
-    >>> with ArmViewer() as viewer:                      # doctest: +SKIP
-    ...     viewer.show([0.0, 0.3, 0.0, -0.5])
-    ...     viewer.points(hand_points)
-    ...     viewer.save_static("scene.html")
+    See ``docs/viewer.md`` for an example and the scene layout.
     """
 
     def __init__(

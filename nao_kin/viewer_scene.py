@@ -3,8 +3,8 @@
 The checks and geometry are numpy and run at the boundary; the last few
 functions wrap the arrays as meshcat objects (meshcat imported there, not
 with :mod:`nao_kin`). Colours are RGB triples in [0, 1]. Points go to meshcat
-as float32 (what WebGL draws), transposed to ``(3, n)`` Fortran-ordered views,
-which meshcat packs without another copy.
+as float32 (what WebGL draws), as ``(3, n)`` Fortran-ordered views of
+``(n, 3)`` arrays, which meshcat turns into bytes without transposing.
 """
 
 from __future__ import annotations
@@ -269,7 +269,8 @@ def translation(p: object) -> np.ndarray:
 def point_cloud(points: np.ndarray, colors: np.ndarray, size: float):
     """A meshcat ``Points`` object from float32 ``points`` and ``colors``, both (n, 3).
 
-    The transposes are Fortran-ordered views, which meshcat packs as they are.
+    The transposes are Fortran-ordered views: meshcat's ``tobytes("F")`` copies them
+    straight, without a transposed copy.
     """
     import meshcat.geometry as mg
 
