@@ -1,0 +1,163 @@
+"""Inverse kinematics of the left arm: put the hand point on a target, or point at it.
+
+:func:`solve_ik` is closed form where the target can be reached (the elbow's
+swivel circle, :mod:`nao_kin.ik_swivel`, searched for the posture nearest the
+preferred one, :mod:`nao_kin.ik_search`), and falls back, in this order, to
+
+- ``"pointing"``: the reachable point of largest radius on the
+  shoulder->target ray, the arm stretched towards the target as far as the
+  limits allow (exact on the ray; the radius found by bisection to ~1e-11 m);
+- ``"nearest"``: when no point of the ray can be reached (or the target is
+  the shoulder centre and there is no ray), the nearest reachable point, by
+  bounded least squares (:mod:`nao_kin.ik_nearest`).
+
+Every returned posture lies within the joint limits (LWristYaw at 0).
+Derivation, criterion and measured figures: ``docs/ik.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from nao_kin._checks import as_array
+from nao_kin.errors import InputError
+from nao_kin.ik_geometry import arm_geometry
+from nao_kin.ik_nearest import nearest_postures
+from nao_kin.ik_search import point_batch, solve_batch
+from nao_kin.model import HAND_FRAME, NaoModel
+
+#: Status of a target the hand point reaches (residual at round-off, < 1e-9 m).
+REACHED = "reached"
+#: Status of a target out of reach, pointed at along the shoulder->target ray.
+POINTING = "pointing"
+#: Status of a target whose ray holds no reachable point: the nearest reachable point.
+NEAREST = "nearest"
+#: All statuses, in order of preference.
+STATUSES = (REACHED, POINTING, NEAREST)
+
+#: Default preferred posture [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll] (rad):
+#: the arm hanging beside the body, elbow bent, close to Aldebaran's StandInit posture.
+REST_POSTURE = np.array([1.40, 0.30, -1.39, -1.00])
+REST_POSTURE.setflags(write=False)
+
+#: Swivel angles sampled per target before refinement (grid step 11.25 deg).
+N_SWIVEL = 32
+#: Radii sampled along a pointing ray (outer to inner workspace radius), then bisections.
+N_RADII, N_BISECT = 48, 32
+
+_PHI = 2.0 * np.pi * np.arange(N_SWIVEL) / N_SWIVEL
+_COS_PHI, _SIN_PHI = np.cos(_PHI), np.sin(_PHI)
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """What :func:`solve_ik` returns; arrays are read-only.
+
+    Attributes
+    ----------
+    q : ndarray, shape (..., 4), rad
+        Arm postures [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll],
+        within the joint limits, never NaN.
+    status : ndarray of str, shape (...)
+        :data:`REACHED`, :data:`POINTING` or :data:`NEAREST` per target;
+        compare with ``==`` (``result.status == "reached"``).
+    residual_m : ndarray, shape (...), m
+        ``|FK(q) - p_torso|``.
+    p_hand_torso : ndarray, shape (..., 3), m
+        The hand point ``FK(q)`` in the torso frame.
+    """
+
+    q: np.ndarray
+    status: np.ndarray
+    residual_m: np.ndarray
+    p_hand_torso: np.ndarray
+
+    def __post_init__(self):
+        for name in ("q", "status", "residual_m", "p_hand_torso"):
+            getattr(self, name).setflags(write=False)
+
+    def count(self, status: str) -> int:
+        """How many targets have ``status``."""
+        if status not in STATUSES:
+            raise InputError(f"unknown status {status!r}; choose from {STATUSES}")
+        return int(np.count_nonzero(self.status == status))
+
+
+def solve_ik(nao: NaoModel, p_torso: object, q_preferred: object | None = None) -> IKResult:
+    """Arm postures that put the hand point on the targets, or point at them.
+
+    Closed form and exact for the Nao's offsets (elbow 15 mm off the upper
+    arm's axis, hand point 12.31 mm below the forearm's). The redundant
+    degree of freedom, the elbow's swivel about the shoulder->target line, is
+    resolved by the joint-space criterion: the in-limit posture nearest to
+    ``q_preferred`` (Euclidean distance in rad), searched over the whole
+    swivel circle (32 samples and Brent refinement; the global choice is
+    exact up to near-ties between distant arcs).
+
+    Parameters
+    ----------
+    nao : NaoModel
+    p_torso : array-like, shape (..., 3), m
+        Targets for the hand point, torso frame.
+    q_preferred : array-like, shape (4,) or (..., 4), rad, optional
+        Preferred posture(s) within the limits, broadcast against the
+        targets: the current posture when tracking a moving target.
+        Default :data:`REST_POSTURE`.
+
+    Returns
+    -------
+    IKResult
+        ``q`` (..., 4), ``status`` (...), ``residual_m`` (...), ``p_hand_torso`` (..., 3).
+
+    Raises
+    ------
+    InputError
+        ``p_torso`` or ``q_preferred`` of the wrong shape, holding NaN or inf,
+        or not broadcasting; ``nao`` not a :class:`NaoModel`.
+    JointLimitError
+        ``q_preferred`` outside the limits.
+    """
+    if not isinstance(nao, NaoModel):
+        raise InputError(f"nao must be a NaoModel (NaoModel.load()), got {type(nao).__name__}")
+    p = as_array(p_torso, (3,), "p_torso")
+    lead = p.shape[:-1]
+    q_pref = REST_POSTURE if q_preferred is None else nao.check_arm(q_preferred)
+    try:
+        q_pref = np.broadcast_to(q_pref, lead + (4,))
+    except ValueError:
+        raise InputError(
+            f"q_preferred of shape {q_pref.shape} does not broadcast to the targets' {lead + (4,)}"
+        ) from None
+    flat_p = np.ascontiguousarray(p.reshape(-1, 3))
+    flat_pref = np.ascontiguousarray(q_pref.reshape(-1, 4))
+    geometry = arm_geometry(nao)
+    geo, signs_s, signs_e = geometry.kernel_args()
+    n = flat_p.shape[0]
+    q = np.empty((n, 4))
+    reached = np.empty(n, dtype=np.bool_)
+    solve_batch(geo, signs_s, signs_e, _COS_PHI, _SIN_PHI, flat_p, flat_pref, q, reached)
+    status = np.full(n, REACHED, dtype="<U8")
+    missed = np.flatnonzero(~reached)
+    if missed.size:
+        q_ray = np.empty((missed.size, 4))
+        on_ray = np.empty(missed.size, dtype=np.bool_)
+        radius = np.empty(missed.size)
+        point_batch(geo, signs_s, signs_e, _COS_PHI, _SIN_PHI, flat_p[missed],
+                    flat_pref[missed], N_RADII, N_BISECT, q_ray, on_ray, radius)
+        q[missed[on_ray]] = q_ray[on_ray]
+        status[missed[on_ray]] = POINTING
+        far = missed[~on_ray]
+        if far.size:
+            chain = nao.chain(HAND_FRAME)
+            q[far] = nearest_postures(geometry, chain, flat_p[far], flat_pref[far])
+            status[far] = NEAREST
+    hand = nao.chain(HAND_FRAME).positions(q)
+    residual = np.linalg.norm(hand - flat_p, axis=1)
+    return IKResult(
+        q=q.reshape(lead + (4,)),
+        status=status.reshape(lead),
+        residual_m=residual.reshape(lead),
+        p_hand_torso=hand.reshape(lead + (3,)),
+    )

@@ -1,0 +1,205 @@
+"""The left arm's geometry for the closed-form inverse kinematics, read off the model.
+
+The closed form (:mod:`nao_kin.ik_swivel`) needs the arm to be two pairs of
+intersecting revolute axes: LShoulderPitch and LShoulderRoll meeting at the
+shoulder centre ``S``, LElbowYaw and LElbowRoll meeting at the elbow centre
+``E``. Every number comes from the hand's :class:`~nao_kin.chain.SerialChain`,
+which reads the Pinocchio model; nothing here repeats a dimension. With the
+chain ``T = F1 A1(q1) F2 A2(q2) F3 A3(q3) F4 A4(q4) E`` (``F_k = (R_k, t_k)``
+the fixed placements, ``t_2 = t_4 = 0``):
+
+``p_hand = S + M (t_3 + R_3 A_3 R_4 A_4 e)``, ``M = R_1 A_1 R_2 A_2``,
+
+so ``|E - S| = |t_3|`` and ``|p_hand - E| = |e|`` for every posture.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize
+
+from nao_kin.errors import URDFError
+from nao_kin.model import HAND_FRAME, NaoModel
+
+#: Joint origins closer than this (m) coincide.
+_COINCIDE_TOL_M = 1e-12
+#: Axes with |cos(angle)| above this are parallel (the two-axis subproblem needs them apart).
+_PARALLEL_COS = 1.0 - 1e-9
+#: How many in-limit postures seed the nearest-point search (fixed seed: deterministic).
+N_SEED_POSTURES = 32768
+
+#: Rows of :attr:`ArmGeometry.vectors`.
+V_SHOULDER, V_W1, V_W2P, V_W2, V_P2, V_W3, V_W4P, V_P4 = range(8)
+#: Rows of :attr:`ArmGeometry.rotations`.
+R_1, R_2, R_3 = range(3)
+
+
+@dataclass(frozen=True, eq=False)
+class ArmGeometry:
+    """What the arm's closed-form IK needs, in kernel-ready arrays.
+
+    Attributes
+    ----------
+    vectors : ndarray, shape (8, 3)
+        Rows (see the ``V_*`` constants): the shoulder centre ``S`` in the
+        torso frame (m); the pitch axis ``w1`` (joint-1 frame); the roll axis
+        in the joint-1 frame ``R_2 w2`` and in its own frame ``w2``; the
+        upper-arm vector ``R_2 t_3`` (joint-1 frame, m); the elbow-yaw axis
+        ``w3``; the elbow-roll axis ``R_4 w4`` (yaw frame); the hand vector
+        ``R_4 e`` (yaw frame, m).
+    rotations : ndarray, shape (3, 3, 3)
+        ``R_1, R_2, R_3``: fixed rotations of the pitch, roll and yaw joints.
+    upper_arm_m, forearm_m : float
+        ``|E - S|`` and ``|p_hand - E|``, constant over all postures (m).
+    lower, upper : ndarray, shape (4,)
+        Arm joint limits (rad).
+    shoulder_signs, elbow_signs : tuple of float
+        The root branches (+1, -1) of each two-axis subproblem that can lie
+        within the limits (see :func:`_feasible_signs`); on the Nao one each.
+    radius_range_m : ndarray, shape (2,)
+        Smallest and largest shoulder-to-hand distance within the limits (m).
+    q_radius_extremes : ndarray, shape (2, 4)
+        In-limit postures at the inner and the outer radius (rad).
+    seed_q : ndarray, shape (N_SEED_POSTURES, 4)
+        Random in-limit postures (seed 0) with their hand points ``seed_p_torso``
+        (m), the starts of the nearest-point search.
+    """
+
+    vectors: np.ndarray
+    rotations: np.ndarray
+    upper_arm_m: float
+    forearm_m: float
+    lower: np.ndarray
+    upper: np.ndarray
+    shoulder_signs: tuple[float, ...]
+    elbow_signs: tuple[float, ...]
+    radius_range_m: np.ndarray
+    q_radius_extremes: np.ndarray
+    seed_q: np.ndarray
+    seed_p_torso: np.ndarray
+
+    @classmethod
+    def from_model(cls, nao: NaoModel) -> ArmGeometry:
+        """Read the geometry off ``nao``'s hand chain and check the closed form's premises.
+
+        Raises
+        ------
+        URDFError
+            If the shoulder or elbow axes do not meet, a pair is parallel, or a
+            limit lies beyond ±pi (angles are recovered with ``atan2``).
+        """
+        chain = nao.chain(HAND_FRAME)
+        names = chain.joint_names
+        R, t, w = chain.fixed_R, chain.fixed_t, chain.axes
+        for k in (1, 3):
+            if np.linalg.norm(t[k]) > _COINCIDE_TOL_M:
+                raise URDFError(
+                    f"{names[k]} is {np.linalg.norm(t[k]):.3g} m from {names[k - 1]}; the "
+                    "closed-form IK needs the two axes to meet (fix the URDF origins)"
+                )
+        w2p, w4p = R[1] @ w[1], R[3] @ w[3]
+        for a, b, k in ((w[0], w2p, 0), (w[2], w4p, 2)):
+            if abs(float(a @ b)) > _PARALLEL_COS:
+                raise URDFError(f"{names[k]} and {names[k + 1]} have parallel axes; "
+                                "the closed-form IK needs them apart")
+        lower, upper = nao.arm_lower.copy(), nao.arm_upper.copy()
+        if (lower < -math.pi).any() or (upper > math.pi).any():
+            raise URDFError("arm limits beyond ±pi are not supported by the closed-form IK")
+        p2, p4 = R[1] @ t[2], R[3] @ chain.end_t
+        vectors = np.array([t[0], w[0], w2p, w[1], p2, w[2], w4p, p4])
+        r_range, q_ext = _radius_extremes(chain, lower, upper)
+        rng = np.random.default_rng(0)
+        seed_q = rng.uniform(lower, upper, (N_SEED_POSTURES, 4))
+        return cls(
+            vectors=_frozen(vectors),
+            rotations=_frozen(np.array(R[:3])),
+            upper_arm_m=float(np.linalg.norm(p2)),
+            forearm_m=float(np.linalg.norm(p4)),
+            lower=_frozen(lower),
+            upper=_frozen(upper),
+            shoulder_signs=_feasible_signs(w[0], w2p, p2, lower[1], upper[1]),
+            elbow_signs=_feasible_signs(w[2], w4p, p4, lower[3], upper[3]),
+            radius_range_m=_frozen(r_range),
+            q_radius_extremes=_frozen(q_ext),
+            seed_q=_frozen(seed_q),
+            seed_p_torso=_frozen(chain.positions(seed_q)),
+        )
+
+
+    def kernel_args(self) -> tuple:
+        """``(geo, signs_s, signs_e)`` as the kernels of :mod:`nao_kin.ik_search` take them."""
+        lengths = np.array([self.upper_arm_m, self.forearm_m])
+        geo = (self.vectors, self.rotations, self.lower, self.upper, lengths, self.radius_range_m)
+        return geo, np.array(self.shoulder_signs), np.array(self.elbow_signs)
+
+
+_CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def arm_geometry(nao: NaoModel) -> ArmGeometry:
+    """The :class:`ArmGeometry` of ``nao``, built once per model and cached."""
+    geometry = _CACHE.get(nao)
+    if geometry is None:
+        geometry = _CACHE[nao] = ArmGeometry.from_model(nao)
+    return geometry
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+def _feasible_signs(
+    w1: np.ndarray, w2: np.ndarray, p: np.ndarray, lo: float, hi: float
+) -> tuple[float, ...]:
+    """Root branches of ``Rot(w1, a) Rot(w2, b) p = q`` possible for ``b`` in ``[lo, hi]``.
+
+    The two roots differ in the sign of ``(w1 x w2) . Rot(w2, b) p``, a
+    sinusoid ``A + B cos b + C sin b`` of the second angle; its extremes over
+    the interval (end points and interior critical points) decide which signs
+    occur.
+    """
+    n = np.cross(w1, w2)
+    along = w2 * (w2 @ p)
+    A, B, C = n @ along, n @ (p - along), n @ np.cross(w2, p)
+    crit = math.atan2(C, B)
+    angles = [lo, hi] + [crit + k * math.pi for k in range(-3, 4)
+                         if lo < crit + k * math.pi < hi]
+    values = [A + B * math.cos(b) + C * math.sin(b) for b in angles]
+    signs = tuple(s for s, ok in ((1.0, max(values) > -1e-12), (-1.0, min(values) < 1e-12))
+                  if ok)
+    return signs
+
+
+def _radius_extremes(chain, lower: np.ndarray, upper: np.ndarray):
+    """Smallest and largest ``|p_hand - S|`` over the limits, and postures attaining them.
+
+    The distance depends on elbow yaw and elbow roll only: a 201 x 201 grid
+    over their limits, refined by bounded L-BFGS-B from the best grid point.
+    Shoulder pitch and roll are held at 0 (within the limits).
+    """
+    s = chain.fixed_t[0]
+
+    def radius(q34: np.ndarray) -> np.ndarray:
+        q = np.zeros(q34.shape[:-1] + (4,))
+        q[..., 2:] = q34
+        return np.linalg.norm(chain.positions(q) - s, axis=-1)
+
+    g3, g4 = np.meshgrid(np.linspace(lower[2], upper[2], 201), np.linspace(lower[3], upper[3], 201))
+    grid = np.stack([g3.ravel(), g4.ravel()], axis=-1)
+    r = radius(grid)
+    bounds = list(zip(lower[2:], upper[2:], strict=True))
+    out_r, out_q = np.empty(2), np.zeros((2, 4))
+    for k, sign in enumerate((1.0, -1.0)):
+        start = grid[np.argmin(sign * r)]
+        res = minimize(lambda x, sign=sign: sign * radius(x), start, method="L-BFGS-B",
+                       bounds=bounds, options={"ftol": 1e-15, "gtol": 1e-12})
+        best = res.x if sign * radius(res.x) <= sign * radius(start) else start
+        out_q[k, 2:] = np.clip(best, lower[2:], upper[2:])
+        out_r[k] = radius(out_q[k, 2:])
+    return out_r, out_q

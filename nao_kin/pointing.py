@@ -1,0 +1,53 @@
+"""Pointing: how far the hand's direction from the shoulder is off a target's.
+
+:func:`pointing_angle_deg` is the evaluation's measure: the angle at the
+shoulder centre between the ray to the hand point and the ray to the
+target. :func:`solve_ik` uses the same rays for targets out of reach (status
+``"pointing"``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from nao_kin._checks import as_array
+from nao_kin.errors import InputError
+from nao_kin.model import NaoModel
+
+
+def pointing_angle_deg(nao: NaoModel, q_arm: object, p_torso: object) -> np.ndarray:
+    """Angle between the shoulder->hand and the shoulder->target rays, in degrees.
+
+    Parameters
+    ----------
+    nao : NaoModel
+    q_arm : array-like, shape (..., 4), rad
+        Arm postures, within the limits.
+    p_torso : array-like, shape (..., 3), m
+        Targets in the torso frame; broadcast against ``q_arm``'s leading axes.
+
+    Returns
+    -------
+    ndarray, shape (...), deg, in [0, 180]
+        NaN where the target is the shoulder centre (the ray has no direction).
+
+    Raises
+    ------
+    InputError, JointLimitError
+        On wrong shapes, NaN/inf, postures outside the limits, or leading
+        axes that do not broadcast.
+    """
+    q = nao.check_arm(q_arm)
+    p = as_array(p_torso, (3,), "p_torso")
+    try:
+        np.broadcast_shapes(q.shape[:-1], p.shape[:-1])
+    except ValueError:
+        raise InputError(
+            f"q_arm {q.shape} and p_torso {p.shape} do not broadcast over their leading axes"
+        ) from None
+    to_hand = nao.hand_position(q) - nao.shoulder_position
+    to_target = p - nao.shoulder_position
+    sin_ = np.linalg.norm(np.cross(to_hand, to_target), axis=-1)
+    cos_ = np.einsum("...i,...i->...", to_hand, to_target)
+    angle = np.degrees(np.arctan2(sin_, cos_))
+    return np.where(np.any(to_target != 0.0, axis=-1), angle, np.nan)
