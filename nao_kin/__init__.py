@@ -8,8 +8,10 @@ torso frame (x forward, y left, z up), SI units.
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
 from nao_kin.errors import InputError, JointLimitError, NaoKinError, URDFError, ViewerError
+from nao_kin.ik import IKResult, solve_ik
 from nao_kin.model import ARM_JOINTS, HEAD_JOINTS, NaoModel
 from nao_kin.paths import default_urdf_path
+from nao_kin.pointing import pointing_angle_deg
 from nao_kin.transforms import invert_pose, transform_points
 from nao_kin.viewer import ArmViewer
 
@@ -17,6 +19,7 @@ __all__ = [
     "ARM_JOINTS",
     "ArmViewer",
     "HEAD_JOINTS",
+    "IKResult",
     "InputError",
     "JointLimitError",
     "NaoKinError",
@@ -27,5 +30,7 @@ __all__ = [
     "ViewerError",
     "default_urdf_path",
     "invert_pose",
+    "pointing_angle_deg",
+    "solve_ik",
     "transform_points",
 ]
