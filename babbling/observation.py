@@ -34,8 +34,9 @@ from enum import IntEnum
 import numpy as np
 
 from babbling import _tracking
+from babbling._validate import check_float
 from babbling.config import ObservationConfig, TrackingConfig, default_model
-from babbling.errors import DataError
+from babbling.errors import ConfigError, DataError
 from nao_kin import NaoModel, PinholeCamera
 from nao_kin.gaze import GazeGeometry
 from nao_kin.model import CAMERA_FRAME
@@ -120,11 +121,17 @@ class Observer:
 
     Parameters
     ----------
-    config : ObservationConfig
-    tracking : TrackingConfig
+    config : ObservationConfig, optional
+    tracking : TrackingConfig, optional
     frame_rate_hz : float
+        Frames per second of the rows given to :meth:`observe`.
     model : NaoModel, optional
         The project's model by default.
+
+    Raises
+    ------
+    ConfigError
+        On a configuration of the wrong type or a bad frame rate.
     """
 
     def __init__(
@@ -136,7 +143,11 @@ class Observer:
     ) -> None:
         self.config = ObservationConfig() if config is None else config
         self.tracking = TrackingConfig() if tracking is None else tracking
-        self.frame_rate_hz = float(frame_rate_hz)
+        if not isinstance(self.config, ObservationConfig):
+            raise ConfigError(f"config must be an ObservationConfig, got {self.config!r}")
+        if not isinstance(self.tracking, TrackingConfig):
+            raise ConfigError(f"tracking must be a TrackingConfig, got {self.tracking!r}")
+        self.frame_rate_hz = check_float(frame_rate_hz, "frame_rate_hz", 0, 1000)
         self.model = default_model() if model is None else model
         self.camera = PinholeCamera.nao_bottom(*self.config.resolution_px)
         chain = self.model.chain(CAMERA_FRAME)

@@ -7,7 +7,7 @@ import pytest
 
 from babbling import _tracking
 from babbling.config import ObservationConfig, TrackingConfig
-from babbling.errors import DataError
+from babbling.errors import ConfigError, DataError
 from babbling.observation import FrameStatus, Observer
 from babbling.strategies import RandomWalk
 from nao_kin import PinholeCamera, invert_pose, transform_points
@@ -199,6 +199,13 @@ def test_observe_checks_its_input():
         obs.observe(np.zeros((5, 3)), noise=noise)
     with pytest.raises(DataError, match="normal_torso"):
         obs.observe(np.zeros((5, 3)), np.zeros((4, 3)), rng=np.random.default_rng(0))
+
+
+def test_observer_checks_its_configuration():
+    with pytest.raises(ConfigError, match="frame_rate_hz"):
+        Observer(frame_rate_hz=0.0)
+    with pytest.raises(ConfigError, match="TrackingConfig"):
+        Observer(tracking={"enabled": False})
 
 
 def test_other_resolutions_scale_the_camera():
