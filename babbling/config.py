@@ -217,7 +217,7 @@ class TrackingConfig(Config):
 
     enabled: bool = True
     max_speed_rad_s: tuple[float, float] = (1.5, 1.5)
-    on_lost: str = "search"
+    on_lost: str = "hold"
     search_delay_s: float = 0.5
     search_posture_rad: tuple[float, float] = (0.51, -0.23)
     initial_posture_rad: tuple[float, float] | None = None

@@ -83,7 +83,7 @@ def draw_session(
     """
     s_strategy, s_arm, s_obs = np.random.SeedSequence(seed).spawn(3)
     q_cmd = strategy.trajectory(n_frames, config.frame_rate_hz, np.random.default_rng(s_strategy))
-    q_cmd = np.ascontiguousarray(q_cmd, dtype=np.float64)
+    q_cmd = np.array(q_cmd, dtype=np.float64, order="C")  # ours: the dataset keeps it
     if q_cmd.shape != (n_frames, 4):
         raise ConfigError(
             f"strategy {strategy.name!r} returned shape {q_cmd.shape}, expected ({n_frames}, 4)"

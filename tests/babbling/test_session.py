@@ -25,16 +25,19 @@ def test_same_seed_same_bytes(session10):
 
 
 def test_same_seed_same_bytes_in_another_process():
+    strategies = ("random_targets", "random_walk", "uniform")
     code = (
-        "from babbling.session import babble; "
-        "print(babble(3.0, seed=5, strategy='random_walk').fingerprint())"
+        "from babbling.session import babble\n"
+        f"for s in {strategies!r}: print(babble(3.0, seed=5, strategy=s).fingerprint())"
     )
     outs = [
         subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True,
-                       check=True, timeout=120).stdout.strip()
+                       check=True, timeout=120).stdout.split()
         for _ in range(2)
     ]
-    assert outs[0] == outs[1] == babble(3.0, seed=5, strategy="random_walk").fingerprint()
+    here = [babble(3.0, seed=5, strategy=s).fingerprint() for s in strategies]
+    assert outs[0] == outs[1] == here
+    assert len(set(here)) == 3
 
 
 @pytest.mark.parametrize("strategy", ["random_targets", "uniform", "random_walk"])
@@ -79,7 +82,7 @@ def test_measured_joints_lag_the_command_and_carry_encoder_noise(session10):
     [
         ("random_targets", BabblingConfig()),
         ("uniform", BabblingConfig(arm_lag_frames=0)),
-        ("random_walk", BabblingConfig(tracking=TrackingConfig(on_lost="hold"),
+        ("random_walk", BabblingConfig(tracking=TrackingConfig(on_lost="search"),
                                        observation=ObservationConfig(dropout_base=0.2))),
     ],
 )
