@@ -20,7 +20,6 @@ import weakref
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize
 
 from nao_kin.errors import URDFError
 from nao_kin.model import HAND_FRAME, NaoModel
@@ -183,6 +182,8 @@ def _radius_extremes(chain, lower: np.ndarray, upper: np.ndarray):
     over their limits, refined by bounded L-BFGS-B from the best grid point.
     Shoulder pitch and roll are held at 0 (within the limits).
     """
+    from scipy.optimize import minimize  # imported here: keeps ``import nao_kin`` light
+
     s = chain.fixed_t[0]
 
     def radius(q34: np.ndarray) -> np.ndarray:

@@ -13,7 +13,6 @@ on 32 random far targets).
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from nao_kin.chain import SerialChain
 from nao_kin.ik_geometry import ArmGeometry
@@ -89,6 +88,8 @@ def nearest_postures(
 
 def _least_squares(chain, p, q0, lo, hi, tol, max_nfev):
     """Bounded least squares ``min |FK(q) - p|^2`` from ``q0`` (trust region reflective)."""
+    from scipy.optimize import least_squares  # imported here: keeps ``import nao_kin`` light
+
     return least_squares(
         lambda q: hand_jacobian(chain, q)[0] - p,
         np.clip(q0, lo, hi),

@@ -30,10 +30,20 @@ import numba
 import numpy as np
 
 from nao_kin.ik_swivel import FASTMATH as _FAST
-from nao_kin.ik_swivel import distance2, inline, margin, posture_at, swivel_frame
+from nao_kin.ik_swivel import (
+    distance2,
+    inline,
+    margin,
+    posture_at,
+    preferred_swivel,
+    swivel_frame,
+)
 
-#: Postures this far outside a limit (rad) count as in limits and are clamped onto it
-#: (only where the in-limit arc is a point, step 3).
+#: Postures this far outside a limit (rad) count as in limits and are clamped onto it:
+#: round-off, for a posture on a limit.
+EXACT_TOL_RAD = 1e-12
+#: The same where no swivel angle is found exactly in limits (the in-limit arc is a
+#: point, step 3); the clamp then moves the hand by at most ~4e-11 m.
 FEASIBLE_TOL_RAD = 1e-10
 #: Weight of the limit violation beside the joint-space distance in step 2.
 _PENALTY = 1e4
@@ -247,9 +257,9 @@ def _minimize_cost(phi0, half, c3, m3, ctx, tol):  # pragma: no cover
     into ``best`` (if it beats it).
     """
     side = 0
-    if m3[0] < 0.0 and c3[0] < c3[1]:
+    if m3[0] < -tol and c3[0] < c3[1]:
         side = -1
-    if m3[2] < 0.0 and c3[2] < c3[1] and (side == 0 or c3[2] < c3[0]):
+    if m3[2] < -tol and c3[2] < c3[1] and (side == 0 or c3[2] < c3[0]):
         side = 1
     if side != 0:  # a cheaper grid neighbour outside the limits: the minimum is at the arc's end
         edge = (phi0, c3[1], m3[1], phi0 + side * half, m3[1 + side])
@@ -287,8 +297,8 @@ def _explore(phi0, half, m3, ctx, tol):  # pragma: no cover
         return False
     kept = best.copy()
     best[0] = np.inf
-    _minimize_cost(phi0, half, _UNKNOWN3, _UNKNOWN3, ctx, 0.0)
-    if best[0] == np.inf or (tol == 0.0 and best[0] > kept[0]):
+    _minimize_cost(phi0, half, _UNKNOWN3, _UNKNOWN3, ctx, EXACT_TOL_RAD)
+    if best[0] == np.inf or (tol <= EXACT_TOL_RAD and best[0] > kept[0]):
         best[:] = kept  # nothing (better) exactly in limits here: keep what we had
     return True
 
@@ -344,17 +354,34 @@ def solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, scratch, q_tmp
             cost = distance2(q_tmp, q_pref)
             cost_tab[ib, k] = cost
             margin_tab[ib, k] = m
-            if m >= 0.0 and cost < best[0]:
+            if m >= -EXACT_TOL_RAD and cost < best[0]:
                 best[0] = cost
                 best[1:5] = q_tmp
                 best_k, best_b = k, ib
-    if best_k >= 0:
+    # the preferred posture's own elbow on the circle: q_pref itself when it reaches p
+    # (tracking), whatever the grid sees
+    phi_p = preferred_swivel(vec, rot, q_pref, C, u1, u2)
+    best_pb, c_p, m_p = -1, np.inf, np.nan
+    for ib in range(nb):
+        gap = posture_at(vec, rot, p, C, rho, u1, u2, math.cos(phi_p), math.sin(phi_p),
+                         signs_s[ib // ne], signs_e[ib % ne], q_tmp)
+        m = margin(q_tmp, lower, upper, gap)
+        cost = distance2(q_tmp, q_pref)
+        if m >= -EXACT_TOL_RAD and cost < best[0]:
+            best[0] = cost
+            best[1:5] = q_tmp
+            best_pb, c_p, m_p = ib, cost, m
+    if best_pb >= 0:
+        ctx = (geo, circ, signs_s[best_pb // ne], signs_e[best_pb % ne], q_pref, q_tmp, best)
+        _minimize_cost(phi_p, step, (np.nan, c_p, np.nan), (np.nan, m_p, np.nan), ctx,
+                       EXACT_TOL_RAD)
+    elif best_k >= 0:
         ctx = (geo, circ, signs_s[best_b // ne], signs_e[best_b % ne], q_pref, q_tmp, best)
         _minimize_cost(best_k * step, step, _around(cost_tab, best_b, best_k),
-                       _around(margin_tab, best_b, best_k), ctx, 0.0)
+                       _around(margin_tab, best_b, best_k), ctx, EXACT_TOL_RAD)
     # arcs the grid steps over: local maxima of the margin outside the limits, near them,
     # cheaper than the answer so far (all of them, the best three, when none is in limits)
-    found = best_k >= 0
+    found = best[0] < np.inf
     for _ in range(3):
         mk, mb, mv = -1, -1, -_EXPLORE_MARGIN_RAD if found else -np.inf
         for ib in range(nb):
@@ -368,7 +395,7 @@ def solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, scratch, q_tmp
         m3 = _around(margin_tab, mb, mk)
         margin_tab[mb, mk] = -np.inf
         ctx = (geo, circ, signs_s[mb // ne], signs_e[mb % ne], q_pref, q_tmp, best)
-        if _explore(mk * step, step, m3, ctx, 0.0 if found else FEASIBLE_TOL_RAD):
+        if _explore(mk * step, step, m3, ctx, EXACT_TOL_RAD if found else FEASIBLE_TOL_RAD):
             found = True
     return found
 

@@ -194,6 +194,26 @@ def swivel_frame(vec, a, b, p):  # pragma: no cover - jitted
 
 
 @_jit
+def preferred_swivel(vec, rot, q, C, u1, u2):  # pragma: no cover - jitted
+    """Swivel angle of the elbow of posture ``q`` (4,), projected on the circle ``(C, u1, u2)``.
+
+    The elbow is ``S + R1 A1(q1) Rot(R2 w2, q2) (R2 t3)``; when ``q`` itself
+    reaches the circle's target, the posture at this angle is ``q``.
+    """
+    w1 = row(vec, V_W1)
+    upper = rotate(row(vec, V_W2P), math.cos(q[1]), math.sin(q[1]), row(vec, V_P2))
+    upper = rotate(w1, math.cos(q[0]), math.sin(q[0]), upper)
+    R = rot[R_1]
+    E = (
+        vec[V_SHOULDER, 0] + R[0, 0] * upper[0] + R[0, 1] * upper[1] + R[0, 2] * upper[2],
+        vec[V_SHOULDER, 1] + R[1, 0] * upper[0] + R[1, 1] * upper[1] + R[1, 2] * upper[2],
+        vec[V_SHOULDER, 2] + R[2, 0] * upper[0] + R[2, 1] * upper[1] + R[2, 2] * upper[2],
+    )
+    d = sub(E, C)
+    return math.atan2(dot(u2, d), dot(u1, d))
+
+
+@_jit
 def posture_at(vec, rot, p, C, rho, u1, u2, cphi, sphi, sign_s, sign_e, q_out):  # pragma: no cover
     """The posture with the elbow at swivel ``phi`` on the circle of target ``p``.
 
