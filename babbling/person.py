@@ -45,7 +45,7 @@ class PersonConfig(Config):
         1,400 paired frames), i.e. ``n_frames / duration_s`` Hz.
     radius_m : (float, float)
         Distance of the waypoints from the shoulder. The arm reaches 147 mm to
-        220 mm, so the default (0.10, 0.40) puts about 40% of the waypoints
+        220 mm, so the default (0.14, 0.40) puts about 30% of the waypoints
         within reach.
     azimuth_deg, elevation_deg : (float, float)
         Directions of the waypoints seen from the shoulder (in front, leaning
@@ -57,7 +57,7 @@ class PersonConfig(Config):
 
     duration_s: float = 150.0
     n_frames: int = 1400
-    radius_m: tuple[float, float] = (0.10, 0.40)
+    radius_m: tuple[float, float] = (0.14, 0.40)
     azimuth_deg: tuple[float, float] = (-35.0, 60.0)
     elevation_deg: tuple[float, float] = (-35.0, 35.0)
     segment_s: tuple[float, float] = (0.6, 3.0)

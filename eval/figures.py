@@ -1,0 +1,98 @@
+"""The report's figures (matplotlib, PNG, readable without the text)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from eval.io import atomic_write
+from nao_kin.viewer_scene import lattice_edges
+
+#: Colours per model, the same in every figure.
+COLORS = {"target": "black", "som15": "tab:blue", "som5": "tab:orange", "ik": "tab:green"}
+LABELS = {"som15": "15x15 SOM", "som5": "5x5 SOM", "ik": "analytic IK"}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: Path) -> Path:
+    def write(f):
+        fig.savefig(f, format="png", dpi=110, bbox_inches="tight")
+
+    atomic_write(path, write)
+    _pyplot().close(fig)
+    return path
+
+
+def lattice_figure(model, X_train: np.ndarray, path: Path, title: str, seed: int = 0) -> Path:
+    """The input map's lattice over the training marker positions (the paper's Figs. 3-4).
+
+    Parameters
+    ----------
+    model : som.HebbianAssociation
+    X_train : ndarray, shape (n, 3), m
+    path : Path
+    """
+    plt = _pyplot()
+    fig = plt.figure(figsize=(6.5, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    rng = np.random.default_rng(seed)
+    sample = X_train[rng.choice(len(X_train), min(4000, len(X_train)), replace=False)]
+    mm = 1000.0
+    ax.scatter(*(sample.T * mm), s=2, c="0.45", alpha=0.35, label="training samples")
+    W = model.input_map.weights_ * mm
+    for i, j in lattice_edges(model.input_map.rows, model.input_map.cols):
+        ax.plot(*np.stack([W[i], W[j]]).T, color="tab:red", lw=0.8)
+    ax.scatter(*W.T, s=12, c="tab:red", label=f"{len(W)} units")
+    ax.set_xlabel("x forward (mm)")
+    ax.set_ylabel("y left (mm)")
+    ax.set_zlabel("z up (mm)")
+    ax.set_title(title)
+    ax.legend(loc="upper left", fontsize=8)
+    return _save(fig, path)
+
+
+def trajectory_figure(result, path: Path) -> Path:
+    """Target and reached marker along the horizontal (y) axis over time (the paper's Fig. 6)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9, 4))
+    t = result.t_s
+    ax.plot(t, 1000 * result.target_true_m[:, 1], color=COLORS["target"], lw=1.6,
+            label="object (true)")
+    for tag in ("som5", "som15", "ik"):
+        ax.plot(t, 1000 * result.tracks[tag].reached_m[:, 1], color=COLORS[tag], lw=1.0,
+                label=LABELS[tag])
+    missed = ~result.detected
+    if missed.any():
+        ax.scatter(t[missed], np.full(missed.sum(), ax.get_ylim()[0]), marker="|", s=20,
+                   color="red", label="object not detected")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("y, horizontal left (mm)")
+    ax.set_title("Pointing experiment: object and reached hand marker, horizontal axis")
+    ax.legend(fontsize=8, ncol=3, loc="upper right")
+    ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def errors_figure(errors: dict[str, np.ndarray], path: Path) -> Path:
+    """Reach-error distributions of every model and training fraction (box plots, mm)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    names = list(errors)
+    ax.boxplot([errors[n] for n in names], showfliers=False)
+    ax.set_xticks(range(1, len(names) + 1), names, rotation=20)
+    means = [float(np.mean(errors[n])) for n in names]
+    ax.plot(range(1, len(names) + 1), means, "D", color="tab:red", label="mean")
+    ax.set_ylabel("reach error (mm), marker at the predicted posture vs target")
+    ax.set_title("Table 1 test session: reach error per model and training data")
+    ax.legend()
+    ax.grid(axis="y", alpha=0.3)
+    return _save(fig, path)

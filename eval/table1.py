@@ -1,0 +1,170 @@
+"""The paper's Table 1: pointing precision of 5x5 and 15x15 models trained on 1%, 10%, 100%.
+
+Models are trained on the first fraction (in time order) of one babbling
+session and tested on an independent session; the analytic IK is added as a
+row of its own. Each cell reports the metrics of :mod:`eval.metrics` as
+mean and SD, beside the paper's figure.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from eval.io import write_text
+from eval.metrics import METRICS, Errors, ik_errors, model_errors
+from eval.stats import Summary
+from eval.training import child_seeds, map_label, train_pair
+
+#: Table 1 of the paper (mm, mean and SD), by map and training fraction.
+PAPER_TABLE1 = {
+    ("5x5", 0.01): (46.00, 37.75),
+    ("5x5", 0.1): (29.82, 18.15),
+    ("5x5", 1.0): (29.11, 14.99),
+    ("15x15", 0.01): (39.45, 38.23),
+    ("15x15", 0.1): (17.82, 15.78),
+    ("15x15", 1.0): (14.18, 8.30),
+}
+IK_LABEL = "ik"
+CSV_COLUMNS = (
+    ["map", "fraction", "n_train", "n_test"]
+    + [f"{m}_{s}" for m in METRICS for s in ("mean", "sd")]
+    + ["paper_mm_mean", "paper_mm_sd"]
+)
+
+
+@dataclass(frozen=True)
+class Table1Row:
+    """One row of Table 1: a model (or the IK) and its test metrics.
+
+    ``fraction`` is the share of the training session used; the IK row uses
+    no training data (``n_train`` 0) and is tested on the whole test session
+    (``fraction`` 1.0). Its ``quantization_mm`` is None: it has no map.
+    """
+
+    map: str
+    fraction: float
+    n_train: int
+    n_test: int
+    metrics: dict[str, Summary | None]
+    paper: tuple[float, float] | None
+    errors: Errors = field(repr=False, compare=False)
+
+    def to_record(self) -> dict:
+        """The CSV row (NaN where a value is not defined)."""
+        rec: dict = {"map": self.map, "fraction": self.fraction,
+                     "n_train": self.n_train, "n_test": self.n_test}
+        for name in METRICS:
+            s = self.metrics[name]
+            rec[f"{name}_mean"] = math.nan if s is None else s.mean
+            rec[f"{name}_sd"] = math.nan if s is None else s.sd
+        rec["paper_mm_mean"], rec["paper_mm_sd"] = self.paper or (math.nan, math.nan)
+        return rec
+
+
+def run_table1(
+    nao,
+    train,
+    test,
+    *,
+    maps: tuple[tuple[int, int], ...] = ((5, 5), (15, 15)),
+    fractions: tuple[float, ...] = (0.01, 0.1, 1.0),
+    seed: int = 0,
+    n_iterations: int = 20000,
+    on_step=None,
+) -> tuple[list[Table1Row], dict]:
+    """Train every map size on every fraction, test all on ``test``, add the IK.
+
+    Parameters
+    ----------
+    nao : NaoModel
+    train, test : babbling.BabblingDataset
+    maps, fractions : tuples
+    seed : int
+        Seeds each model (one child seed per map and fraction).
+    n_iterations : int
+    on_step : callable, optional
+        Called with a short label after each model (progress).
+
+    Returns
+    -------
+    rows : list of Table1Row
+        Maps by size then fraction, then the IK row.
+    models : dict
+        ``(label, fraction) -> fitted HebbianAssociation``.
+    """
+    X_test = test.X
+    seeds = iter(child_seeds(seed, len(maps) * len(fractions)))
+    rows, models = [], {}
+    for rows_, cols in maps:
+        label = map_label(rows_, cols)
+        for fraction in fractions:
+            part = train.first_fraction(fraction)
+            model = train_pair(part.X, part.Y, rows_, cols, seed=next(seeds),
+                               n_iterations=n_iterations)
+            errors = model_errors(nao, model, X_test)
+            models[(label, fraction)] = model
+            rows.append(Table1Row(label, fraction, part.n_detections, len(X_test),
+                                  errors.summaries(), PAPER_TABLE1.get((label, fraction)), errors))
+            if on_step is not None:
+                on_step(f"{label} on {fraction:.0%}")
+    errors, _ = ik_errors(nao, X_test)
+    rows.append(Table1Row(IK_LABEL, 1.0, 0, len(X_test), errors.summaries(), None, errors))
+    if on_step is not None:
+        on_step("analytic IK")
+    return rows, models
+
+
+def to_csv(rows: list[Table1Row]) -> str:
+    """Table 1 as CSV text with :data:`CSV_COLUMNS` (NaN cells left empty)."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        rec = row.to_record()
+        writer.writerow({k: ("" if isinstance(v, float) and math.isnan(v) else
+                             (f"{v:.6g}" if isinstance(v, float) else v))
+                         for k, v in rec.items()})
+    return buf.getvalue()
+
+
+def _cell(s: Summary | None, digits: int = 2) -> str:
+    if s is None:
+        return "n/a"
+    return f"{s.mean:.{digits}f} ± {s.sd:.{digits}f}"
+
+
+def to_markdown(rows: list[Table1Row]) -> str:
+    """Table 1 as a Markdown table, the paper's figures in their own column."""
+    lines = [
+        "| map | data | n train | paper (mm) | quantization (mm) | reach (mm) | pointing (deg) |",
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for r in rows:
+        paper = "-" if r.paper is None else f"{r.paper[0]:.2f} ± {r.paper[1]:.2f}"
+        data = "none (closed form)" if r.map == IK_LABEL else f"first {r.fraction:.0%}"
+        quant = "n/a (no map)" if r.metrics["quantization_mm"] is None else _cell(
+            r.metrics["quantization_mm"])
+        lines.append(
+            f"| {r.map} | {data} | {r.n_train:,} | {paper} | {quant} | "
+            f"{_cell(r.metrics['reach_mm'])} | {_cell(r.metrics['pointing_deg'])} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write(rows: list[Table1Row], out_dir) -> None:
+    """Write ``table1.csv`` and ``table1.md`` into ``out_dir`` (atomically)."""
+    write_text(out_dir / "table1.csv", to_csv(rows))
+    write_text(out_dir / "table1.md", to_markdown(rows))
+
+
+def reach_by_model(rows: list[Table1Row]) -> dict[str, np.ndarray]:
+    """Per-target reach errors of every row, keyed ``"15x15 100%"`` etc. (for the figures)."""
+    return {
+        (r.map if r.map == IK_LABEL else f"{r.map} {r.fraction:.0%}"): r.errors.reach_mm
+        for r in rows
+    }

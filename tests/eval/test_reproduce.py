@@ -1,0 +1,118 @@
+"""The reproduction on a shortened configuration: the shape of the paper's results holds."""
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+from babbling.person import PersonConfig
+from eval.cli import main
+from eval.errors import EvalInputError
+from eval.reproduce import ReproduceConfig, reproduce
+
+SHORT = ReproduceConfig(
+    seed=0, train_minutes=10.0, test_minutes=4.0, n_iterations=8000,
+    person=PersonConfig(duration_s=40.0, n_frames=400),
+)
+FILES = ("table1.csv", "table1.md", "pointing.csv", "summary.json", "README.md",
+         "fig_lattice_5x5.png", "fig_lattice_15x15.png", "fig_pointing_trajectory.png",
+         "fig_errors.png")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    return reproduce(SHORT, out, progress=False)
+
+
+def row(result, label, fraction):
+    return next(r for r in result.table1 if r.map == label and r.fraction == fraction)
+
+
+def test_every_report_file_exists(run):
+    for name in FILES:
+        path = run.out_dir / name
+        assert path.is_file() and path.stat().st_size > 0, name
+    assert not list(run.out_dir.glob(".*.tmp"))
+
+
+def test_table_cells_present_and_finite(run):
+    with open(run.out_dir / "table1.csv") as f:
+        records = list(csv.DictReader(f))
+    assert [r["map"] for r in records] == ["5x5"] * 3 + ["15x15"] * 3 + ["ik"]
+    for r in records:
+        for key, value in r.items():
+            if key == "map":
+                continue
+            if r["map"] == "ik" and key.startswith(("quantization", "paper")):
+                assert value == ""  # undefined for the IK: no map, no paper figure
+                continue
+            assert value != "" and math.isfinite(float(value)), (r["map"], key)
+    assert "n/a (no map)" in (run.out_dir / "table1.md").read_text()
+
+
+def test_errors_fall_with_data(run):
+    for label in ("5x5", "15x15"):
+        for metric in ("quantization_mm", "reach_mm"):
+            few = row(run, label, 0.01).metrics[metric].mean
+            all_ = row(run, label, 1.0).metrics[metric].mean
+            assert all_ < few, (label, metric)
+
+
+def test_larger_map_wins_with_all_data(run):
+    for metric in ("quantization_mm", "reach_mm"):
+        assert row(run, "15x15", 1.0).metrics[metric].mean < row(run, "5x5", 1.0).metrics[
+            metric].mean
+
+
+def test_ik_reaches_reachable_points(run):
+    ik = row(run, "ik", 1.0)
+    assert ik.metrics["quantization_mm"] is None
+    assert np.median(ik.errors.reach_mm) < 1.0
+    reached = ik.errors.reach_mm < 1.0
+    assert reached.mean() > 0.5  # most noisy observations remain within reach
+
+
+def test_pointing_summary(run):
+    s = json.loads((run.out_dir / "summary.json").read_text())
+    t = s["pointing"]["ttest"]
+    assert math.isfinite(t["t"]) and math.isfinite(t["p"])
+    assert t["df"] == s["pointing"]["n_detected"] - 1
+    for tag in ("som15", "som5", "ik"):
+        assert math.isfinite(s["pointing"]["models"][tag]["all"]["error_mm"]["mean"])
+    assert s["pointing"]["n_frames"] == 400
+    assert s["seed"] == 0 and "nao-pointing" in s["versions"]
+    with open(run.out_dir / "pointing.csv") as f:
+        frames = list(csv.DictReader(f))
+    assert len(frames) == 400
+    assert {"t_s", "target_x_m", "reachable", "som15_q0", "ik_error_mm"} <= set(frames[0])
+
+
+def test_report_states_the_numbers(run):
+    text = (run.out_dir / "README.md").read_text()
+    q15 = row(run, "15x15", 1.0).metrics["quantization_mm"].mean
+    assert f"{q15:.1f}" in text
+    assert "t(" in text and "![lattice 5x5]" in text
+
+
+def test_same_seed_same_numbers(run, tmp_path):
+    again = reproduce(SHORT, tmp_path, progress=False)
+    for name in ("table1.csv", "pointing.csv"):
+        assert (tmp_path / name).read_bytes() == (run.out_dir / name).read_bytes()
+    assert again.summary["pointing"] == run.summary["pointing"]
+
+
+@pytest.mark.parametrize(
+    "kwargs", [dict(seed=-1), dict(train_minutes=0), dict(maps=("5x5",)),
+               dict(fractions=(0.0,)), dict(maps=("5x5", "axb")), dict(n_iterations=0)]
+)
+def test_bad_config(kwargs):
+    with pytest.raises(EvalInputError):
+        ReproduceConfig(**kwargs)
+
+
+def test_cli_bad_input_exit_2(tmp_path, capsys):
+    assert main(["reproduce", "--out", str(tmp_path), "--train-minutes", "-1"]) == 2
+    assert "train_minutes" in capsys.readouterr().err
