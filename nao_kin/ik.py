@@ -42,13 +42,19 @@ STATUSES = (REACHED, POINTING, NEAREST)
 REST_POSTURE = np.array([1.40, 0.30, -1.39, -1.00])
 REST_POSTURE.setflags(write=False)
 
-#: Swivel angles sampled per target before refinement (grid step 11.25 deg).
-N_SWIVEL = 32
+#: Swivel angles sampled per target before refinement (grid step 11.25 deg), and the finer
+#: grid searched when none of them is in limits.
+N_SWIVEL, N_SWIVEL_FINE = 32, 128
 #: Radii sampled along a pointing ray (outer to inner workspace radius), then bisections.
 N_RADII, N_BISECT = 48, 32
 
-_PHI = 2.0 * np.pi * np.arange(N_SWIVEL) / N_SWIVEL
-_COS_PHI, _SIN_PHI = np.cos(_PHI), np.sin(_PHI)
+
+def _swivel_grid(k: int) -> tuple[np.ndarray, np.ndarray]:
+    phi = 2.0 * np.pi * np.arange(k) / k
+    return np.cos(phi), np.sin(phi)
+
+
+_GRIDS = (_swivel_grid(N_SWIVEL), _swivel_grid(N_SWIVEL_FINE))
 
 
 @dataclass(frozen=True)
@@ -85,7 +91,9 @@ class IKResult:
         return int(np.count_nonzero(self.status == status))
 
 
-def solve_ik(nao: NaoModel, p_torso: object, q_preferred: object | None = None) -> IKResult:
+def solve_ik(
+    nao: NaoModel, p_torso: object, q_preferred: object | None = None, frame: str = HAND_FRAME
+) -> IKResult:
     """Arm postures that put the hand point on the targets, or point at them.
 
     Closed form and exact for the Nao's offsets (elbow 15 mm off the upper
@@ -105,6 +113,11 @@ def solve_ik(nao: NaoModel, p_torso: object, q_preferred: object | None = None) 
         Preferred posture(s) within the limits, broadcast against the
         targets: the current posture when tracking a moving target.
         Default :data:`REST_POSTURE`.
+    frame : str
+        The point to place: the hand point ``"LHand"`` (default) or any frame
+        fixed to the hand, e.g. the marker ``"LMarker"`` (the point the
+        babbling observes). The closed form holds for any point fixed in the
+        forearm, the wrist yaw at 0.
 
     Returns
     -------
@@ -132,28 +145,28 @@ def solve_ik(nao: NaoModel, p_torso: object, q_preferred: object | None = None) 
         ) from None
     flat_p = np.ascontiguousarray(p.reshape(-1, 3))
     flat_pref = np.ascontiguousarray(q_pref.reshape(-1, 4))
-    geometry = arm_geometry(nao)
-    geo, signs_s, signs_e = geometry.kernel_args()
+    geometry = arm_geometry(nao, frame)
+    args = geometry.kernel_args() + (_GRIDS,)
     n = flat_p.shape[0]
     q = np.empty((n, 4))
     reached = np.empty(n, dtype=np.bool_)
-    solve_batch(geo, signs_s, signs_e, _COS_PHI, _SIN_PHI, flat_p, flat_pref, q, reached)
+    solve_batch(args, flat_p, flat_pref, q, reached)
     status = np.full(n, REACHED, dtype="<U8")
     missed = np.flatnonzero(~reached)
     if missed.size:
         q_ray = np.empty((missed.size, 4))
         on_ray = np.empty(missed.size, dtype=np.bool_)
         radius = np.empty(missed.size)
-        point_batch(geo, signs_s, signs_e, _COS_PHI, _SIN_PHI, flat_p[missed],
-                    flat_pref[missed], N_RADII, N_BISECT, q_ray, on_ray, radius)
+        point_batch(args, flat_p[missed], flat_pref[missed], N_RADII, N_BISECT, q_ray, on_ray,
+                    radius)
         q[missed[on_ray]] = q_ray[on_ray]
         status[missed[on_ray]] = POINTING
         far = missed[~on_ray]
         if far.size:
-            chain = nao.chain(HAND_FRAME)
+            chain = nao.chain(frame)
             q[far] = nearest_postures(geometry, chain, flat_p[far], flat_pref[far])
             status[far] = NEAREST
-    hand = nao.chain(HAND_FRAME).positions(q)
+    hand = nao.chain(frame).positions(q)
     residual = np.linalg.norm(hand - flat_p, axis=1)
     return IKResult(
         q=q.reshape(lead + (4,)),

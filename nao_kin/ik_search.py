@@ -14,7 +14,7 @@ preferred posture, ``min |q - q_pref|^2`` over the in-limit arcs:
    soon as it meets a cheaper posture outside the limits;
 3. when no grid sample is in limits every arc is shorter than the grid step
    (targets near the workspace boundary, postures on limits): Brent on the
-   violation from its three lowest local minima, to 1e-7 then 1e-14 rad,
+   violation from its local minima, to 1e-7 rad, then golden sections to 1e-15,
    accepting postures within :data:`FEASIBLE_TOL_RAD` of the limits (clamped
    onto them), then step 2 there for an exactly in-limit one.
 
@@ -60,8 +60,14 @@ _EDGE_XTOL_RAD = 1e-13
 #: Step inwards from an arc's end to test whether the cost still falls there (rad).
 _PROBE_RAD = 1e-6
 #: Margin (rad, negated) within which a local maximum outside the limits is explored for
-#: an arc the grid steps over.
-_EXPLORE_MARGIN_RAD = 0.2
+#: an arc the grid steps over: when an arc was found (only cheaper ones), and when not.
+_EXPLORE_MARGIN_RAD, _HIDDEN_MARGIN_RAD = 0.2, 1.0
+#: How many local maxima are explored at most, and in how many steps each (finer grid).
+_N_EXPLORE, _N_SUB = 6, 16
+#: How many local minima of the finer grid's violation are refined, below what violation (rad).
+_N_SUB_MINIMA, _SUB_VIOLATION_RAD = 3, 0.05
+#: Grid margins below this (rad, negated) mark swivel angles with no root.
+_NO_ROOT_MARGIN = 5.0
 _UNKNOWN3 = (np.nan, np.nan, np.nan)
 
 _jit = numba.njit(cache=True, error_model="numpy", fastmath=_FAST)
@@ -103,9 +109,10 @@ def _refine(mode, lo, hi, f3, xatol, maxfun, ctx, tol,
     absolute and can go down to ``1e-14``. ``f3`` holds the objective at
     ``lo``, the middle and ``hi`` when known (from the grid): if the middle
     is the lowest, the search starts from those three points with a
-    parabolic step instead of golden sections. Unlike ``fminbound`` it stops
-    as soon as the parabola's vertex is within ``xatol`` (the answer is the
-    best posture seen, kept in ``best``, not a certified bracket). It also
+    parabolic step instead of golden sections. Unlike ``fminbound``, in
+    :data:`MODE_COST` it stops as soon as the parabola's vertex is within
+    ``xatol`` (the answer is the best posture seen, kept in ``best``, not a
+    certified bracket; the violation's kinks need the full method). It also
     stops in :data:`MODE_VIOL` at the first posture within ``tol`` of the
     limits, and in :data:`MODE_COST` at the first posture outside the limits
     that is cheaper than the best in-limit one (``start``: the angle, cost and
@@ -189,8 +196,8 @@ def _refine(mode, lo, hi, f3, xatol, maxfun, ctx, tol,
             if q > 0.0:
                 pp = -pp
             q = abs(q)
-            if abs(pp) < tol1 * q:
-                break  # the parabola's vertex is where we are: converged
+            if mode == MODE_COST and abs(pp) < tol1 * q:
+                break  # the parabola's vertex is where we are: converged (smooth cost)
             r = e
             e = rat
             if abs(pp) < abs(0.5 * q * r) and q * (a - xf) < pp < q * (b - xf):
@@ -281,20 +288,80 @@ def _around(tab, ib, k):  # pragma: no cover
 
 
 @_jit
+def _golden_violation(lo, hi, ctx, tol):  # pragma: no cover
+    """Golden-section search of the violation on ``[lo, hi]`` down to 1e-15 rad.
+
+    For the kinked minimum of a point-like arc, where two joints' limits
+    cross (slopes that can differ tenfold, which stalls parabolic steps).
+    Stops at the first posture within ``tol`` of the limits. Returns ``(t, f)``.
+    """
+    g = 0.5 * (math.sqrt(5.0) - 1.0)
+    x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+    f1 = max(-_evaluate(x1, ctx, tol)[1], 0.0)
+    f2 = max(-_evaluate(x2, ctx, tol)[1], 0.0)
+    while hi - lo > 1e-15 and min(f1, f2) > tol:
+        if f1 <= f2:
+            hi, x2, f2 = x2, x1, f1
+            x1 = hi - g * (hi - lo)
+            f1 = max(-_evaluate(x1, ctx, tol)[1], 0.0)
+        else:
+            lo, x1, f1 = x1, x2, f2
+            x2 = lo + g * (hi - lo)
+            f2 = max(-_evaluate(x2, ctx, tol)[1], 0.0)
+    return (x1, f1) if f1 <= f2 else (x2, f2)
+
+
+@_jit
 def _explore(phi0, half, m3, ctx, tol):  # pragma: no cover
     """Look for an arc shorter than the grid step near ``phi0`` (a local maximum of the margin).
 
-    Brent on the violation to 1e-7 rad, then to 1e-14 rad if it came within
-    :data:`_NEAR_FEASIBLE_RAD`; accepts postures within ``tol`` of the limits.
-    If one is found, step 2 there (exactly in limits). Returns whether one was found.
+    A finer grid of :data:`_N_SUB` steps over ``phi0 +/- half``, then Brent on
+    the violation from its lowest local minima to 1e-7 rad, then golden sections to 1e-15 rad
+    if it came within :data:`_NEAR_FEASIBLE_RAD`; accepts postures within
+    ``tol`` of the limits. If one is found, step 2 there (exactly in limits).
+    Returns whether one was found.
     """
-    best = ctx[6]
-    f3 = (-m3[0], -m3[1], -m3[2])
-    t, f, _ = _refine(MODE_VIOL, phi0 - half, phi0 + half, f3, 1e-7, 80, ctx, tol)
-    if f > 0.0 and f <= _NEAR_FEASIBLE_RAD:
-        t, f, _ = _refine(MODE_VIOL, t - 1e-6, t + 1e-6, _UNKNOWN3, 1e-14, 120, ctx, tol)
+    # a finer grid first: the violation need not be unimodal over two grid steps
+    h = 2.0 * half / _N_SUB
+    sub = np.empty(_N_SUB + 1)
+    for j in range(_N_SUB + 1):
+        if j == _N_SUB // 2 and m3[1] == m3[1]:  # the centre's margin, when known
+            sub[j] = max(-m3[1], 0.0)
+        else:
+            sub[j] = max(-_evaluate(phi0 - half + j * h, ctx, tol)[1], 0.0)
+    f = sub.min()
+    for _ in range(_N_SUB_MINIMA):  # its local minima, lowest first
+        if f <= tol:
+            break
+        j_min, f_min = -1, _SUB_VIOLATION_RAD
+        for j in range(_N_SUB + 1):
+            left = sub[j - 1] if j > 0 else np.inf
+            right = sub[j + 1] if j < _N_SUB else np.inf
+            if sub[j] < f_min and sub[j] <= left and sub[j] <= right:
+                j_min, f_min = j, sub[j]
+        if j_min < 0:
+            break
+        f3 = (sub[j_min - 1] if j_min > 0 else np.inf, f_min,
+              sub[j_min + 1] if j_min < _N_SUB else np.inf)
+        sub[j_min] = np.inf  # explored
+        t = phi0 - half + j_min * h
+        t, f, _ = _refine(MODE_VIOL, t - h, t + h, f3, 1e-7, 80, ctx, tol)
+        if f > tol and f <= _NEAR_FEASIBLE_RAD:
+            t, f = _golden_violation(t - 1e-6, t + 1e-6, ctx, tol)
     if f > tol:
         return False
+    return _settle_point(phi0, half, ctx, tol)
+
+
+@_jit
+def _settle_point(phi0, half, ctx, tol=FEASIBLE_TOL_RAD):  # pragma: no cover
+    """After an in-limit posture (within ``tol``) was found near ``phi0``: step 2 there.
+
+    Prefers a posture exactly in limits (step 2 with :data:`EXACT_TOL_RAD`);
+    keeps the one found when there is none (the arc is a point) or, when
+    ``tol`` is exact already, when it is cheaper. Returns True.
+    """
+    best = ctx[6]
     kept = best.copy()
     best[0] = np.inf
     _minimize_cost(phi0, half, _UNKNOWN3, _UNKNOWN3, ctx, EXACT_TOL_RAD)
@@ -304,8 +371,153 @@ def _explore(phi0, half, m3, ctx, tol):  # pragma: no cover
 
 
 @_jit
-def solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, scratch, q_tmp,
-              best):  # pragma: no cover
+def _fill_grid(geo, circ, signs_s, signs_e, trig, q_pref, tabs, q_tmp, best):  # pragma: no cover
+    """Postures at the swivel angles of ``trig = (cos, sin)``, every branch, into ``tabs``.
+
+    ``tabs = (cost_tab, margin_tab, q_tab)``, shapes ``(n_branches, K)``
+    twice and ``(n_branches, K, 4)``. Updates ``best`` with the nearest
+    in-limit one; returns its ``(k, branch)`` or ``(-1, -1)``.
+    """
+    vec, rot, lower, upper, _, _ = geo
+    p, C, rho, u1, u2 = circ
+    cos_tab, sin_tab = trig
+    cost_tab, margin_tab, q_tab = tabs
+    ne = signs_e.shape[0]
+    best_k, best_b = -1, -1
+    for k in range(cos_tab.shape[0]):
+        for ib in range(cost_tab.shape[0]):
+            gap = posture_at(vec, rot, p, C, rho, u1, u2, cos_tab[k], sin_tab[k],
+                             signs_s[ib // ne], signs_e[ib % ne], q_tmp)
+            m = margin(q_tmp, lower, upper, gap)
+            cost = distance2(q_tmp, q_pref)
+            cost_tab[ib, k] = cost
+            margin_tab[ib, k] = m
+            q_tab[ib, k] = q_tmp
+            if m >= -EXACT_TOL_RAD and cost < best[0]:
+                best[0] = cost
+                best[1:5] = q_tmp
+                best_k, best_b = k, ib
+    return best_k, best_b
+
+
+@_jit
+def _explore_maxima(geo, circ, signs_s, signs_e, q_pref, tabs, q_tmp, best):  # pragma: no cover
+    """Step 3 (and its use beside step 2): arcs the grid ``tabs`` steps over.
+
+    Explores, highest first, the local maxima of the margin outside the
+    limits that are cheaper than ``best``: within :data:`_EXPLORE_MARGIN_RAD`
+    of the limits when ``best`` holds an answer (exact answers only), within
+    :data:`_HIDDEN_MARGIN_RAD` when not (answers within
+    :data:`FEASIBLE_TOL_RAD`). Returns whether ``best`` holds an answer.
+    """
+    cost_tab, margin_tab = tabs[0], tabs[1]
+    K = margin_tab.shape[1]
+    step = 2.0 * math.pi / K
+    ne = signs_e.shape[0]
+    found = best[0] < np.inf
+    for _ in range(_N_EXPLORE):
+        mk, mb, mv = -1, -1, -(_EXPLORE_MARGIN_RAD if found else _HIDDEN_MARGIN_RAD)
+        for ib in range(margin_tab.shape[0]):
+            for k in range(K):
+                m = margin_tab[ib, k]
+                if (mv < m < 0.0 and m >= margin_tab[ib, (k - 1) % K]
+                        and m >= margin_tab[ib, (k + 1) % K] and cost_tab[ib, k] < best[0]):
+                    mk, mb, mv = k, ib, m
+        if mk < 0:
+            break
+        m3 = _around(margin_tab, mb, mk)
+        cost_tab[mb, mk] = np.inf  # explored
+        ctx = (geo, circ, signs_s[mb // ne], signs_e[mb % ne], q_pref, q_tmp, best)
+        if _explore(mk * step, step, m3, ctx, EXACT_TOL_RAD if found else FEASIBLE_TOL_RAD):
+            found = True
+    return found
+
+
+@inline
+def _inside(q, j, side, lower, upper):  # pragma: no cover
+    """Signed distance of joint ``j`` inside its lower (``side`` 0) or upper (1) limit."""
+    return q[j] - lower[j] if side == 0 else upper[j] - q[j]
+
+
+@_jit
+def _crossing(ctx, j, side, t_a, g_a, t_b, g_b, tol):  # pragma: no cover
+    """Illinois on joint ``j`` meeting its limit between ``t_a`` and ``t_b``.
+
+    ``g_a``, ``g_b``: :func:`_inside` there, of opposite signs.
+
+    To 1e-15 rad; every posture met within ``tol`` of all limits updates
+    ``best``. Returns whether one did.
+    """
+    geo, q_tmp = ctx[0], ctx[5]
+    lower, upper = geo[2], geo[3]
+    side_kept = 0
+    for _ in range(60):
+        if abs(t_b - t_a) < 1e-15:
+            break
+        t = t_a + (t_b - t_a) * g_a / (g_a - g_b)
+        _, m = _evaluate(t, ctx, tol)
+        if m >= -tol:
+            return True
+        g = _inside(q_tmp, j, side, lower, upper)
+        if (g > 0.0) == (g_a > 0.0):
+            t_a, g_a = t, g
+            if side_kept == 1:
+                g_b *= 0.5
+            side_kept = 1
+        else:
+            t_b, g_b = t, g
+            if side_kept == -1:
+                g_a *= 0.5
+            side_kept = -1
+    return False
+
+
+@_jit
+def _explore_crossings(geo, circ, signs_s, signs_e, q_pref, tabs, q_tmp, best):  # pragma: no cover
+    """Step 3 when no grid posture is in limits: where the joints meet their limits.
+
+    An in-limit arc ends where a joint meets a limit, so an arc shorter than
+    the fine grid's step (a point, at a corner of the workspace) lies on
+    such a crossing: a sign change of ``q_j - limit`` between two fine-grid
+    postures, refined by :func:`_crossing`. Crossings where another joint is
+    further outside its limits than it moves across the interval (twice
+    over) cannot be in limits and are skipped. Then, for limits touched
+    without crossing (the workspace's outer sphere), the local maxima of the
+    margin (:func:`_explore_maxima`). Answers within :data:`FEASIBLE_TOL_RAD`.
+    """
+    _, margin_tab, q_tab = tabs
+    lower, upper = geo[2], geo[3]
+    nb, K = margin_tab.shape
+    step = 2.0 * math.pi / K
+    ne = signs_e.shape[0]
+    for ib in range(nb):
+        ctx = (geo, circ, signs_s[ib // ne], signs_e[ib % ne], q_pref, q_tmp, best)
+        for k in range(K):
+            qa, qb = q_tab[ib, k], q_tab[ib, (k + 1) % K]
+            if min(margin_tab[ib, k], margin_tab[ib, (k + 1) % K]) < -_NO_ROOT_MARGIN:
+                continue
+            for j in range(4):
+                for side in range(2):
+                    g_a = _inside(qa, j, side, lower, upper)
+                    g_b = _inside(qb, j, side, lower, upper)
+                    if (g_a > 0.0) == (g_b > 0.0) or abs(qb[j] - qa[j]) > math.pi:
+                        continue
+                    hopeless = False
+                    for i in range(4):
+                        reach = 2.0 * abs(qb[i] - qa[i])
+                        for side_i in range(2):
+                            if i != j or side_i != side:
+                                a_i = _inside(qa, i, side_i, lower, upper)
+                                b_i = _inside(qb, i, side_i, lower, upper)
+                                hopeless = hopeless or max(a_i, b_i) < -reach
+                    if not hopeless and _crossing(ctx, j, side, k * step, g_a, (k + 1) * step,
+                                                  g_b, FEASIBLE_TOL_RAD):
+                        return _settle_point(k * step, step, ctx)
+    return _explore_maxima(geo, circ, signs_s, signs_e, q_pref, tabs, q_tmp, best)
+
+
+@_jit
+def solve_one(geo, signs_s, signs_e, grids, p, q_pref, scratch, q_tmp, best):  # pragma: no cover
     """The in-limit posture closest to ``q_pref`` with the hand on ``p``, if any.
 
     Parameters
@@ -315,12 +527,14 @@ def solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, scratch, q_tmp
         :class:`~nao_kin.ik_geometry.ArmGeometry` (``lengths = (a, b)``).
     signs_s, signs_e : ndarray
         Allowed root branches of the shoulder and elbow subproblems.
-    cos_tab, sin_tab : ndarray, shape (K,)
-        The swivel grid.
+    grids : tuple
+        ``((cos, sin), (cos_fine, sin_fine))``: the swivel grid (K angles) and
+        the finer one searched when no grid posture is in limits.
     p : 3-tuple
         Target, torso frame (m).
     q_pref : ndarray, shape (4,)
-    scratch : ndarray, shape (2, len(signs_s) * len(signs_e), K)
+    scratch : tuple of ndarray
+        Grid tables (see :func:`_fill_grid`) for the two grids.
     q_tmp : ndarray, shape (4,)
         Scratch.
     best : ndarray, shape (5,)
@@ -340,34 +554,20 @@ def solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, scratch, q_tmp
     if not ok or r < r_range[0] - _RADIUS_MARGIN_M or r > r_range[1] + _RADIUS_MARGIN_M:
         return False
     circ = (p, C, rho, u1, u2)
-    cost_tab, margin_tab = scratch[0], scratch[1]
-    K = cos_tab.shape[0]
-    step = 2.0 * math.pi / K
+    tabs = (scratch[0], scratch[1], scratch[2])
+    best_k, best_b = _fill_grid(geo, circ, signs_s, signs_e, grids[0], q_pref, tabs, q_tmp, best)
     ne = signs_e.shape[0]
-    nb = cost_tab.shape[0]
-    best_k, best_b = -1, -1
-    for k in range(K):
-        for ib in range(nb):
-            gap = posture_at(vec, rot, p, C, rho, u1, u2, cos_tab[k], sin_tab[k],
-                             signs_s[ib // ne], signs_e[ib % ne], q_tmp)
-            m = margin(q_tmp, lower, upper, gap)
-            cost = distance2(q_tmp, q_pref)
-            cost_tab[ib, k] = cost
-            margin_tab[ib, k] = m
-            if m >= -EXACT_TOL_RAD and cost < best[0]:
-                best[0] = cost
-                best[1:5] = q_tmp
-                best_k, best_b = k, ib
+    step = 2.0 * math.pi / grids[0][0].shape[0]
     # the preferred posture's own elbow on the circle: q_pref itself when it reaches p
     # (tracking), whatever the grid sees
     phi_p = preferred_swivel(vec, rot, q_pref, C, u1, u2)
     best_pb, c_p, m_p = -1, np.inf, np.nan
-    for ib in range(nb):
+    for ib in range(tabs[0].shape[0]):
         gap = posture_at(vec, rot, p, C, rho, u1, u2, math.cos(phi_p), math.sin(phi_p),
                          signs_s[ib // ne], signs_e[ib % ne], q_tmp)
         m = margin(q_tmp, lower, upper, gap)
         cost = distance2(q_tmp, q_pref)
-        if m >= -EXACT_TOL_RAD and cost < best[0]:
+        if m >= -FEASIBLE_TOL_RAD and cost < best[0]:  # q_pref on a limit may round outside
             best[0] = cost
             best[1:5] = q_tmp
             best_pb, c_p, m_p = ib, cost, m
@@ -377,27 +577,14 @@ def solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, scratch, q_tmp
                        EXACT_TOL_RAD)
     elif best_k >= 0:
         ctx = (geo, circ, signs_s[best_b // ne], signs_e[best_b % ne], q_pref, q_tmp, best)
-        _minimize_cost(best_k * step, step, _around(cost_tab, best_b, best_k),
-                       _around(margin_tab, best_b, best_k), ctx, EXACT_TOL_RAD)
-    # arcs the grid steps over: local maxima of the margin outside the limits, near them,
-    # cheaper than the answer so far (all of them, the best three, when none is in limits)
-    found = best[0] < np.inf
-    for _ in range(3):
-        mk, mb, mv = -1, -1, -_EXPLORE_MARGIN_RAD if found else -np.inf
-        for ib in range(nb):
-            for k in range(K):
-                m = margin_tab[ib, k]
-                if (mv < m < 0.0 and m >= margin_tab[ib, (k - 1) % K]
-                        and m >= margin_tab[ib, (k + 1) % K] and cost_tab[ib, k] < best[0]):
-                    mk, mb, mv = k, ib, m
-        if mk < 0:
-            break
-        m3 = _around(margin_tab, mb, mk)
-        margin_tab[mb, mk] = -np.inf
-        ctx = (geo, circ, signs_s[mb // ne], signs_e[mb % ne], q_pref, q_tmp, best)
-        if _explore(mk * step, step, m3, ctx, EXACT_TOL_RAD if found else FEASIBLE_TOL_RAD):
-            found = True
-    return found
+        _minimize_cost(best_k * step, step, _around(tabs[0], best_b, best_k),
+                       _around(tabs[1], best_b, best_k), ctx, EXACT_TOL_RAD)
+    if best[0] < np.inf:
+        return _explore_maxima(geo, circ, signs_s, signs_e, q_pref, tabs, q_tmp, best)
+    # every arc is shorter than the grid step: a finer grid, then its intervals that may hide one
+    tabs = (scratch[3], scratch[4], scratch[5])
+    _fill_grid(geo, circ, signs_s, signs_e, grids[1], q_pref, tabs, q_tmp, best)
+    return _explore_crossings(geo, circ, signs_s, signs_e, q_pref, tabs, q_tmp, best)
 
 
 @_jit
@@ -407,24 +594,27 @@ def _clamp_into(best, lower, upper, q_out):  # pragma: no cover
 
 
 @_jit
-def _workspace(geo, signs_s, signs_e, cos_tab):  # pragma: no cover
+def _workspace(signs_s, signs_e, grids):  # pragma: no cover
     """Scratch arrays for :func:`solve_one`: ``(scratch, q_tmp, best)``."""
     nb = signs_s.shape[0] * signs_e.shape[0]
-    return np.empty((2, nb, cos_tab.shape[0])), np.empty(4), np.empty(5)
+    K, K_fine = grids[0][0].shape[0], grids[1][0].shape[0]
+    scratch = (np.empty((nb, K)), np.empty((nb, K)), np.empty((nb, K, 4)),
+               np.empty((nb, K_fine)), np.empty((nb, K_fine)), np.empty((nb, K_fine, 4)))
+    return scratch, np.empty(4), np.empty(5)
 
 
 @_jit
-def solve_batch(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, q_out,
-                ok_out):  # pragma: no cover
+def solve_batch(args, p, q_pref, q_out, ok_out):  # pragma: no cover
     """:func:`solve_one` for every row of ``p`` (n, 3) and ``q_pref`` (n, 4).
 
+    ``args = (geo, signs_s, signs_e, grids)`` as :func:`solve_one` takes them.
     Writes ``q_out`` (n, 4), clamped onto the limits, and ``ok_out`` (n,).
     """
-    scratch, q_tmp, best = _workspace(geo, signs_s, signs_e, cos_tab)
+    geo, signs_s, signs_e, grids = args
+    scratch, q_tmp, best = _workspace(signs_s, signs_e, grids)
     for i in range(p.shape[0]):
         target = (p[i, 0], p[i, 1], p[i, 2])
-        ok = solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, target, q_pref[i],
-                       scratch, q_tmp, best)
+        ok = solve_one(geo, signs_s, signs_e, grids, target, q_pref[i], scratch, q_tmp, best)
         ok_out[i] = ok
         if ok:
             _clamp_into(best, geo[2], geo[3], q_out[i])
@@ -433,16 +623,14 @@ def solve_batch(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, q_out,
 @_jit
 def _solve_on_ray(args, d, r, s, q_pref, work):  # pragma: no cover
     """:func:`solve_one` at radius ``s`` on the ray along ``d`` (length ``r``) from the shoulder."""
-    geo, signs_s, signs_e, cos_tab, sin_tab = args
+    geo, signs_s, signs_e, grids = args
     vec = geo[0]
     x = (vec[0, 0] + s * d[0] / r, vec[0, 1] + s * d[1] / r, vec[0, 2] + s * d[2] / r)
-    return solve_one(geo, signs_s, signs_e, cos_tab, sin_tab, x, q_pref, work[0], work[1],
-                     work[2])
+    return solve_one(geo, signs_s, signs_e, grids, x, q_pref, work[0], work[1], work[2])
 
 
 @_jit
-def point_batch(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, n_radii, n_bisect,
-                q_out, ok_out, radius_out):  # pragma: no cover
+def point_batch(args, p, q_pref, n_radii, n_bisect, q_out, ok_out, radius_out):  # pragma: no cover
     """The reachable point of largest radius on each shoulder->target ray.
 
     Radii from the outer workspace radius down to the inner one, ``n_radii``
@@ -453,9 +641,9 @@ def point_batch(geo, signs_s, signs_e, cos_tab, sin_tab, p, q_pref, n_radii, n_b
     ``ok_out`` (n,): False where no radius of the ray is reachable or the
     target is at the shoulder centre.
     """
+    geo = args[0]
     vec, r_range = geo[0], geo[5]
-    args = (geo, signs_s, signs_e, cos_tab, sin_tab)
-    work = _workspace(geo, signs_s, signs_e, cos_tab)
+    work = _workspace(args[1], args[2], args[3])
     best = work[2]
     kept = np.empty(5)
     for i in range(p.shape[0]):
