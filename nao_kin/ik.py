@@ -72,7 +72,8 @@ class IKResult:
     residual_m : ndarray, shape (...), m
         ``|FK(q) - p_torso|``.
     p_hand_torso : ndarray, shape (..., 3), m
-        The hand point ``FK(q)`` in the torso frame.
+        The placed point ``FK(q)`` in the torso frame: the hand point, or the
+        ``frame`` given to :func:`solve_ik`.
     """
 
     q: np.ndarray
@@ -132,19 +133,7 @@ def solve_ik(
     JointLimitError
         ``q_preferred`` outside the limits.
     """
-    if not isinstance(nao, NaoModel):
-        raise InputError(f"nao must be a NaoModel (NaoModel.load()), got {type(nao).__name__}")
-    p = as_array(p_torso, (3,), "p_torso")
-    lead = p.shape[:-1]
-    q_pref = REST_POSTURE if q_preferred is None else nao.check_arm(q_preferred)
-    try:
-        q_pref = np.broadcast_to(q_pref, lead + (4,))
-    except ValueError:
-        raise InputError(
-            f"q_preferred of shape {q_pref.shape} does not broadcast to the targets' {lead + (4,)}"
-        ) from None
-    flat_p = np.ascontiguousarray(p.reshape(-1, 3))
-    flat_pref = np.ascontiguousarray(q_pref.reshape(-1, 4))
+    flat_p, flat_pref, lead = _check_targets(nao, p_torso, q_preferred)
     geometry = arm_geometry(nao, frame)
     args = geometry.kernel_args() + (_GRIDS,)
     n = flat_p.shape[0]
@@ -174,3 +163,50 @@ def solve_ik(
         residual_m=residual.reshape(lead),
         p_hand_torso=hand.reshape(lead + (3,)),
     )
+
+
+def reachable(nao: NaoModel, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray:
+    """Whether an in-limit posture puts the point ``frame`` on each target.
+
+    The closed-form search of :func:`solve_ik` alone (no pointing, no
+    nearest point): as fast as the reachable case.
+
+    Parameters
+    ----------
+    nao : NaoModel
+    p_torso : array-like, shape (..., 3), m
+    frame : str
+        As in :func:`solve_ik`.
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+
+    Raises
+    ------
+    InputError
+        As :func:`solve_ik`.
+    """
+    flat_p, flat_pref, lead = _check_targets(nao, p_torso, None)
+    args = arm_geometry(nao, frame).kernel_args() + (_GRIDS,)
+    q = np.empty((flat_p.shape[0], 4))
+    ok = np.empty(flat_p.shape[0], dtype=np.bool_)
+    solve_batch(args, flat_p, flat_pref, q, ok)
+    return ok.reshape(lead)
+
+
+def _check_targets(nao, p_torso, q_preferred):
+    """Targets (n, 3) and preferred postures (n, 4), contiguous, and the leading shape."""
+    if not isinstance(nao, NaoModel):
+        raise InputError(f"nao must be a NaoModel (NaoModel.load()), got {type(nao).__name__}")
+    p = as_array(p_torso, (3,), "p_torso")
+    lead = p.shape[:-1]
+    q_pref = REST_POSTURE if q_preferred is None else nao.check_arm(q_preferred)
+    try:
+        q_pref = np.broadcast_to(q_pref, lead + (4,))
+    except ValueError:
+        raise InputError(
+            f"q_preferred of shape {q_pref.shape} does not broadcast to the targets' {lead + (4,)}"
+        ) from None
+    flat_p = np.ascontiguousarray(p.reshape(-1, 3))
+    return flat_p, np.ascontiguousarray(q_pref.reshape(-1, 4)), lead

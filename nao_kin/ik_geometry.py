@@ -82,17 +82,24 @@ class ArmGeometry:
     seed_p_torso: np.ndarray
 
     @classmethod
-    def from_model(cls, nao: NaoModel) -> ArmGeometry:
-        """Read the geometry off ``nao``'s hand chain and check the closed form's premises.
+    def from_model(cls, nao: NaoModel, frame: str = HAND_FRAME) -> ArmGeometry:
+        """Read the geometry off ``nao``'s chain to ``frame`` and check the closed form's premises.
+
+        ``frame`` is the point to place: the hand point (default) or any frame
+        fixed to the hand, e.g. ``"LMarker"``.
 
         Raises
         ------
         URDFError
-            If the shoulder or elbow axes do not meet, a pair is parallel, or a
-            limit lies beyond ±pi (angles are recovered with ``atan2``).
+            If ``frame`` is not moved by the four arm joints, the shoulder or
+            elbow axes do not meet, a pair is parallel, or a limit lies beyond
+            ±pi (angles are recovered with ``atan2``).
         """
-        chain = nao.chain(HAND_FRAME)
+        chain = nao.chain(frame)
         names = chain.joint_names
+        if names != tuple(nao.arm_joints):
+            raise URDFError(f"frame {frame!r} is moved by {names}, not by the arm joints "
+                            f"{nao.arm_joints}; pass a frame of the hand (LHand, LMarker)")
         R, t, w = chain.fixed_R, chain.fixed_t, chain.axes
         for k in (1, 3):
             if np.linalg.norm(t[k]) > _COINCIDE_TOL_M:
@@ -139,11 +146,12 @@ class ArmGeometry:
 _CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def arm_geometry(nao: NaoModel) -> ArmGeometry:
-    """The :class:`ArmGeometry` of ``nao``, built once per model and cached."""
-    geometry = _CACHE.get(nao)
+def arm_geometry(nao: NaoModel, frame: str = HAND_FRAME) -> ArmGeometry:
+    """The :class:`ArmGeometry` of ``nao`` for the point ``frame``, built once and cached."""
+    per_frame = _CACHE.setdefault(nao, {})
+    geometry = per_frame.get(frame)
     if geometry is None:
-        geometry = _CACHE[nao] = ArmGeometry.from_model(nao)
+        geometry = per_frame[frame] = ArmGeometry.from_model(nao, frame)
     return geometry
 
 

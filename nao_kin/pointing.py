@@ -12,10 +12,12 @@ import numpy as np
 
 from nao_kin._checks import as_array
 from nao_kin.errors import InputError
-from nao_kin.model import NaoModel
+from nao_kin.model import HAND_FRAME, NaoModel
 
 
-def pointing_angle_deg(nao: NaoModel, q_arm: object, p_torso: object) -> np.ndarray:
+def pointing_angle_deg(
+    nao: NaoModel, q_arm: object, p_torso: object, frame: str = HAND_FRAME
+) -> np.ndarray:
     """Angle between the shoulder->hand and the shoulder->target rays, in degrees.
 
     Parameters
@@ -25,6 +27,8 @@ def pointing_angle_deg(nao: NaoModel, q_arm: object, p_torso: object) -> np.ndar
         Arm postures, within the limits.
     p_torso : array-like, shape (..., 3), m
         Targets in the torso frame; broadcast against ``q_arm``'s leading axes.
+    frame : str
+        The hand's point whose ray is measured (``"LHand"``, or ``"LMarker"``).
 
     Returns
     -------
@@ -45,7 +49,7 @@ def pointing_angle_deg(nao: NaoModel, q_arm: object, p_torso: object) -> np.ndar
         raise InputError(
             f"q_arm {q.shape} and p_torso {p.shape} do not broadcast over their leading axes"
         ) from None
-    to_hand = nao.hand_position(q) - nao.shoulder_position
+    to_hand = nao.chain(frame).positions(q) - nao.shoulder_position
     to_target = p - nao.shoulder_position
     sin_ = np.linalg.norm(np.cross(to_hand, to_target), axis=-1)
     cos_ = np.einsum("...i,...i->...", to_hand, to_target)

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nao_kin import InputError, JointLimitError, NaoKinError, solve_ik
+from nao_kin import InputError, JointLimitError, NaoKinError, URDFError, solve_ik
 from nao_kin.ik import NEAREST, POINTING, REACHED, REST_POSTURE, IKResult
 from nao_kin.ik_geometry import arm_geometry
 
@@ -219,3 +219,23 @@ def test_bad_preferred_postures_raise(nao):
 def test_nao_must_be_a_model():
     with pytest.raises(InputError, match="NaoModel"):
         solve_ik("nao", [0.1, 0.1, 0.1])
+
+
+# --------------------------------------------------------------- other frames
+def test_marker_frame_round_trip(nao):
+    """Any point fixed to the hand can be placed; the marker is the one babbling observes."""
+    q0 = random_arm(nao, 5000, seed=22)
+    chain = nao.chain("LMarker")
+    p = chain.positions(q0)
+    result = solve_ik(nao, p, q_preferred=q0[::-1], frame="LMarker")
+    assert (result.status == REACHED).all()
+    assert np.linalg.norm(chain.positions(result.q) - p, axis=1).max() < EXACT_M
+    np.testing.assert_allclose(result.p_hand_torso, chain.positions(result.q), atol=1e-15)
+    assert (result.q >= nao.arm_lower).all() and (result.q <= nao.arm_upper).all()
+
+
+def test_frames_off_the_arm_are_refused(nao):
+    with pytest.raises(URDFError, match="not by the arm joints"):
+        solve_ik(nao, [0.1, 0.1, 0.1], frame="CameraBottom_optical_frame")
+    with pytest.raises(URDFError, match="no chain"):
+        solve_ik(nao, [0.1, 0.1, 0.1], frame="LFoot")
