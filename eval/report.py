@@ -26,17 +26,27 @@ def table1_findings(rows: list[Table1Row]) -> list[str]:
     fractions = sorted({r.fraction for r in rows if r.map != IK_LABEL})
     lo, hi = fractions[0], fractions[-1]
     out = []
-    parts = []
+    parts, q_fall, r_fall = [], [], []
     for label in labels:
         a, b = _find(rows, label, lo), _find(rows, label, hi)
-        verb = "falls" if _m(b, "reach_mm") < _m(a, "reach_mm") else "does not fall"
+        q_fall.append(_m(b, "quantization_mm") < _m(a, "quantization_mm"))
+        r_fall.append(_m(b, "reach_mm") < _m(a, "reach_mm"))
         parts.append(
-            f"the {label} model's reach error {verb} from {_m(a, 'reach_mm'):.1f} mm "
-            f"({lo:.0%}) to {_m(b, 'reach_mm'):.1f} mm ({hi:.0%}), its quantization error "
-            f"from {_m(a, 'quantization_mm'):.1f} to {_m(b, 'quantization_mm'):.1f} mm"
+            f"{label}: quantization {_m(a, 'quantization_mm'):.1f} -> "
+            f"{_m(b, 'quantization_mm'):.1f} mm, reach {_m(a, 'reach_mm'):.1f} -> "
+            f"{_m(b, 'reach_mm'):.1f} mm"
         )
-    out.append("**More babbling, better maps.** With more of the session to learn from, "
-               + "; ".join(parts) + ". The paper saw the same trend (its Table 1).")
+    q_text = ("falls for every map size, as in the paper's Table 1" if all(q_fall)
+              else "does not fall for every map size, unlike the paper's Table 1")
+    r_maps = [lab for lab, f in zip(labels, r_fall, strict=True) if not f]
+    r_text = ("the reach error falls too" if not r_maps else
+              f"the reach error does not fall for {', '.join(r_maps)}: with the winner "
+              "readout the posture comes from one linked output unit, and which unit wins "
+              "the links depends on more than the input map's resolution")
+    out.append(
+        f"**More babbling, better maps.** From the first {lo:.0%} to {hi:.0%} of the session ("
+        + "; ".join(parts) + f"), the paper's measure {q_text}; {r_text}."
+    )
     if len(labels) >= 2:
         small, large = _find(rows, labels[0], hi), _find(rows, labels[-1], hi)
         better = _m(large, "reach_mm") < _m(small, "reach_mm")
@@ -62,15 +72,20 @@ def table1_findings(rows: list[Table1Row]) -> list[str]:
     ik = next((r for r in rows if r.map == IK_LABEL), None)
     if ik is not None and len(labels):
         best = _find(rows, labels[-1], hi)
+        n_off = int((ik.errors.reach_mm > 1e-6).sum())
         out.append(
             f"**What the robot would do.** Run through forward kinematics, the "
             f"{labels[-1]} model's postures put the marker {_m(best, 'reach_mm'):.1f} mm from "
             f"the target on average, against a quantization error of "
             f"{_m(best, 'quantization_mm'):.1f} mm: the map's error is only part of the "
             f"story, the readout (one linked output unit) adds the rest. The analytic IK "
-            f"reaches to {_m(ik, 'reach_mm'):.2f} mm on average (exactly, up to round-off, "
-            "wherever the observed target lies within reach; the rest are noisy observations "
-            "just outside the workspace, which it points at)."
+            f"reaches to {_m(ik, 'reach_mm'):.3g} mm on average: "
+            + (f"every one of the {ik.n_test:,} observed test targets lies within reach, "
+               "and it places the marker on each up to round-off."
+               if n_off == 0 else
+               f"all but {n_off:,} of the {ik.n_test:,} observed test targets lie within "
+               "reach and get the marker placed on them up to round-off; the others are "
+               "noisy observations just outside the workspace, which it points at.")
         )
     return out
 
