@@ -165,9 +165,28 @@ class SerialChain:
         -------
         ndarray, shape (..., 4, 4)
         """
-        flat = np.ascontiguousarray(q, dtype=np.float64).reshape(-1, self.n_joints)
-        out = np.empty((flat.shape[0], 4, 4))
-        _kernels.chain_poses(
-            flat, self.fixed_R, self.fixed_t, self.axes, self.end_R, self.end_t, out
-        )
+        flat = np.asarray(q, dtype=np.float64).reshape(-1, self.n_joints)
+        n = flat.shape[0]
+        R = np.broadcast_to(self.end_R, (n, 3, 3))
+        p = np.broadcast_to(self.end_t, (n, 3))
+        for j in range(self.n_joints - 1, -1, -1):
+            M = self.fixed_R[j] @ _rotations(self.axes[j], flat[:, j])  # (n, 3, 3)
+            p = self.fixed_t[j] + (M @ p[:, :, None])[:, :, 0]
+            R = M @ R
+        out = np.zeros((n, 4, 4))
+        out[:, :3, :3] = R
+        out[:, :3, 3] = p
+        out[:, 3, 3] = 1.0
         return out.reshape(q.shape[:-1] + (4, 4))
+
+
+def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Rotation matrices about a unit ``axis`` (3,) by ``angle`` (n,), shape (n, 3, 3).
+
+    Rodrigues: ``cos(q) I + sin(q) [a]x + (1 - cos(q)) a a^T``.
+    """
+    c = np.cos(angle)[:, None, None]
+    s = np.sin(angle)[:, None, None]
+    a0, a1, a2 = axis
+    K = np.array([[0.0, -a2, a1], [a2, 0.0, -a0], [-a1, a0, 0.0]])
+    return c * np.eye(3) + s * K + (1.0 - c) * np.outer(axis, axis)
