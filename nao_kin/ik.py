@@ -42,9 +42,9 @@ STATUSES = (REACHED, POINTING, NEAREST)
 REST_POSTURE = np.array([1.40, 0.30, -1.39, -1.00])
 REST_POSTURE.setflags(write=False)
 
-#: Swivel angles sampled per target before refinement (grid step 11.25 deg), and the finer
+#: Swivel angles sampled per target before refinement (grid step 5.6 deg), and the finer
 #: grid searched when none of them is in limits.
-N_SWIVEL, N_SWIVEL_FINE = 32, 128
+N_SWIVEL, N_SWIVEL_FINE = 64, 256
 #: Radii sampled along a pointing ray (outer to inner workspace radius), then bisections.
 N_RADII, N_BISECT = 48, 32
 

@@ -63,6 +63,10 @@ class ArmGeometry:
         Smallest and largest shoulder-to-hand distance within the limits (m).
     q_radius_extremes : ndarray, shape (2, 4)
         In-limit postures at the inner and the outer radius (rad).
+    subproblems : ndarray, shape (2, 8)
+        Constants of the shoulder and elbow two-axis subproblems
+        (:func:`nao_kin.ik_swivel.two_axes`): ``w1.w2``, ``1 / ((w1.w2)^2 - 1)``,
+        ``w1 x w2``, ``1 / |w1 x w2|^2``, ``|p|^2``, ``w2.p``.
     seed_q : ndarray, shape (N_SEED_POSTURES, 4)
         Random in-limit postures (seed 0) with their hand points ``seed_p_torso``
         (m), the starts of the nearest-point search.
@@ -78,6 +82,7 @@ class ArmGeometry:
     elbow_signs: tuple[float, ...]
     radius_range_m: np.ndarray
     q_radius_extremes: np.ndarray
+    subproblems: np.ndarray
     seed_q: np.ndarray
     seed_p_torso: np.ndarray
 
@@ -131,15 +136,22 @@ class ArmGeometry:
             elbow_signs=_feasible_signs(w[2], w4p, p4, lower[3], upper[3]),
             radius_range_m=_frozen(r_range),
             q_radius_extremes=_frozen(q_ext),
+            subproblems=_frozen([_subproblem(w[0], w2p, p2), _subproblem(w[2], w4p, p4)]),
             seed_q=_frozen(seed_q),
             seed_p_torso=_frozen(chain.positions(seed_q)),
         )
 
 
     def kernel_args(self) -> tuple:
-        """``(geo, signs_s, signs_e)`` as the kernels of :mod:`nao_kin.ik_search` take them."""
-        lengths = np.array([self.upper_arm_m, self.forearm_m])
-        geo = (self.vectors, self.rotations, self.lower, self.upper, lengths, self.radius_range_m)
+        """``(geo, signs_s, signs_e)`` as the kernels of :mod:`nao_kin.ik_search` take them.
+
+        ``geo = (vectors, rotations, lower, upper, lengths, radius_range,
+        subproblems)`` as nested tuples of floats (values, not arrays, so that
+        the kernels' loops need not reload them and vectorize).
+        """
+        lengths = (self.upper_arm_m, self.forearm_m)
+        geo = tuple(_nested(a) for a in (self.vectors, self.rotations, self.lower, self.upper,
+                                         lengths, self.radius_range_m, self.subproblems))
         return geo, np.array(self.shoulder_signs), np.array(self.elbow_signs)
 
 
@@ -155,10 +167,23 @@ def arm_geometry(nao: NaoModel, frame: str = HAND_FRAME) -> ArmGeometry:
     return geometry
 
 
+def _nested(a) -> tuple | float:
+    """An array as nested tuples of Python floats."""
+    a = np.asarray(a, dtype=np.float64)
+    return float(a) if a.ndim == 0 else tuple(_nested(x) for x in a)
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     a = np.ascontiguousarray(a, dtype=np.float64)
     a.setflags(write=False)
     return a
+
+
+def _subproblem(w1: np.ndarray, w2: np.ndarray, p: np.ndarray) -> list[float]:
+    """The constants of ``Rot(w1, a) Rot(w2, b) p = q`` (see :attr:`ArmGeometry.subproblems`)."""
+    c12 = float(w1 @ w2)
+    n = np.cross(w1, w2)
+    return [c12, 1.0 / (c12 * c12 - 1.0), *n, 1.0 / float(n @ n), float(p @ p), float(w2 @ p)]
 
 
 def _feasible_signs(

@@ -34,6 +34,7 @@ from nao_kin.ik_swivel import (
     distance2,
     inline,
     margin,
+    posture,
     posture_at,
     preferred_swivel,
     swivel_frame,
@@ -82,9 +83,9 @@ def _evaluate(phi, ctx, tol):  # pragma: no cover
     at most ``tol`` (rad) outside the limits.
     """
     geo, circ, sign_s, sign_e, q_pref, q_tmp, best = ctx
-    vec, rot, lower, upper, _, _ = geo
+    vec, rot, lower, upper, _, _, _ = geo
     p, C, rho, u1, u2 = circ
-    gap = posture_at(vec, rot, p, C, rho, u1, u2, math.cos(phi), math.sin(phi),
+    gap = posture_at(vec, rot, geo[6], p, C, rho, u1, u2, math.cos(phi), math.sin(phi),
                      sign_s, sign_e, q_tmp)
     m = margin(q_tmp, lower, upper, gap)
     cost = distance2(q_tmp, q_pref)
@@ -375,27 +376,33 @@ def _fill_grid(geo, circ, signs_s, signs_e, trig, q_pref, tabs, q_tmp, best):  #
     """Postures at the swivel angles of ``trig = (cos, sin)``, every branch, into ``tabs``.
 
     ``tabs = (cost_tab, margin_tab, q_tab)``, shapes ``(n_branches, K)``
-    twice and ``(n_branches, K, 4)``. Updates ``best`` with the nearest
-    in-limit one; returns its ``(k, branch)`` or ``(-1, -1)``.
+    twice and ``(n_branches, 4, K)``; the loop over angles is branch-free and
+    vectorizes. Then updates ``best`` with the nearest in-limit posture and
+    returns its ``(k, branch)``, or ``(-1, -1)``.
     """
-    vec, rot, lower, upper, _, _ = geo
+    vec, rot, lower, upper, _, _, sub = geo
     p, C, rho, u1, u2 = circ
     cos_tab, sin_tab = trig
     cost_tab, margin_tab, q_tab = tabs
     ne = signs_e.shape[0]
+    K = cos_tab.shape[0]
+    for ib in range(cost_tab.shape[0]):
+        sign_s, sign_e = signs_s[ib // ne], signs_e[ib % ne]
+        for k in range(K):
+            q, gap = posture(vec, rot, sub, p, C, rho, u1, u2, cos_tab[k], sin_tab[k],
+                             sign_s, sign_e)
+            margin_tab[ib, k] = margin(q, lower, upper, gap)
+            cost_tab[ib, k] = distance2(q, q_pref)
+            q_tab[ib, 0, k] = q[0]
+            q_tab[ib, 1, k] = q[1]
+            q_tab[ib, 2, k] = q[2]
+            q_tab[ib, 3, k] = q[3]
     best_k, best_b = -1, -1
-    for k in range(cos_tab.shape[0]):
-        for ib in range(cost_tab.shape[0]):
-            gap = posture_at(vec, rot, p, C, rho, u1, u2, cos_tab[k], sin_tab[k],
-                             signs_s[ib // ne], signs_e[ib % ne], q_tmp)
-            m = margin(q_tmp, lower, upper, gap)
-            cost = distance2(q_tmp, q_pref)
-            cost_tab[ib, k] = cost
-            margin_tab[ib, k] = m
-            q_tab[ib, k] = q_tmp
-            if m >= -EXACT_TOL_RAD and cost < best[0]:
-                best[0] = cost
-                best[1:5] = q_tmp
+    for ib in range(cost_tab.shape[0]):
+        for k in range(K):
+            if margin_tab[ib, k] >= -EXACT_TOL_RAD and cost_tab[ib, k] < best[0]:
+                best[0] = cost_tab[ib, k]
+                best[1:5] = q_tab[ib, :, k]
                 best_k, best_b = k, ib
     return best_k, best_b
 
@@ -493,7 +500,7 @@ def _explore_crossings(geo, circ, signs_s, signs_e, q_pref, tabs, q_tmp, best): 
     for ib in range(nb):
         ctx = (geo, circ, signs_s[ib // ne], signs_e[ib % ne], q_pref, q_tmp, best)
         for k in range(K):
-            qa, qb = q_tab[ib, k], q_tab[ib, (k + 1) % K]
+            qa, qb = q_tab[ib, :, k], q_tab[ib, :, (k + 1) % K]
             if min(margin_tab[ib, k], margin_tab[ib, (k + 1) % K]) < -_NO_ROOT_MARGIN:
                 continue
             for j in range(4):
@@ -523,7 +530,7 @@ def solve_one(geo, signs_s, signs_e, grids, p, q_pref, scratch, q_tmp, best):  #
     Parameters
     ----------
     geo : tuple
-        ``(vectors, rotations, lower, upper, lengths, radius_range)`` of
+        ``(vectors, rotations, lower, upper, lengths, radius_range, subproblems)`` of
         :class:`~nao_kin.ik_geometry.ArmGeometry` (``lengths = (a, b)``).
     signs_s, signs_e : ndarray
         Allowed root branches of the shoulder and elbow subproblems.
@@ -546,14 +553,15 @@ def solve_one(geo, signs_s, signs_e, grids, p, q_pref, scratch, q_tmp, best):  #
     bool
         Whether an in-limit posture reaches ``p``.
     """
-    vec, rot, lower, upper, lengths, r_range = geo
+    vec, rot, lower, upper, lengths, r_range, _ = geo
     best[0] = np.inf
     ok, C, rho, u1, u2 = swivel_frame(vec, lengths[0], lengths[1], p)
-    dx, dy, dz = p[0] - vec[0, 0], p[1] - vec[0, 1], p[2] - vec[0, 2]
+    dx, dy, dz = p[0] - vec[0][0], p[1] - vec[0][1], p[2] - vec[0][2]
     r = math.sqrt(dx * dx + dy * dy + dz * dz)
     if not ok or r < r_range[0] - _RADIUS_MARGIN_M or r > r_range[1] + _RADIUS_MARGIN_M:
         return False
     circ = (p, C, rho, u1, u2)
+    q_pref = (q_pref[0], q_pref[1], q_pref[2], q_pref[3])  # a value: no reloads in the loops
     tabs = (scratch[0], scratch[1], scratch[2])
     best_k, best_b = _fill_grid(geo, circ, signs_s, signs_e, grids[0], q_pref, tabs, q_tmp, best)
     ne = signs_e.shape[0]
@@ -563,7 +571,7 @@ def solve_one(geo, signs_s, signs_e, grids, p, q_pref, scratch, q_tmp, best):  #
     phi_p = preferred_swivel(vec, rot, q_pref, C, u1, u2)
     best_pb, c_p, m_p = -1, np.inf, np.nan
     for ib in range(tabs[0].shape[0]):
-        gap = posture_at(vec, rot, p, C, rho, u1, u2, math.cos(phi_p), math.sin(phi_p),
+        gap = posture_at(vec, rot, geo[6], p, C, rho, u1, u2, math.cos(phi_p), math.sin(phi_p),
                          signs_s[ib // ne], signs_e[ib % ne], q_tmp)
         m = margin(q_tmp, lower, upper, gap)
         cost = distance2(q_tmp, q_pref)
@@ -598,8 +606,8 @@ def _workspace(signs_s, signs_e, grids):  # pragma: no cover
     """Scratch arrays for :func:`solve_one`: ``(scratch, q_tmp, best)``."""
     nb = signs_s.shape[0] * signs_e.shape[0]
     K, K_fine = grids[0][0].shape[0], grids[1][0].shape[0]
-    scratch = (np.empty((nb, K)), np.empty((nb, K)), np.empty((nb, K, 4)),
-               np.empty((nb, K_fine)), np.empty((nb, K_fine)), np.empty((nb, K_fine, 4)))
+    scratch = (np.empty((nb, K)), np.empty((nb, K)), np.empty((nb, 4, K)),
+               np.empty((nb, K_fine)), np.empty((nb, K_fine)), np.empty((nb, 4, K_fine)))
     return scratch, np.empty(4), np.empty(5)
 
 
@@ -625,7 +633,7 @@ def _solve_on_ray(args, d, r, s, q_pref, work):  # pragma: no cover
     """:func:`solve_one` at radius ``s`` on the ray along ``d`` (length ``r``) from the shoulder."""
     geo, signs_s, signs_e, grids = args
     vec = geo[0]
-    x = (vec[0, 0] + s * d[0] / r, vec[0, 1] + s * d[1] / r, vec[0, 2] + s * d[2] / r)
+    x = (vec[0][0] + s * d[0] / r, vec[0][1] + s * d[1] / r, vec[0][2] + s * d[2] / r)
     return solve_one(geo, signs_s, signs_e, grids, x, q_pref, work[0], work[1], work[2])
 
 
@@ -647,7 +655,7 @@ def point_batch(args, p, q_pref, n_radii, n_bisect, q_out, ok_out, radius_out): 
     best = work[2]
     kept = np.empty(5)
     for i in range(p.shape[0]):
-        d = (p[i, 0] - vec[0, 0], p[i, 1] - vec[0, 1], p[i, 2] - vec[0, 2])
+        d = (p[i, 0] - vec[0][0], p[i, 1] - vec[0][1], p[i, 2] - vec[0][2])
         r = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         ok_out[i] = False
         if r == 0.0:

@@ -1,0 +1,130 @@
+"""Arm IK: the batched closed form against damped least squares on Pinocchio with restarts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from eval.bench._core import BenchRow, best_time_s
+from nao_kin import NaoModel, solve_ik
+
+NAME = "ik"
+GOAL_RATE = 100_000
+GOAL_RATIO = 100.0
+#: A target counts as reached below this error (m), for both solvers.
+SUCCESS_M = 1e-3
+
+#: The damped-least-squares baseline: damping (m), iterations per start, starts, stop (m),
+#: largest joint step (rad).
+DLS_DAMPING, DLS_ITERATIONS, DLS_STARTS, DLS_TOL_M, DLS_MAX_STEP = 1e-2, 100, 5, 1e-6, 0.5
+
+
+class DampedLeastSquares:
+    """The obvious alternative: per target, iterate ``dq = J^T (J J^T + l^2 I)^-1 e``.
+
+    Each iteration calls Pinocchio's ``forwardKinematics``,
+    ``updateFramePlacement`` and ``computeFrameJacobian`` on the hand frame;
+    the step is clipped to :data:`DLS_MAX_STEP` and the posture to the limits.
+    Up to :data:`DLS_STARTS` starts, uniform within the limits (seeded),
+    until the error is below :data:`DLS_TOL_M`; the best start wins.
+    """
+
+    def __init__(self, nao: NaoModel, seed: int = 0):
+        self.nao = nao
+        self.model = nao.model
+        self.data = nao.model.createData()
+        self.fid = self.model.getFrameId("LHand")
+        joints = [self.model.joints[self.model.getJointId(n)] for n in nao.arm_joints]
+        self.idx_q = [j.idx_q for j in joints]
+        self.idx_v = [j.idx_v for j in joints]
+        self.rng = np.random.default_rng(seed)
+
+    def _error(self, q_full: np.ndarray, p_torso: np.ndarray) -> np.ndarray:
+        pin.forwardKinematics(self.model, self.data, q_full)
+        return p_torso - pin.updateFramePlacement(self.model, self.data, self.fid).translation
+
+    def solve(self, p_torso: np.ndarray) -> tuple[np.ndarray, float, int]:
+        """Posture (4,), final error (m) and iterations spent for one target (3,)."""
+        lo, hi = self.nao.arm_lower, self.nao.arm_upper
+        q_full = np.zeros(self.model.nq)
+        best_q, best_err, spent = None, np.inf, 0
+        for _ in range(DLS_STARTS):
+            q = self.rng.uniform(lo, hi)
+            for _ in range(DLS_ITERATIONS):
+                q_full[self.idx_q] = q
+                e = self._error(q_full, p_torso)
+                if np.linalg.norm(e) < DLS_TOL_M:
+                    break
+                J = pin.computeFrameJacobian(
+                    self.model, self.data, q_full, self.fid, pin.LOCAL_WORLD_ALIGNED
+                )[:3, self.idx_v]
+                dq = J.T @ np.linalg.solve(J @ J.T + DLS_DAMPING**2 * np.eye(3), e)
+                dq *= min(1.0, DLS_MAX_STEP / max(np.abs(dq).max(), 1e-300))
+                q = np.clip(q + dq, lo, hi)
+                spent += 1
+            q_full[self.idx_q] = q
+            err = float(np.linalg.norm(self._error(q_full, p_torso)))
+            if err < best_err:
+                best_q, best_err = q, err
+            if best_err < DLS_TOL_M:
+                break
+        return best_q, best_err, spent
+
+
+def run(quick: bool = False) -> list[BenchRow]:
+    """Time IK on hand points of random in-limit postures: all batched, a subset by DLS."""
+    nao = NaoModel.load()
+    n, n_loop, n_point = (2_000, 20, 20) if quick else (100_000, 200, 500)
+    rng = np.random.default_rng(0)
+    q0 = rng.uniform(nao.arm_lower, nao.arm_upper, (n, 4))
+    p = nao.hand_position(q0)
+    solve_ik(nao, p[:10])  # compile / load the numba cache outside the timing
+    t_ours = best_time_s(lambda: solve_ik(nao, p), repeat=3)
+    ours = solve_ik(nao, p)
+    ours_ok = ours.residual_m < SUCCESS_M
+
+    dls = DampedLeastSquares(nao, seed=1)
+    runs = []
+
+    def loop():
+        runs.clear()
+        runs.extend(dls.solve(target) for target in p[:n_loop])
+
+    t_loop = best_time_s(loop, repeat=1)
+    dls_err = np.array([r[1] for r in runs])
+    dls_ok = dls_err < SUCCESS_M
+
+    # beside it, the out-of-reach path: rays through reachable points, 1.5 times as far
+    p_far = nao.shoulder_position + 1.5 * (p[:n_point] - nao.shoulder_position)
+    solve_ik(nao, p_far[:2])
+    t_point = best_time_s(lambda: solve_ik(nao, p_far), repeat=1)
+
+    ours_rate, base_rate = n / t_ours, n_loop / t_loop
+    success_ours = float(ours_ok.mean())
+    success_ours_subset = float(ours_ok[:n_loop].mean())
+    success_dls = float(dls_ok.mean())
+    return [
+        BenchRow(
+            name="arm IK (reachable)",
+            unit="targets",
+            ours="closed form on the swivel circle, batched (numba, 1 core)",
+            ours_per_s=ours_rate,
+            baseline=f"Pinocchio damped least squares, <= {DLS_STARTS} random starts",
+            baseline_per_s=base_rate,
+            goal=f">= {GOAL_RATE:.0e}/s, >= {GOAL_RATIO:.0f}x, success >= DLS",
+            goal_met=bool(ours_rate >= GOAL_RATE and ours_rate / base_rate >= GOAL_RATIO
+                          and success_ours_subset >= success_dls),
+            extra={
+                "n_batched": n,
+                "n_dls": n_loop,
+                "success_threshold_m": SUCCESS_M,
+                "success_ours": success_ours,
+                "success_ours_on_dls_subset": success_ours_subset,
+                "success_dls": success_dls,
+                "max_error_ours_m": float(ours.residual_m.max()),
+                "median_error_dls_m": float(np.median(dls_err)),
+                "dls_iterations_per_target": float(np.mean([r[2] for r in runs])),
+                "pointing_targets_per_s": n_point / t_point,
+            },
+        )
+    ]
