@@ -25,8 +25,9 @@ from nao_kin._checks import as_array
 from nao_kin.errors import InputError
 from nao_kin.ik_geometry import arm_geometry
 from nao_kin.ik_nearest import nearest_postures
-from nao_kin.ik_search import point_batch, solve_batch
+from nao_kin.ik_search import solve_batch
 from nao_kin.model import HAND_FRAME, NaoModel
+from nao_kin.pointing import point_batch
 
 #: Status of a target the hand point reaches (residual at round-off, < 1e-9 m).
 REACHED = "reached"
