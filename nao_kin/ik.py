@@ -39,7 +39,8 @@ NEAREST = "nearest"
 STATUSES = (REACHED, POINTING, NEAREST)
 
 #: Default preferred posture [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll] (rad):
-#: the arm hanging beside the body, elbow bent, close to Aldebaran's StandInit posture.
+#: the arm down and slightly forward (pitch 80 deg), out from the body (roll 17 deg), the
+#: elbow bent by 57 deg: a relaxed stance, within the limits.
 REST_POSTURE = np.array([1.40, 0.30, -1.39, -1.00])
 REST_POSTURE.setflags(write=False)
 
