@@ -4,21 +4,28 @@ For each target the in-limit solutions form arcs of the swivel circle
 (:mod:`nao_kin.ik_swivel`). :func:`solve_one` picks the one closest to the
 preferred posture, ``min |q - q_pref|^2`` over the in-limit arcs:
 
-1. a grid of ``K`` swivel angles, every allowed root branch, each posture
-   exact; the in-limit ones are scored by ``|q - q_pref|^2``;
-2. around the best sample (two grid steps wide): if a grid neighbour outside
+1. a grid of ``K`` swivel angles (a branch-free loop that vectorizes), every
+   allowed root branch, each posture exact, and the angle of ``q_pref``'s own
+   elbow (so that ``q_pref`` comes back when it reaches ``p``: tracking); the
+   in-limit ones are scored by ``|q - q_pref|^2``;
+2. around the best one (two grid steps wide): if a grid neighbour outside
    the limits has a lower cost, the minimum is on the arc's end, found by
    Illinois root finding on the signed margin to the limits (to 1e-13 rad,
    keeping the in-limit side); otherwise bounded Brent minimization of
    ``cost + penalty * violation``, which hands over to the same end search as
-   soon as it meets a cheaper posture outside the limits;
-3. when no grid sample is in limits every arc is shorter than the grid step
-   (targets near the workspace boundary, postures on limits): Brent on the
-   violation from its local minima, to 1e-7 rad, then golden sections to 1e-15,
-   accepting postures within :data:`FEASIBLE_TOL_RAD` of the limits (clamped
-   onto them), then step 2 there for an exactly in-limit one.
+   soon as it meets a cheaper posture outside the limits
+   (:func:`nao_kin.ik_refine.minimize_cost`); then the local maxima of the
+   margin just outside the limits that are cheaper are explored for arcs
+   shorter than the grid step (:func:`_explore_maxima`);
+3. when no grid posture is in limits, every arc is shorter than the grid step
+   (targets on the workspace's boundary, e.g. made by postures with two or
+   three joints on limits, where the arc is one point): a finer grid, then
+   every crossing of a joint with a limit between two of its samples
+   (:func:`_explore_crossings`) and the margin's local maxima, accepting
+   postures within :data:`~nao_kin.ik_refine.FEASIBLE_TOL_RAD` of the limits
+   (clamped onto them).
 
-Steps 2 and 3 are the local searches of :mod:`nao_kin.ik_refine`.
+The local searches are in :mod:`nao_kin.ik_refine`.
 """
 
 from __future__ import annotations
