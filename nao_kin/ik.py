@@ -104,8 +104,8 @@ def solve_ik(
     degree of freedom, the elbow's swivel about the shoulder->target line, is
     resolved by the joint-space criterion: the in-limit posture nearest to
     ``q_preferred`` (Euclidean distance in rad), searched over the whole
-    swivel circle (32 samples and Brent refinement; the global choice is
-    exact up to near-ties between distant arcs).
+    swivel circle (64 samples, then local refinement; global up to arcs
+    narrower than the sample step next to wider ones, see ``docs/ik.md``).
 
     Parameters
     ----------
@@ -134,10 +134,12 @@ def solve_ik(
         or not broadcasting; ``nao`` not a :class:`NaoModel`.
     JointLimitError
         ``q_preferred`` outside the limits.
+    URDFError
+        ``frame`` unknown, or not moved by the four arm joints.
     """
     flat_p, flat_pref, lead = _check_targets(nao, p_torso, q_preferred)
     geometry = arm_geometry(nao, frame)
-    args = geometry.kernel_args() + (_GRIDS,)
+    args = geometry.kernel_args + (_GRIDS,)
     n = flat_p.shape[0]
     q = np.empty((n, 4))
     reached = np.empty(n, dtype=np.bool_)
@@ -190,7 +192,7 @@ def reachable(nao: NaoModel, p_torso: object, frame: str = HAND_FRAME) -> np.nda
         As :func:`solve_ik`.
     """
     flat_p, flat_pref, lead = _check_targets(nao, p_torso, None)
-    args = arm_geometry(nao, frame).kernel_args() + (_GRIDS,)
+    args = arm_geometry(nao, frame).kernel_args + (_GRIDS,)
     q = np.empty((flat_p.shape[0], 4))
     ok = np.empty(flat_p.shape[0], dtype=np.bool_)
     solve_batch(args, flat_p, flat_pref, q, ok)

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import weakref
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -142,6 +143,7 @@ class ArmGeometry:
         )
 
 
+    @cached_property
     def kernel_args(self) -> tuple:
         """``(geo, signs_s, signs_e)`` as the kernels of :mod:`nao_kin.ik_search` take them.
 
