@@ -28,6 +28,12 @@ def test_fk_quick_rows():
     assert "hand FK" in table and "x" in table
 
 
+@pytest.mark.parametrize("name", ["babbling", "ik"])
+def test_quick_rows_of_other_benchmarks(name):
+    rows = run_all([name], quick=True)
+    assert rows and all(r.ours_per_s > 0 and r.baseline_per_s > 0 for r in rows)
+
+
 def test_unknown_benchmark_is_a_clear_error():
     with pytest.raises(EvalInputError, match="unknown benchmark"):
         run_all(["nope"])
