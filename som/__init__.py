@@ -26,6 +26,7 @@ from som.errors import (
     UnlinkedUnitError,
 )
 from som.grid import Grid
+from som.growth import grow_association, grow_map
 from som.hebbian import HebbianAssociation
 from som.io import load
 from som.map import SelfOrganizingMap
@@ -46,5 +47,7 @@ __all__ = [
     "Standardizer",
     "UnlinkedUnitError",
     "annealed",
+    "grow_association",
+    "grow_map",
     "load",
 ]
