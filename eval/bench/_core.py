@@ -43,6 +43,28 @@ class BenchRow:
     goal_met: bool
     extra: dict = field(default_factory=dict)
 
+    @classmethod
+    def with_rate_goal(
+        cls,
+        *,
+        min_rate: float,
+        min_ratio: float,
+        extra: dict | None = None,
+        **fields: object,
+    ) -> BenchRow:
+        """A row whose goal is ``ours_per_s >= min_rate`` and ``ratio >= min_ratio``.
+
+        ``fields`` are the other attributes (``name``, ``unit``, ``ours``,
+        ``ours_per_s``, ``baseline``, ``baseline_per_s``).
+        """
+        ours, base = float(fields["ours_per_s"]), float(fields["baseline_per_s"])
+        return cls(
+            goal=f">= {min_rate:.0e}/s and >= {min_ratio:.0f}x",
+            goal_met=bool(ours >= min_rate and ours / base >= min_ratio),
+            extra=dict(extra or {}),
+            **fields,
+        )
+
     @property
     def ratio(self) -> float:
         """How many times faster our path is than the baseline."""

@@ -49,15 +49,15 @@ def run(quick: bool = False) -> list[BenchRow]:
     max_diff = float(np.abs(ref.marker_est_m[det] - frames_loop.marker_est_m[det]).max())
     ours, base = n / t_ours, n_loop / t_loop
     return [
-        BenchRow(
+        BenchRow.with_rate_goal(
             name="babbling session",
             unit="frames",
             ours="vectorized FK + numba head-tracking loop",
             ours_per_s=ours,
             baseline="per-frame Pinocchio pipeline",
             baseline_per_s=base,
-            goal=f">= {GOAL_RATE:.0e}/s and >= {GOAL_RATIO:.0f}x",
-            goal_met=bool(ours >= GOAL_RATE and ours / base >= GOAL_RATIO),
+            min_rate=GOAL_RATE,
+            min_ratio=GOAL_RATIO,
             extra={
                 "n_frames": n,
                 "session_s": t_ours,

@@ -37,15 +37,15 @@ def run(quick: bool = False) -> list[BenchRow]:
     max_diff = float(np.abs(nao.hand_position(q[:n_loop]) - pinocchio_loop(nao, q_full)).max())
     ours, base = n / t_ours, n_loop / t_loop
     return [
-        BenchRow(
+        BenchRow.with_rate_goal(
             name="hand FK",
             unit="samples",
             ours="batched closed form from the Pinocchio model (numba, 1 core)",
             ours_per_s=ours,
             baseline="per-sample Pinocchio forwardKinematics loop",
             baseline_per_s=base,
-            goal=f">= {GOAL_RATE:.0e}/s and >= {GOAL_RATIO:.0f}x",
-            goal_met=bool(ours >= GOAL_RATE and ours / base >= GOAL_RATIO),
+            min_rate=GOAL_RATE,
+            min_ratio=GOAL_RATIO,
             extra={"n_batched": n, "n_loop": n_loop, "max_abs_diff_m": max_diff},
         )
     ]
