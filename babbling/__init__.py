@@ -20,6 +20,7 @@ from babbling.errors import (
     SchemaVersionError,
 )
 from babbling.frames import Frames
+from babbling.goal import GoalBabbling, GoalRollout
 from babbling.io import SCHEMA_VERSION, load, read_metadata, save
 from babbling.observation import FrameStatus, Observation, ObservationNoise, Observer
 from babbling.session import babble
@@ -48,6 +49,8 @@ __all__ = [
     "ForeignFileError",
     "FrameStatus",
     "Frames",
+    "GoalBabbling",
+    "GoalRollout",
     "Observation",
     "ObservationConfig",
     "ObservationNoise",
