@@ -81,17 +81,26 @@ def first_outside(q, lower, upper, tol):  # pragma: no cover - jitted
 _BLOCK = 256
 
 
+#: Joint kinds for :func:`chain_positions`: rotation about x, y or z with no fixed
+#: rotation in the placement (the common URDF case), or anything else.
+KIND_X, KIND_Y, KIND_Z, KIND_GENERAL = 0, 1, 2, 3
+
+
 @numba.njit(cache=True, fastmath=True)
-def chain_positions(qT, fixed_R, fixed_t, axes, end_t, out):  # pragma: no cover - jitted
+def chain_positions(qT, kinds, fixed_R, fixed_t, axes, end_t, out):  # pragma: no cover - jitted
     """End-point positions of a chain for every column of ``qT``.
 
     Works on blocks of samples, joint by joint, so that the inner loop runs
-    over samples and vectorizes.
+    over samples and vectorizes; joints about a coordinate axis with an
+    unrotated placement (``kinds`` 0, 1, 2) take a loop with just the two
+    coordinates that move, others the general Rodrigues form.
 
     Parameters
     ----------
     qT : ndarray, shape (k, n), C-contiguous
         Joint angles, one column per sample (transposed for contiguous access).
+    kinds : ndarray of int64, shape (k,)
+        :data:`KIND_X`, :data:`KIND_Y`, :data:`KIND_Z` or :data:`KIND_GENERAL`.
     fixed_R : ndarray, shape (k, 3, 3)
     fixed_t, axes : ndarray, shape (k, 3)
     end_t : ndarray, shape (3,)
@@ -110,21 +119,44 @@ def chain_positions(qT, fixed_R, fixed_t, axes, end_t, out):  # pragma: no cover
         for j in range(k - 1, -1, -1):
             a0, a1, a2 = axes[j, 0], axes[j, 1], axes[j, 2]
             t0, t1, t2 = fixed_t[j, 0], fixed_t[j, 1], fixed_t[j, 2]
-            R = fixed_R[j]
-            R00, R01, R02 = R[0, 0], R[0, 1], R[0, 2]
-            R10, R11, R12 = R[1, 0], R[1, 1], R[1, 2]
-            R20, R21, R22 = R[2, 0], R[2, 1], R[2, 2]
-            for i in range(m):
-                s, c = sincos(qT[j, b0 + i])
-                x0, x1, x2 = v0[i], v1[i], v2[i]
-                # Rodrigues: Rot(a, q) x = c x + s (a x x) + (1 - c)(a . x) a
-                d = (a0 * x0 + a1 * x1 + a2 * x2) * (1.0 - c)
-                w0 = c * x0 + s * (a1 * x2 - a2 * x1) + d * a0
-                w1 = c * x1 + s * (a2 * x0 - a0 * x2) + d * a1
-                w2 = c * x2 + s * (a0 * x1 - a1 * x0) + d * a2
-                v0[i] = t0 + R00 * w0 + R01 * w1 + R02 * w2
-                v1[i] = t1 + R10 * w0 + R11 * w1 + R12 * w2
-                v2[i] = t2 + R20 * w0 + R21 * w1 + R22 * w2
+            kind = kinds[j]
+            if kind == KIND_X:  # (x, y, z) -> (x, c y - s z, s y + c z), s signed by the axis
+                for i in range(m):
+                    s, c = sincos(a0 * qT[j, b0 + i])
+                    x1, x2 = v1[i], v2[i]
+                    v0[i] += t0
+                    v1[i] = t1 + c * x1 - s * x2
+                    v2[i] = t2 + s * x1 + c * x2
+            elif kind == KIND_Y:
+                for i in range(m):
+                    s, c = sincos(a1 * qT[j, b0 + i])
+                    x0, x2 = v0[i], v2[i]
+                    v0[i] = t0 + c * x0 + s * x2
+                    v1[i] += t1
+                    v2[i] = t2 + c * x2 - s * x0
+            elif kind == KIND_Z:
+                for i in range(m):
+                    s, c = sincos(a2 * qT[j, b0 + i])
+                    x0, x1 = v0[i], v1[i]
+                    v0[i] = t0 + c * x0 - s * x1
+                    v1[i] = t1 + s * x0 + c * x1
+                    v2[i] += t2
+            else:
+                R = fixed_R[j]
+                R00, R01, R02 = R[0, 0], R[0, 1], R[0, 2]
+                R10, R11, R12 = R[1, 0], R[1, 1], R[1, 2]
+                R20, R21, R22 = R[2, 0], R[2, 1], R[2, 2]
+                for i in range(m):
+                    s, c = sincos(qT[j, b0 + i])
+                    x0, x1, x2 = v0[i], v1[i], v2[i]
+                    # Rodrigues: Rot(a, q) x = c x + s (a x x) + (1 - c)(a . x) a
+                    d = (a0 * x0 + a1 * x1 + a2 * x2) * (1.0 - c)
+                    w0 = c * x0 + s * (a1 * x2 - a2 * x1) + d * a0
+                    w1 = c * x1 + s * (a2 * x0 - a0 * x2) + d * a1
+                    w2 = c * x2 + s * (a0 * x1 - a1 * x0) + d * a2
+                    v0[i] = t0 + R00 * w0 + R01 * w1 + R02 * w2
+                    v1[i] = t1 + R10 * w0 + R11 * w1 + R12 * w2
+                    v2[i] = t2 + R20 * w0 + R21 * w1 + R22 * w2
         for i in range(m):
             out[b0 + i, 0] = v0[i]
             out[b0 + i, 1] = v1[i]

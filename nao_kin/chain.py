@@ -55,6 +55,9 @@ class SerialChain:
     end_R : ndarray, shape (3, 3)
     end_t : ndarray, shape (3,)
         The end frame in the last active joint's frame (m).
+    kinds : ndarray of int64, shape (n,)
+        Derived on construction (any value passed is recomputed): which
+        joints the position kernel may treat as plain x/y/z rotations.
     """
 
     joint_names: tuple[str, ...]
@@ -64,6 +67,17 @@ class SerialChain:
     axes: np.ndarray
     end_R: np.ndarray
     end_t: np.ndarray
+    kinds: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        # per joint, the kernel's fast case: about x, y or z with an unrotated placement
+        kinds = np.full(len(self.joint_names), _kernels.KIND_GENERAL, dtype=np.int64)
+        for j in range(len(self.joint_names)):
+            k = int(np.argmax(np.abs(self.axes[j])))
+            aligned = abs(abs(self.axes[j, k]) - 1.0) < 1e-15
+            if aligned and np.array_equal(self.fixed_R[j], np.eye(3)):
+                kinds[j] = k
+        object.__setattr__(self, "kinds", kinds)
 
     @classmethod
     def from_model(
@@ -151,7 +165,9 @@ class SerialChain:
         ndarray, shape (n, 3), m
         """
         out = np.empty((qT.shape[1], 3))
-        _kernels.chain_positions(qT, self.fixed_R, self.fixed_t, self.axes, self.end_t, out)
+        _kernels.chain_positions(
+            qT, self.kinds, self.fixed_R, self.fixed_t, self.axes, self.end_t, out
+        )
         return out
 
     def poses(self, q: np.ndarray) -> np.ndarray:

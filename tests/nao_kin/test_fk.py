@@ -127,3 +127,27 @@ def test_load_is_deterministic_and_independent():
     a, b = NaoModel.load(), NaoModel.load()
     q = np.array([0.3, 0.2, -1.0, -0.5])
     np.testing.assert_array_equal(a.hand_position(q), b.hand_position(q))
+
+
+def test_general_chain_positions_match_poses():
+    # a chain with rotated placements and unaligned axes takes the kernel's general path;
+    # the numpy pose product is an independent implementation of the same chain
+    from scipy.spatial.transform import Rotation
+
+    from nao_kin import SerialChain
+
+    rng = np.random.default_rng(11)
+    k = 5
+    axes = rng.normal(size=(k, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    axes[1] = [0.0, -1.0, 0.0]  # one aligned axis (negative), one unrotated placement
+    fixed_R = Rotation.random(k, random_state=3).as_matrix()
+    fixed_R[1] = np.eye(3)
+    chain = SerialChain(
+        joint_names=tuple(f"j{i}" for i in range(k)), end_frame="tip",
+        fixed_R=fixed_R, fixed_t=rng.normal(size=(k, 3)), axes=axes,
+        end_R=Rotation.random(random_state=4).as_matrix(), end_t=rng.normal(size=3),
+    )
+    assert chain.kinds.tolist() == [3, 1, 3, 3, 3]
+    q = rng.uniform(-3, 3, (2000, k))
+    np.testing.assert_allclose(chain.positions(q), chain.poses(q)[:, :3, 3], atol=1e-12)
