@@ -1,0 +1,133 @@
+"""Parameter sweeps: every cell of a grid babbled, trained and evaluated, resumable, anywhere.
+
+>>> grid = SweepGrid(maps="5x5,15x15", minutes="1,4,16,40", seeds="0-2")  # doctest: +SKIP
+>>> result = run_sweep(grid, "results/", engine=JoblibEngine(2))         # doctest: +SKIP
+>>> write_report(ResultsStore("results/").read(result.keys), "results/_report")  # doctest: +SKIP
+
+The pieces, one module each:
+
+- :mod:`eval.sweep_grid`: the axes (:class:`SweepGrid`), the cells and their keys (:class:`Cell`);
+- :mod:`eval.sweep_cell`: one cell in a worker (:func:`run_cell`);
+- :mod:`eval.sweep_store`: the Parquet results folder (:class:`ResultsStore`);
+- :mod:`eval.sweep_engine`: joblib or Dask (:class:`JoblibEngine`, :class:`DaskEngine`);
+- :mod:`eval.sweep_report`: learning curves with 95% confidence intervals over seeds.
+
+See ``docs/sweep.md``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from eval.progress import Progress, status
+from eval.sweep_cell import CellError, run_cell, warm_up
+from eval.sweep_engine import DaskEngine, JoblibEngine, make_engine
+from eval.sweep_grid import SWEEP_VERSION, Cell, SweepGrid
+from eval.sweep_report import CurvePoint, learning_curves, to_csv, to_markdown, write_report
+from eval.sweep_store import SCHEMA, ResultsStore
+
+__all__ = [
+    "SCHEMA",
+    "SWEEP_VERSION",
+    "Cell",
+    "CellError",
+    "CurvePoint",
+    "DaskEngine",
+    "JoblibEngine",
+    "ResultsStore",
+    "SweepGrid",
+    "SweepResult",
+    "learning_curves",
+    "make_engine",
+    "run_cell",
+    "run_sweep",
+    "to_csv",
+    "to_markdown",
+    "warm_up",
+    "write_report",
+]
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """What a sweep did.
+
+    Attributes
+    ----------
+    keys : tuple of str
+        Keys of every cell of the grid, in the grid's order.
+    n_skipped : int
+        Cells found in the store at the start.
+    n_run : int
+        Cells run and written by this call.
+    elapsed_s : float
+        Wall-clock time of the run, the engine's start-up included.
+    store : ResultsStore
+    """
+
+    keys: tuple[str, ...]
+    n_skipped: int
+    n_run: int
+    elapsed_s: float
+    store: ResultsStore
+
+    @property
+    def complete(self) -> bool:
+        """Whether every cell of the grid is in the store."""
+        return self.n_skipped + self.n_run == len(self.keys)
+
+
+def run_sweep(
+    grid: SweepGrid,
+    store: str | Path | ResultsStore,
+    *,
+    engine: JoblibEngine | DaskEngine | None = None,
+    progress: bool = True,
+    on_cell: Callable[[dict], None] | None = None,
+) -> SweepResult:
+    """Run the cells of ``grid`` that are not in ``store`` yet, writing each as it finishes.
+
+    Parameters
+    ----------
+    grid : SweepGrid
+    store : str, Path or ResultsStore
+        The results folder (created if missing).
+    engine : JoblibEngine or DaskEngine, optional
+        Where the cells run (default: this process).
+    progress : bool
+        Draw a progress bar with an ETA on stderr.
+    on_cell : callable, optional
+        Called with each row after it is written (e.g. to stop early).
+
+    Returns
+    -------
+    SweepResult
+
+    Raises
+    ------
+    CellError
+        If a cell fails; the cells finished before it stay in the store.
+    """
+    t0 = time.perf_counter()
+    store = store if isinstance(store, ResultsStore) else ResultsStore(store)
+    engine = JoblibEngine(1) if engine is None else engine
+    cells = grid.cells()
+    done = store.keys()
+    todo = [c for c in cells if c.key not in done]
+    n_skipped = len(cells) - len(todo)
+    status(f"sweep: {len(cells)} cells, {n_skipped} already in {store.path}, {len(todo)} to run "
+           f"({engine.describe()})", enabled=progress)
+    n_run = 0
+    if todo:
+        with engine, Progress(len(todo), "sweep", enabled=progress) as bar:
+            for row in engine.map_unordered(run_cell, todo):
+                store.write(row)
+                n_run += 1
+                bar.update()
+                if on_cell is not None:
+                    on_cell(row)
+    return SweepResult(tuple(c.key for c in cells), n_skipped, n_run,
+                       time.perf_counter() - t0, store)

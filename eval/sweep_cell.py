@@ -1,0 +1,138 @@
+"""Running one cell of a sweep, in whatever process the engine chose: babble, train, evaluate.
+
+The worker builds what it needs itself (the Pinocchio model through
+:func:`babbling.config.default_model`, the sessions) and keeps it between
+cells: nothing but the :class:`~eval.sweep_grid.Cell` (plain values) goes
+in and nothing but a dict of plain values comes out. The sessions are cached
+per process (a few training sessions, every test session seen); the cache
+changes the timings, never the numbers.
+
+Seeds: the cell's seed gives three child seeds (numpy's SeedSequence), for
+the training session, the test session and the models. The test session thus
+depends on the seed, its strategy, the noise level and its length only: every
+cell of the same seed is measured on the same targets, which the training
+session (another stream) never saw.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.metadata
+import os
+import socket
+import time
+from datetime import datetime, timezone
+
+from babbling import BabblingConfig, BabblingDataset, ObservationConfig, babble
+from babbling.config import default_model
+from eval.errors import EvalError
+from eval.metrics import METRICS, model_errors
+from eval.sweep_grid import Cell
+from eval.training import child_seeds, train_pair
+from som.readout import READOUTS
+
+
+class CellError(EvalError):
+    """A cell failed; the message names the cell and the original error."""
+
+
+def package_version() -> str:
+    """The installed nao-pointing version (``"unknown"`` when run from a bare checkout)."""
+    try:
+        return importlib.metadata.version("nao-pointing")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def _babble(minutes: float, seed: int, strategy: str, noise_px: float) -> BabblingDataset:
+    config = BabblingConfig(observation=ObservationConfig(corner_noise_px=noise_px))
+    return babble(minutes, seed=seed, strategy=strategy, config=config, model=default_model())
+
+
+#: Training sessions: neighbouring cells (other maps, readouts, fractions) share one.
+_train_session = functools.lru_cache(maxsize=2)(_babble)
+#: Test sessions: one per (length, seed, strategy, noise), reused by every cell of the seed.
+_test_session = functools.lru_cache(maxsize=16)(_babble)
+
+
+def cell_seeds(seed: int) -> tuple[int, int, int]:
+    """``(training session, test session, models)`` seeds of a cell's seed."""
+    s_train, s_test, s_model = child_seeds(seed, 3)
+    return s_train, s_test, s_model
+
+
+def run_cell(cell: Cell) -> dict:
+    """Babble, train and evaluate one cell; the store's row.
+
+    Parameters
+    ----------
+    cell : Cell
+
+    Returns
+    -------
+    dict
+        The cell's config (its fields and ``key``, ``sweep_version``,
+        ``rows``, ``cols``, ``config_json``), the sizes (``n_train``,
+        ``n_test``), each metric's ``_mean``, ``_sd`` and ``_n`` on the test
+        session, the timings (``babble_s``, ``train_s``, ``eval_s``,
+        ``cell_s``) and where and when it ran (``worker``,
+        ``finished_utc``, ``package_version``); see ``docs/sweep.md``.
+
+    Raises
+    ------
+    CellError
+        If any step fails; the message names the cell.
+    """
+    try:
+        return _run(cell)
+    except Exception as exc:
+        raise CellError(f"cell {cell.key[:12]} ({cell.label()}) failed: "
+                        f"{type(exc).__name__}: {exc}") from exc
+
+
+def _run(cell: Cell) -> dict:
+    t0 = time.perf_counter()
+    s_train, s_test, s_model = cell_seeds(cell.seed)
+    session = _train_session(cell.minutes, s_train, cell.strategy, cell.noise_px)
+    train = session if cell.fraction == 1.0 else session.first_fraction(cell.fraction)
+    test = _test_session(cell.test_minutes, s_test, cell.test_strategy, cell.noise_px)
+    X, Y, X_test = train.X, train.Y, test.X
+    t1 = time.perf_counter()
+    rows, cols = cell.shape
+    model = train_pair(X, Y, rows, cols, seed=s_model, n_iterations=cell.iterations,
+                       association_options={"readout": cell.readout})
+    t2 = time.perf_counter()
+    summaries = model_errors(default_model(), model, X_test).summaries()
+    t3 = time.perf_counter()
+    row = {"key": cell.key, **cell.to_dict(), "rows": rows, "cols": cols,
+           "n_train": int(X.shape[0]), "n_test": int(X_test.shape[0])}
+    for name in METRICS:
+        s = summaries[name]
+        row.update({f"{name}_mean": s.mean, f"{name}_sd": s.sd, f"{name}_n": s.n})
+    row.update({
+        "babble_s": t1 - t0, "train_s": t2 - t1, "eval_s": t3 - t2, "cell_s": t3 - t0,
+        "worker": f"{socket.gethostname()}:{os.getpid()}",
+        "finished_utc": datetime.now(timezone.utc),
+        "package_version": package_version(),
+        "config_json": cell.canonical_json(),
+    })
+    return row
+
+
+def warm_up() -> dict:
+    """Build the model and load the compiled kernels in this process (before timing).
+
+    Runs a tiny cell per readout (3x3 maps, a few seconds of babbling, 200 iterations),
+    so that numba loads its on-disk cache (or compiles) now rather than in
+    the first real cell.
+
+    Returns
+    -------
+    dict
+        ``{"pid": ..., "version": ...}`` of this process.
+    """
+    for readout in READOUTS:
+        run_cell(Cell(map="3x3", minutes=0.1, fraction=1.0, strategy="random_targets",
+                      readout=readout, noise_px=0.3, seed=0, iterations=200, test_minutes=0.1,
+                      test_strategy="random_targets"))
+    return {"pid": os.getpid(), "version": package_version()}

@@ -1,0 +1,169 @@
+"""Where the cells run: joblib on this machine, or a Dask distributed cluster.
+
+An engine is a context manager (``with engine:`` starts and stops its
+workers) with ``map_unordered(fn, items)``, a generator of ``fn(item)`` in
+the order the results come back. The caller (:func:`eval.sweep.run_sweep`)
+writes each result as it arrives, so the workers need no access to the store:
+a remote cluster only needs nao-pointing installed, in the same version.
+
+Results do not depend on the engine: a cell's numbers come from its config
+alone (see :mod:`eval.sweep_cell`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Iterable, Iterator
+
+from eval.errors import EvalError, EvalInputError
+from eval.sweep_cell import package_version, warm_up
+
+
+class JoblibEngine:
+    """joblib's process pool (loky) on this machine; ``n_jobs=1`` runs in this process.
+
+    Parameters
+    ----------
+    n_jobs : int
+        Number of worker processes (``-1``: one per core).
+    """
+
+    def __init__(self, n_jobs: int = 1) -> None:
+        if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs == 0 or n_jobs < -1:
+            raise EvalInputError(f"jobs must be an integer >= 1 (or -1: all cores), got {n_jobs!r}")
+        self.n_jobs = n_jobs
+
+    def describe(self) -> str:
+        """One line for the progress output."""
+        return "in this process" if self.n_jobs == 1 else f"joblib, {self.n_jobs} processes"
+
+    def __enter__(self) -> JoblibEngine:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def map_unordered(self, fn: Callable, items: Iterable) -> Iterator:
+        """``fn(item)`` for each item, as they finish."""
+        items = list(items)
+        if self.n_jobs == 1:
+            yield from map(fn, items)
+            return
+        from joblib import Parallel, delayed
+
+        results = Parallel(n_jobs=self.n_jobs, return_as="generator_unordered")(
+            delayed(fn)(item) for item in items)
+        with contextlib.closing(results):
+            yield from results
+
+
+class DaskEngine:
+    """A Dask distributed cluster: an existing one (``scheduler``) or a local one (``n_workers``).
+
+    Parameters
+    ----------
+    scheduler : str, optional
+        Address of a running scheduler, e.g. ``"tcp://10.0.0.5:8786"``.
+    n_workers : int, optional
+        Start a :class:`distributed.LocalCluster` of this many worker
+        processes, one thread each (when no ``scheduler`` is given).
+    warm : bool
+        Warm every worker up (model built, compiled kernels loaded) on entry
+        and check that all run the same nao-pointing version as this process.
+
+    Raises
+    ------
+    EvalInputError
+        Unless exactly one of ``scheduler`` and ``n_workers`` is given.
+    """
+
+    def __init__(self, scheduler: str | None = None, n_workers: int | None = None, *,
+                 warm: bool = True) -> None:
+        if (scheduler is None) == (n_workers is None):
+            raise EvalInputError("give a Dask scheduler address or a number of local workers")
+        if n_workers is not None and (isinstance(n_workers, bool)
+                                      or not isinstance(n_workers, int) or n_workers < 1):
+            raise EvalInputError(f"dask-local needs a number of workers >= 1, got {n_workers!r}")
+        self.scheduler, self.n_workers, self.warm = scheduler, n_workers, warm
+        self.client = None
+        self._cluster = None
+
+    def describe(self) -> str:
+        """One line for the progress output."""
+        if self.scheduler is not None:
+            return f"Dask cluster at {self.scheduler}"
+        return f"Dask LocalCluster, {self.n_workers} worker processes"
+
+    def __enter__(self) -> DaskEngine:
+        from distributed import Client, LocalCluster
+
+        try:
+            if self.scheduler is None:
+                self._cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1,
+                                             processes=True, dashboard_address=None)
+                self.client = Client(self._cluster)
+            else:
+                self.client = Client(self.scheduler, timeout=10)
+        except OSError as exc:
+            self.__exit__()
+            raise EvalInputError(
+                f"cannot reach the Dask scheduler at {self.scheduler!r} ({exc}); start one with "
+                "`dask scheduler` and workers with `dask worker ADDRESS`") from None
+        if self.warm:
+            self.warm_up()
+        return self
+
+    def warm_up(self) -> dict:
+        """Warm every worker up; returns ``{worker address: {"pid", "version"}}``.
+
+        Raises
+        ------
+        EvalError
+            If a worker runs another nao-pointing version than this process.
+        """
+        info = self.client.run(warm_up)
+        mine = package_version()
+        other = {addr: w["version"] for addr, w in info.items() if w["version"] != mine}
+        if other:
+            raise EvalError(f"Dask workers run other nao-pointing versions {other} than this "
+                            f"process ({mine}); install the same version on every worker")
+        return info
+
+    def __exit__(self, *exc: object) -> None:
+        if self.client is not None:
+            self.client.close()
+            self.client = None
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
+
+    def map_unordered(self, fn: Callable, items: Iterable) -> Iterator:
+        """``fn(item)`` for each item, as they finish (pending ones cancelled on early exit)."""
+        from distributed import as_completed
+
+        if self.client is None:
+            raise EvalError("use the DaskEngine inside a `with` block")
+        futures = self.client.map(fn, list(items), pure=False)
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            self.client.cancel(futures)
+
+
+def make_engine(jobs: int | None = None, scheduler: str | None = None,
+                dask_local: int | None = None) -> JoblibEngine | DaskEngine:
+    """The engine of the command-line options: at most one of them (joblib, 1 job by default).
+
+    Raises
+    ------
+    EvalInputError
+        If more than one is given, or a value is invalid.
+    """
+    given = [name for name, v in (("--jobs", jobs), ("--scheduler", scheduler),
+                                  ("--dask-local", dask_local)) if v is not None]
+    if len(given) > 1:
+        raise EvalInputError(f"choose one engine; got {' and '.join(given)}")
+    if scheduler is not None or dask_local is not None:
+        return DaskEngine(scheduler=scheduler, n_workers=dask_local)
+    return JoblibEngine(1 if jobs is None else jobs)

@@ -1,0 +1,323 @@
+"""A sweep's grid: the axes, their validation, the TOML file, and the cells with their keys.
+
+A :class:`SweepGrid` lists the values of each axis; its cells
+(:meth:`SweepGrid.cells`) are every combination. A :class:`Cell` is one
+experiment, fully described by plain values; its :attr:`Cell.key` is the
+SHA-256 of its canonical JSON (sorted keys, no spaces, numbers in canonical
+type), so the same experiment has the same key however the grid was spelled,
+in any process, on any machine.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import itertools
+import json
+import math
+import numbers
+import sys
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+from eval.errors import EvalInputError
+from eval.training import map_label, parse_map_size
+
+#: Bumped when the meaning of a cell changes (what it babbles, trains or measures),
+#: so that old rows are not mistaken for new ones: it is part of every key.
+SWEEP_VERSION = 1
+#: The paper's number of online training iterations.
+PAPER_ITERATIONS = 20000
+#: Default length of each seed's test session (minutes): 10 min gives ~17,000 targets.
+DEFAULT_TEST_MINUTES = 10.0
+
+
+def _number(value: object, name: str, low: float, high: float, low_open: bool = True) -> float:
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise EvalInputError(f"{name}: {value!r} is not a number") from None
+    bad_low = value <= low if low_open else value < low
+    if (isinstance(value, bool) or not isinstance(value, numbers.Real)
+            or not math.isfinite(value) or bad_low or value > high):
+        interval = f"{'(' if low_open else '['}{low:g}, {high:g}]"
+        raise EvalInputError(f"{name}: {value!r} must be a number in {interval}")
+    return float(value)
+
+
+def _integer(value: object, name: str, low: int) -> int:
+    if isinstance(value, str):
+        try:
+            value = int(value)
+        except ValueError:
+            raise EvalInputError(f"{name}: {value!r} is not an integer") from None
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
+        raise EvalInputError(f"{name}: {value!r} must be an integer >= {low}")
+    return int(value)
+
+
+def _option(value: object, name: str, valid: list[str]) -> str:
+    if not isinstance(value, str) or value not in valid:
+        raise EvalInputError(f"{name}: {value!r} is not one of {valid}")
+    return value
+
+
+def _strategy_names() -> list[str]:
+    from babbling import strategy_names
+
+    return strategy_names()
+
+
+def _readout_names() -> list[str]:
+    from som.readout import READOUTS
+
+    return sorted(READOUTS)
+
+
+def _map(value: object, name: str) -> str:
+    return map_label(*parse_map_size(value))
+
+
+def _seeds(value: object, name: str) -> list[int]:
+    """One seed, or an inclusive range ``"A-B"``."""
+    if isinstance(value, str) and "-" in value.strip()[1:]:
+        a, _, b = value.strip().partition("-")
+        lo, hi = _integer(a, name, 0), _integer(b, name, 0)
+        if hi < lo:
+            raise EvalInputError(f"{name}: range {value!r} is empty; write LOW-HIGH")
+        return list(range(lo, hi + 1))
+    return [_integer(value, name, 0)]
+
+
+#: Each axis: (the Cell field it fills, the parser of one item).
+AXES: dict[str, tuple[str, Callable[[object, str], object]]] = {
+    "maps": ("map", _map),
+    "minutes": ("minutes", lambda v, n: _number(v, n, 0.0, 1440.0)),
+    "fractions": ("fraction", lambda v, n: _number(v, n, 0.0, 1.0)),
+    "strategies": ("strategy", lambda v, n: _option(v, n, _strategy_names())),
+    "readouts": ("readout", lambda v, n: _option(v, n, _readout_names())),
+    "noise_px": ("noise_px", lambda v, n: _number(v, n, 0.0, 100.0, low_open=False)),
+    "seeds": ("seed", _seeds),
+    "iterations": ("iterations", lambda v, n: _integer(v, n, 1)),
+}
+
+
+def parse_axis(name: str, value: object) -> tuple:
+    """The canonical values of axis ``name`` from a comma list, a sequence or one value.
+
+    Duplicates (after canonicalization: ``1`` and ``1.0`` minutes are one
+    value) are dropped, first occurrence kept.
+
+    Raises
+    ------
+    EvalInputError
+        On an unknown axis, an empty list or an invalid value (the message
+        names the axis and the valid range or choices).
+    """
+    if name not in AXES:
+        raise EvalInputError(f"unknown sweep axis {name!r}; valid: {sorted(AXES)}")
+    parse = AXES[name][1]
+    if isinstance(value, str):
+        items = [s.strip() for s in value.split(",") if s.strip()]
+    elif isinstance(value, (list, tuple)):
+        items = list(value)
+    else:
+        items = [value]
+    if not items:
+        raise EvalInputError(f"{name}: give at least one value")
+    out: list = []
+    for item in items:
+        parsed = parse(item, name)
+        for v in parsed if isinstance(parsed, list) else [parsed]:
+            if v not in out:
+                out.append(v)
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One experiment of a sweep: babble, train, evaluate on the seed's test session.
+
+    Attributes
+    ----------
+    map : str
+        Map size ``"ROWSxCOLS"`` (both maps).
+    minutes : float
+        Length of the training babbling session.
+    fraction : float
+        Share of the session's detections trained on (the first ones, in time order).
+    strategy : str
+        Babbling strategy of the training session.
+    readout : str
+        Hebbian readout (:data:`som.readout.READOUTS`).
+    noise_px : float
+        Marker-corner pixel noise of the camera
+        (:attr:`babbling.ObservationConfig.corner_noise_px`), training and test.
+    seed : int
+        The cell's seed: the training session, the test session and the
+        models' seeds derive from it.
+    iterations : int
+        Online training iterations per map.
+    test_minutes : float
+        Length of the test session.
+    test_strategy : str
+        Babbling strategy of the test session.
+    """
+
+    map: str
+    minutes: float
+    fraction: float
+    strategy: str
+    readout: str
+    noise_px: float
+    seed: int
+    iterations: int
+    test_minutes: float
+    test_strategy: str
+
+    def to_dict(self) -> dict:
+        """The plain values, with :data:`SWEEP_VERSION` (what the key hashes)."""
+        return {"sweep_version": SWEEP_VERSION, **dataclasses.asdict(self)}
+
+    def canonical_json(self) -> str:
+        """Sorted keys, no spaces, ASCII: the same text for the same cell everywhere."""
+        return json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"),
+                          ensure_ascii=True, allow_nan=False)
+
+    @property
+    def key(self) -> str:
+        """SHA-256 (64 hex digits) of :meth:`canonical_json`."""
+        return hashlib.sha256(self.canonical_json().encode("ascii")).hexdigest()
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(rows, cols)`` of the maps."""
+        return parse_map_size(self.map)
+
+    def label(self) -> str:
+        """A short description for messages."""
+        return (f"map={self.map} minutes={self.minutes:g} fraction={self.fraction:g} "
+                f"strategy={self.strategy} readout={self.readout} noise_px={self.noise_px:g} "
+                f"seed={self.seed} iterations={self.iterations}")
+
+
+@dataclass(frozen=True)
+class SweepGrid:
+    """The values of each axis; validated and canonicalized on construction.
+
+    Every axis accepts a comma-separated string, a sequence or one value;
+    ``seeds`` also takes inclusive ranges (``"0-9"``). Defaults are the
+    paper's model where it has one.
+
+    Attributes
+    ----------
+    maps : tuple of str
+        Map sizes, ``"ROWSxCOLS"`` (default 5x5 and 15x15, the paper's).
+    minutes : tuple of float
+        Training session lengths, in (0, 1440] (default 40, the paper's).
+    fractions : tuple of float
+        Shares of each training session's detections, in (0, 1] (default 1).
+    strategies : tuple of str
+        Babbling strategies (:func:`babbling.strategy_names`; default the paper's).
+    readouts : tuple of str
+        Hebbian readouts (default ``"winner"``, the paper's).
+    noise_px : tuple of float
+        Marker-corner pixel noise levels, in [0, 100] (default 0.3, the camera's).
+    seeds : tuple of int
+        Seeds (default 0).
+    iterations : tuple of int
+        Online training iterations (default 20000, the paper's).
+    test_minutes : float
+        Length of each test session (default 10 min, about 17,000 targets; the
+        paper's 30 min triples the evaluation cost for little gain in precision).
+    test_strategy : str or None
+        Strategy of the test sessions; None (default) tests each cell on a
+        session of its own strategy. Give a name to test all strategies on
+        the same targets.
+    """
+
+    maps: tuple = ("5x5", "15x15")
+    minutes: tuple = (40.0,)
+    fractions: tuple = (1.0,)
+    strategies: tuple = ("random_targets",)
+    readouts: tuple = ("winner",)
+    noise_px: tuple = (0.3,)
+    seeds: tuple = (0,)
+    iterations: tuple = (PAPER_ITERATIONS,)
+    test_minutes: float = DEFAULT_TEST_MINUTES
+    test_strategy: str | None = None
+
+    def __post_init__(self) -> None:
+        for name in AXES:
+            object.__setattr__(self, name, parse_axis(name, getattr(self, name)))
+        object.__setattr__(self, "test_minutes",
+                           _number(self.test_minutes, "test_minutes", 0.0, 1440.0))
+        if self.test_strategy is not None:
+            _option(self.test_strategy, "test_strategy", _strategy_names())
+
+    @classmethod
+    def from_mapping(cls, d: Mapping, source: str = "grid") -> SweepGrid:
+        """Build from a mapping of field names (e.g. a parsed TOML file).
+
+        Raises
+        ------
+        EvalInputError
+            On unknown keys (listing the valid ones) or invalid values.
+        """
+        names = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(d) - set(names))
+        if unknown:
+            raise EvalInputError(f"{source}: unknown key(s) {unknown}; valid keys: {names}")
+        return cls(**dict(d))
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> SweepGrid:
+        """Read a grid from a TOML file whose top-level keys are the field names.
+
+        Raises
+        ------
+        EvalInputError
+            If the file is missing, is not valid TOML, or holds invalid keys or values.
+        """
+        path = Path(path)
+        if sys.version_info >= (3, 11):
+            import tomllib
+        else:  # pragma: no cover
+            import tomli as tomllib
+        try:
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise EvalInputError(f"grid file {str(path)!r} does not exist") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise EvalInputError(f"grid file {str(path)!r} is not valid TOML: {exc}") from None
+        return cls.from_mapping(data, source=str(path))
+
+    def replace(self, **changes: object) -> SweepGrid:
+        """A copy with some fields changed (validated like a new one)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """Plain dict (lists for the axes), the form :meth:`from_mapping` reads."""
+        return {k: list(v) if isinstance(v, tuple) else v
+                for k, v in dataclasses.asdict(self).items()}
+
+    def __len__(self) -> int:
+        return math.prod(len(getattr(self, name)) for name in AXES)
+
+    def cells(self) -> list[Cell]:
+        """Every combination of the axes.
+
+        Ordered so that neighbours share sessions (seed, strategy and noise
+        outermost, then minutes and fraction, then map, readout, iterations),
+        which helps the workers' session caches.
+        """
+        order = ("seeds", "strategies", "noise_px", "minutes", "fractions", "maps",
+                 "readouts", "iterations")
+        out = []
+        for values in itertools.product(*(getattr(self, name) for name in order)):
+            v = {AXES[name][0]: value for name, value in zip(order, values, strict=True)}
+            test_strategy = self.test_strategy or v["strategy"]
+            out.append(Cell(test_minutes=self.test_minutes, test_strategy=test_strategy, **v))
+        return out
