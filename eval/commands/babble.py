@@ -26,6 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--strategy", default="random_targets", choices=strategy_names(),
                    help="babbling strategy (default random_targets, the paper's)")
     p.add_argument("--out", default=None, help="Parquet file to write (default: do not save)")
+    p.add_argument("--robot", default="nao", choices=["nao", "romeo"],
+                   help="body (default nao); romeo: Romeo's left arm from example-robot-data "
+                   "under a fixed camera (random-walk babbling; see docs/beyond.md)")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
@@ -34,6 +37,10 @@ def run(args: argparse.Namespace) -> int:
     """Generate, save, and print the summary on stdout."""
     from babbling.session import STAGES, babble
 
+    if args.robot != "nao":
+        from eval.bodies import run_babble
+
+        return run_babble(args)
     steps = len(STAGES) + (1 if args.out else 0)
     started: list[str] = []
     with Progress(steps, "babbling", enabled=not args.quiet) as bar:
