@@ -160,16 +160,7 @@ class GoalBabbling(StrategyConfig):
                 ) -> GoalRollout:
         """Run the closed loop: goals, inverse estimate, noisy commands, outcomes.
 
-        Parameters
-        ----------
-        n_frames : int
-        frame_rate_hz : float
-        rng : numpy.random.Generator
-            The only source of randomness.
-
-        Returns
-        -------
-        GoalRollout
+        Takes the arguments of :meth:`trajectory` and returns a :class:`GoalRollout`.
         """
         chain = default_model().chain(MARKER_FRAME)
         low, high = self.low, self.high

@@ -50,7 +50,7 @@ class StudyConfig:
     ----------
     seed : int
     train_minutes, test_minutes : float
-        Nao sessions (training: readouts, growth, goal vs random; test).
+        Sessions (training: readouts, growth, goal vs random, Romeo; test).
     size : int
         The large maps are ``size x size``; growth starts from 5x5.
     n_iterations : int
@@ -59,8 +59,6 @@ class StudyConfig:
         Goal vs random: numbers of samples compared.
     n_test : int
         Test targets used (the first of the test session).
-    romeo_minutes : float
-        Romeo's training session (its test session is a quarter of it).
     n_ik : int
         Test targets given to Romeo's numerical IK.
     """
@@ -72,14 +70,13 @@ class StudyConfig:
     n_iterations: int = 20000
     sample_counts: tuple[int, ...] = (1000, 3000, 10000, 30000)
     n_test: int = 10000
-    romeo_minutes: float = 40.0
     n_ik: int = 200
 
     def __post_init__(self) -> None:
         for name in ("seed",):
             if int(getattr(self, name)) < 0:
                 raise EvalInputError(f"{name} must be >= 0")
-        for name in ("train_minutes", "test_minutes", "romeo_minutes"):
+        for name in ("train_minutes", "test_minutes"):
             if not float(getattr(self, name)) > 0:
                 raise EvalInputError(f"{name} must be > 0, got {getattr(self, name)!r}")
         for name in ("size", "n_iterations", "n_test", "n_ik"):
@@ -161,6 +158,7 @@ def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True) -> d
     with Progress(6, "study", enabled=progress) as bar:
         bar.label = "study: babbling   "
         train = babble(cfg.train_minutes, s_train, "random_targets")
+        results["nao_voxels"] = occupied_voxels(train.X)
         X_test = babble(cfg.test_minutes, s_test, "random_targets").X[:cfg.n_test]
         bar.update(1)
         bar.label = "study: readouts   "
@@ -177,8 +175,8 @@ def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True) -> d
         results["goal"] = compare_goal(nao, sessions, X_uniform, cfg, s_models)
         bar.update(1)
         bar.label = "study: romeo      "
-        romeo = body_comparison(romeo_left_arm(), train_minutes=cfg.romeo_minutes,
-                                test_minutes=cfg.romeo_minutes / 4, size=cfg.size,
+        romeo = body_comparison(romeo_left_arm(), train_minutes=cfg.train_minutes,
+                                test_minutes=cfg.test_minutes, size=cfg.size,
                                 n_iterations=cfg.n_iterations, seed=s_romeo,
                                 n_test=cfg.n_test, n_ik=cfg.n_ik)
         results["romeo"] = {"n_train": romeo.n_train, "n_voxels": romeo.n_voxels,
@@ -299,23 +297,31 @@ def findings(r: dict) -> list[str]:
         f"{len(gr['n_samples'])} sample counts), and a pair trained on it reaches uniform "
         f"test targets to {gv['winner']:.1f} mm (winner) / {gv['local_linear']:.2f} mm (local "
         f"linear), against {rv['winner']:.1f} / {rv['local_linear']:.2f} mm: goal babbling "
-        + ("explores more and learns a better inverse"
-           if gv["voxels"] > rv["voxels"] and gv["local_linear"] < rv["local_linear"]
-           else "explores more but does not learn a better inverse here"
-           if gv["voxels"] > rv["voxels"] else "does not explore more here")
+        + ("explores more" if gv["voxels"] > rv["voxels"] else "does not explore more")
+        + " and its pair reaches "
+        + _better_worse(gv["winner"] < rv["winner"], gv["local_linear"] < rv["local_linear"])
         + ". Its inverse estimate learns from the kinematic outcome, not the camera's "
           "(docs/beyond.md)."
     )
     rr = r["romeo"]
     out.append(
         f"**Romeo.** On Romeo's left arm ({rr['n_train']:,} detections, {rr['n_voxels']:,} "
-        f"voxels: a workspace about ten times the Nao's), the {size} pair reaches to "
+        f"voxels, {rr['n_voxels'] / max(r['nao_voxels'], 1):.0f} times the Nao's "
+        f"{r['nao_voxels']:,} in as long a session), the {size} pair reaches to "
         f"{rr['winner']['mean']:.1f} mm (winner), {rr['body']['mean']:.1f} mm (body-aware) "
         f"and {rr['local_linear']['mean']:.1f} mm (local linear); the numerical IK baseline "
         f"to {rr[IK_LABEL]['mean']:.3f} mm on {rr[IK_LABEL]['n']} targets. The same map size "
         "spreads its units over a larger space, so the errors grow with the body."
     )
     return out
+
+
+def _better_worse(winner: bool, local_linear: bool) -> str:
+    if winner and local_linear:
+        return "better with both readouts"
+    if not (winner or local_linear):
+        return "no better with either readout"
+    return "better with the " + ("winner" if winner else "local linear") + " readout only"
 
 
 def render(r: dict, figures: dict[str, str]) -> str:

@@ -30,7 +30,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the study and print its findings."""
     from eval.study import StudyConfig, run_study, stdout_text
 
-    cfg = StudyConfig(seed=args.seed, train_minutes=args.minutes, romeo_minutes=args.minutes,
+    cfg = StudyConfig(seed=args.seed, train_minutes=args.minutes,
                       size=args.size, n_iterations=args.iterations)
     print(stdout_text(run_study(cfg, args.out, progress=not args.quiet)), end="")
     return 0

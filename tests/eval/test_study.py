@@ -12,7 +12,7 @@ from eval.study import StudyConfig, findings, run_study
 
 def test_study_writes_its_files(tmp_path):
     cfg = StudyConfig(train_minutes=1.0, test_minutes=0.3, size=6, n_iterations=600,
-                      sample_counts=(200, 600), n_test=200, romeo_minutes=0.5, n_ik=3)
+                      sample_counts=(200, 600), n_test=200, n_ik=3)
     results = run_study(cfg, tmp_path, progress=False)
     for name in ("README.md", "tables.md", "results.json", "readouts.png", "goal_vs_random.png"):
         assert (tmp_path / name).stat().st_size > 0, name
