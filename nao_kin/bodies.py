@@ -30,6 +30,7 @@ from nao_kin._checks import as_array, check_limits
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
+from nao_kin.loading import build_model, joint_limits
 
 #: Romeo's four babbling joints, shoulder to elbow (the Nao's four, by role).
 ROMEO_ARM_JOINTS = ("LShoulderPitch", "LShoulderYaw", "LElbowRoll", "LElbowYaw")
@@ -132,16 +133,9 @@ class ArmBody:
             On a missing file, joint or frame, or a joint off the path.
         """
         path = Path(urdf_path)
-        if not path.is_file():
-            raise URDFError(f"URDF file {str(path)!r} does not exist; pass an existing path")
-        try:
-            model = pin.buildModelFromUrdf(str(path))
-        except (RuntimeError, ValueError) as exc:
-            raise URDFError(f"cannot parse URDF {str(path)!r}: {exc}") from None
+        model = build_model(path)
         chain = SerialChain.from_model(model, tuple(arm_joints), end_frame)
-        idx = [model.joints[model.getJointId(j)].idx_q for j in arm_joints]
-        lower = model.lowerPositionLimit[idx].copy()
-        upper = model.upperPositionLimit[idx].copy()
+        lower, upper = joint_limits(model, tuple(arm_joints))
         T_root_base = _fixed_pose(model, base_frame)
         ranges = np.column_stack([lower, upper]) if ranges_rad is None else np.array(ranges_rad)
         if ranges.shape != (len(arm_joints), 2) or not (

@@ -13,6 +13,7 @@ from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry
 from nao_kin.gaze import look_at as _look_at
+from nao_kin.loading import build_model, joint_limits
 from nao_kin.paths import default_urdf_path
 
 #: The four babbling joints of the paper, shoulder to elbow.
@@ -77,12 +78,7 @@ class NaoModel:
             frame this model needs.
         """
         path = Path(urdf_path) if urdf_path is not None else default_urdf_path()
-        if not path.is_file():
-            raise URDFError(f"URDF file {str(path)!r} does not exist; pass an existing path")
-        try:
-            model = pin.buildModelFromUrdf(str(path))
-        except (RuntimeError, ValueError) as exc:
-            raise URDFError(f"cannot parse URDF {str(path)!r}: {exc}") from None
+        model = build_model(path)
         for name in ARM_JOINTS + HEAD_JOINTS:
             if not model.existJointName(name):
                 raise URDFError(f"URDF {str(path)!r} lacks joint {name!r}; the Nao model needs it")
@@ -90,12 +86,8 @@ class NaoModel:
             if not model.existFrame(name):
                 raise URDFError(f"URDF {str(path)!r} lacks frame {name!r}; the Nao model needs it")
 
-        def limits(names):
-            idx = [model.joints[model.getJointId(n)].idx_q for n in names]
-            return (model.lowerPositionLimit[idx].copy(), model.upperPositionLimit[idx].copy())
-
-        arm_lower, arm_upper = limits(ARM_JOINTS)
-        head_lower, head_upper = limits(HEAD_JOINTS)
+        arm_lower, arm_upper = joint_limits(model, ARM_JOINTS)
+        head_lower, head_upper = joint_limits(model, HEAD_JOINTS)
         chains = {
             HAND_FRAME: SerialChain.from_model(model, ARM_JOINTS, HAND_FRAME),
             MARKER_FRAME: SerialChain.from_model(model, ARM_JOINTS, MARKER_FRAME),
