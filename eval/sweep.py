@@ -17,13 +17,14 @@ See ``docs/sweep.md``.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 from eval.progress import Progress, status
-from eval.sweep_cell import CellError, run_cell, warm_up
+from eval.sweep_cell import CellError, run_cell, run_cells, session_key, warm_up
 from eval.sweep_engine import DaskEngine, JoblibEngine, make_engine
 from eval.sweep_grid import SWEEP_VERSION, Cell, SweepGrid
 from eval.sweep_report import CurvePoint, learning_curves, to_csv, to_markdown, write_report
@@ -42,13 +43,19 @@ __all__ = [
     "SweepResult",
     "learning_curves",
     "make_engine",
+    "plan_chunks",
     "run_cell",
+    "run_cells",
     "run_sweep",
     "to_csv",
     "to_markdown",
     "warm_up",
     "write_report",
 ]
+
+
+#: Most cells per task (see :func:`plan_chunks`).
+MAX_CHUNK = 8
 
 
 @dataclass(frozen=True)
@@ -80,6 +87,24 @@ class SweepResult:
         return self.n_skipped + self.n_run == len(self.keys)
 
 
+def plan_chunks(cells: list[Cell], n_workers: int) -> list[list[Cell]]:
+    """Split cells (in grid order) into tasks of neighbours that share a training session.
+
+    A task holds at most :data:`MAX_CHUNK` cells, and fewer when that leaves
+    under four tasks per worker, so the workers stay evenly busy to the end
+    while each session is babbled once and the per-task overhead is shared.
+    """
+    size = max(1, min(MAX_CHUNK, math.ceil(len(cells) / (4 * max(n_workers, 1)))))
+    chunks: list[list[Cell]] = []
+    for cell in cells:
+        last = chunks[-1] if chunks else None
+        if last and len(last) < size and session_key(last[-1]) == session_key(cell):
+            last.append(cell)
+        else:
+            chunks.append([cell])
+    return chunks
+
+
 def run_sweep(
     grid: SweepGrid,
     store: str | Path | ResultsStore,
@@ -109,7 +134,8 @@ def run_sweep(
     Raises
     ------
     CellError
-        If a cell fails; the cells finished before it stay in the store.
+        If a cell fails; the cells written before it stay in the store (the
+        cells run in the same task, :func:`plan_chunks`, are not written).
     """
     t0 = time.perf_counter()
     store = store if isinstance(store, ResultsStore) else ResultsStore(store)
@@ -123,11 +149,12 @@ def run_sweep(
     n_run = 0
     if todo:
         with engine, Progress(len(todo), "sweep", enabled=progress) as bar:
-            for row in engine.map_unordered(run_cell, todo):
-                store.write(row)
-                n_run += 1
-                bar.update()
-                if on_cell is not None:
-                    on_cell(row)
+            for rows in engine.map_unordered(run_cells, plan_chunks(todo, engine.concurrency)):
+                for row in rows:
+                    store.write(row)
+                    n_run += 1
+                    bar.update()
+                    if on_cell is not None:
+                        on_cell(row)
     return SweepResult(tuple(c.key for c in cells), n_skipped, n_run,
                        time.perf_counter() - t0, store)

@@ -119,6 +119,16 @@ def _run(cell: Cell) -> dict:
     return row
 
 
+def run_cells(cells: list[Cell]) -> list[dict]:
+    """:func:`run_cell` of each cell, in order: one task for cells that share a session."""
+    return [run_cell(cell) for cell in cells]
+
+
+def session_key(cell: Cell) -> tuple:
+    """What a cell's training session depends on: cells with equal keys share it."""
+    return cell.seed, cell.strategy, cell.noise_px, cell.minutes
+
+
 def warm_up() -> dict:
     """Build the model and load the compiled kernels in this process (before timing).
 

@@ -12,7 +12,8 @@ alone (see :mod:`eval.sweep_cell`).
 
 from __future__ import annotations
 
-import contextlib
+import os
+import warnings
 from collections.abc import Callable, Iterable, Iterator
 
 from eval.errors import EvalError, EvalInputError
@@ -37,6 +38,11 @@ class JoblibEngine:
         """One line for the progress output."""
         return "in this process" if self.n_jobs == 1 else f"joblib, {self.n_jobs} processes"
 
+    @property
+    def concurrency(self) -> int:
+        """How many tasks run at once."""
+        return (os.cpu_count() or 1) if self.n_jobs == -1 else self.n_jobs
+
     def __enter__(self) -> JoblibEngine:
         return self
 
@@ -53,8 +59,14 @@ class JoblibEngine:
 
         results = Parallel(n_jobs=self.n_jobs, return_as="generator_unordered")(
             delayed(fn)(item) for item in items)
-        with contextlib.closing(results):
-            yield from results
+        try:
+            for result in results:  # noqa: UP028 (`yield from` would close joblib first)
+                yield result
+        finally:  # stopped early: the tasks not taken are dropped on purpose, quietly
+            with warnings.catch_warnings():
+                warnings.filterwarnings("ignore", r"(?s).*tasks .*(executed|cancelled)",
+                                        UserWarning)
+                results.close()
 
 
 class DaskEngine:
@@ -70,6 +82,13 @@ class DaskEngine:
     warm : bool
         Warm every worker up (model built, compiled kernels loaded) on entry
         and check that all run the same nao-pointing version as this process.
+    timeout_s : float
+        How long to try to reach the ``scheduler``.
+
+    Notes
+    -----
+    Nested ``with`` blocks share one connection: enter the engine once to run
+    several sweeps on the same warm cluster (``run_sweep`` enters it again).
 
     Raises
     ------
@@ -78,15 +97,17 @@ class DaskEngine:
     """
 
     def __init__(self, scheduler: str | None = None, n_workers: int | None = None, *,
-                 warm: bool = True) -> None:
+                 warm: bool = True, timeout_s: float = 10.0) -> None:
         if (scheduler is None) == (n_workers is None):
             raise EvalInputError("give a Dask scheduler address or a number of local workers")
         if n_workers is not None and (isinstance(n_workers, bool)
                                       or not isinstance(n_workers, int) or n_workers < 1):
             raise EvalInputError(f"dask-local needs a number of workers >= 1, got {n_workers!r}")
         self.scheduler, self.n_workers, self.warm = scheduler, n_workers, warm
+        self.timeout_s = timeout_s
         self.client = None
         self._cluster = None
+        self._depth = 0
 
     def describe(self) -> str:
         """One line for the progress output."""
@@ -95,6 +116,17 @@ class DaskEngine:
         return f"Dask LocalCluster, {self.n_workers} worker processes"
 
     def __enter__(self) -> DaskEngine:
+        """Connect (or start the local cluster) and warm up; nested ``with`` blocks reuse it."""
+        self._depth += 1
+        if self.client is None:
+            try:
+                self._connect()
+            except BaseException:
+                self.__exit__()
+                raise
+        return self
+
+    def _connect(self) -> None:
         from distributed import Client, LocalCluster
 
         try:
@@ -103,15 +135,20 @@ class DaskEngine:
                                              processes=True, dashboard_address=None)
                 self.client = Client(self._cluster)
             else:
-                self.client = Client(self.scheduler, timeout=10)
+                self.client = Client(self.scheduler, timeout=self.timeout_s)
         except OSError as exc:
-            self.__exit__()
             raise EvalInputError(
                 f"cannot reach the Dask scheduler at {self.scheduler!r} ({exc}); start one with "
                 "`dask scheduler` and workers with `dask worker ADDRESS`") from None
         if self.warm:
             self.warm_up()
-        return self
+
+    @property
+    def concurrency(self) -> int:
+        """How many tasks run at once: the cluster's worker threads (inside ``with`` only)."""
+        if self.client is None:
+            raise EvalError("use the DaskEngine inside a `with` block")
+        return max(1, sum(self.client.nthreads().values()))
 
     def warm_up(self) -> dict:
         """Warm every worker up; returns ``{worker address: {"pid", "version"}}``.
@@ -130,6 +167,10 @@ class DaskEngine:
         return info
 
     def __exit__(self, *exc: object) -> None:
+        """Disconnect (and stop the local cluster) when the outermost ``with`` block ends."""
+        self._depth = max(self._depth - 1, 0)
+        if self._depth:
+            return
         if self.client is not None:
             self.client.close()
             self.client = None
