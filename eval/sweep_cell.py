@@ -55,6 +55,12 @@ _train_session = functools.lru_cache(maxsize=2)(_babble)
 _test_session = functools.lru_cache(maxsize=16)(_babble)
 
 
+def clear_caches() -> None:
+    """Forget this process's cached sessions (e.g. between timed runs)."""
+    _train_session.cache_clear()
+    _test_session.cache_clear()
+
+
 def cell_seeds(seed: int) -> tuple[int, int, int]:
     """``(training session, test session, models)`` seeds of a cell's seed."""
     s_train, s_test, s_model = child_seeds(seed, 3)

@@ -132,7 +132,7 @@ class DaskEngine:
         try:
             if self.scheduler is None:
                 self._cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1,
-                                             processes=True, dashboard_address=None)
+                                             processes=True, dashboard_address=":0")
                 self.client = Client(self._cluster)
             else:
                 self.client = Client(self.scheduler, timeout=self.timeout_s)

@@ -1,21 +1,25 @@
-"""A 100-cell sweep on a Dask LocalCluster: 2 workers against 1, on the same cells.
+"""A 100-cell sweep on Dask LocalClusters: 2 workers against 1, on the same cells.
 
 The grid is a learning-curve study at the paper's settings: map sizes 5x5 to
 30x30, 1 to 40 babbling minutes, 5 seeds, 20,000 iterations, 10-minute test
-sessions (100 cells). Each cluster is started and warmed up (model built,
-compiled kernels loaded) before its sweeps are timed; each sweep writes a
-fresh store; the best of the repeats counts. The cold figure is one whole
-run on the 2-worker cluster, from starting the cluster to the last row
-written, and the two engines' stores must hold the same numbers.
+sessions (100 cells). Both clusters are started and warmed up (model built,
+compiled kernels loaded) before any timing; then their sweeps alternate
+(1 worker, 2 workers, 1, 2, ...) so that both see the same background load,
+each into a fresh store with the workers' session caches emptied, and the
+best of the repeats counts. The cold figure is the first 2-worker run from
+starting its cluster to the last row written. The stores of the two engines
+must hold the same numbers.
 """
 
 from __future__ import annotations
 
+import contextlib
 import tempfile
 import time
 
 from eval.bench._core import BenchRow
 from eval.sweep import DaskEngine, ResultsStore, SweepGrid, run_sweep
+from eval.sweep_cell import clear_caches
 from eval.sweep_store import RUN_COLUMNS
 
 NAME = "sweep"
@@ -31,28 +35,32 @@ def bench_grid(quick: bool = False) -> SweepGrid:
     return SweepGrid(maps="5x5,10x10,15x15,20x20,30x30", minutes="1,4,16,40", seeds="0-4")
 
 
-def _sweeps(grid: SweepGrid, n_workers: int, repeat: int) -> tuple[float, float, object]:
-    """Cold time of the first sweep, best warm time, and the numbers of the last store."""
-    t0 = time.perf_counter()
-    best, cold = float("inf"), float("nan")
-    with DaskEngine(n_workers=n_workers) as engine:
-        t_ready = time.perf_counter()
-        for k in range(repeat):
-            with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
-                result = run_sweep(grid, folder, engine=engine, progress=False)
-                numbers = ResultsStore(folder).read().drop_columns(list(RUN_COLUMNS))
-            best = min(best, result.elapsed_s)
-            if k == 0:
-                cold = t_ready - t0 + result.elapsed_s
-    return cold, best, numbers
+def _timed_sweep(grid: SweepGrid, engine: DaskEngine):
+    """Run the grid into a fresh store on a warm engine: (seconds, numbers table)."""
+    engine.client.run(clear_caches)
+    with tempfile.TemporaryDirectory(prefix="bench-sweep-") as folder:
+        result = run_sweep(grid, folder, engine=engine, progress=False)
+        numbers = ResultsStore(folder).read().drop_columns(list(RUN_COLUMNS))
+    return result.elapsed_s, numbers
 
 
 def run(quick: bool = False) -> list[BenchRow]:
     """Time the grid on 1 and on 2 Dask workers."""
     grid = bench_grid(quick)
-    repeat = 1 if quick else 2
-    cold_1, t_1, numbers_1 = _sweeps(grid, 1, repeat)
-    cold_2, t_2, numbers_2 = _sweeps(grid, 2, repeat)
+    repeat = 1 if quick else 3
+    times: dict[int, list[float]] = {1: [], 2: []}
+    numbers = {}
+    with contextlib.ExitStack() as stack:
+        t0 = time.perf_counter()
+        two = stack.enter_context(DaskEngine(n_workers=2))
+        startup_s = time.perf_counter() - t0
+        one = stack.enter_context(DaskEngine(n_workers=1))
+        for _ in range(repeat):
+            for n, engine in ((1, one), (2, two)):
+                t, numbers[n] = _timed_sweep(grid, engine)
+                times[n].append(t)
+    t_1, t_2 = min(times[1]), min(times[2])
+    cold_2 = startup_s + times[2][0]
     n = len(grid)
     ratio = t_1 / t_2
     return [
@@ -67,13 +75,12 @@ def run(quick: bool = False) -> list[BenchRow]:
             goal_met=bool(ratio >= GOAL_RATIO and cold_2 <= GOAL_COLD_S),
             extra={
                 "n_cells": n,
-                "warm_s_1_worker": t_1,
-                "warm_s_2_workers": t_2,
-                "cold_s_1_worker": cold_1,
+                "seconds_1_worker": times[1],
+                "seconds_2_workers": times[2],
+                "cluster_start_and_warm_up_s": startup_s,
                 "cold_s_2_workers": cold_2,
-                "repeats": repeat,
-                "same_results": bool(numbers_1.equals(numbers_2)),
-                "grid": grid.to_dict(),
+                "same_results": bool(numbers[1].equals(numbers[2])),
+                "grid": {k: v for k, v in grid.to_dict().items() if v != [1.0]},
             },
         )
     ]

@@ -199,3 +199,11 @@ def test_cli_sweep_plot_then_skip(tmp_path, capsys):
                  "--report-dir", str(tmp_path / "rep")]) == 0
     assert (tmp_path / "rep" / "learning_curves.md").is_file()
     assert ds.dataset(store, format="parquet").to_table().num_rows == 4
+
+
+def test_quick_benchmark_row():
+    from eval.bench import run_all
+
+    (row,) = run_all(["sweep"], quick=True)
+    assert row.ours_per_s > 0 and row.baseline_per_s > 0
+    assert row.extra["n_cells"] == 8 and row.extra["same_results"] is True
