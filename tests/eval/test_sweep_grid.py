@@ -144,3 +144,17 @@ def test_cli_flags_override_the_toml_file(tmp_path, capsys):
     assert main(["sweep", "--grid", str(path), "--seeds", "0-4", "--store",
                  str(tmp_path / "s"), "--dry-run"]) == 0
     assert capsys.readouterr().out.startswith("20 cells, 0 in")
+
+
+@pytest.mark.parametrize(("n_seeds", "n_workers"), [(1, 1), (5, 2), (2, 16)])
+def test_tasks_keep_order_share_sessions_and_feed_every_worker(n_seeds, n_workers):
+    from eval.sweep import MAX_CHUNK, plan_chunks
+    from eval.sweep_cell import session_key
+
+    cells = SweepGrid(maps="5x5,10x10,15x15", minutes="1,4", readouts="winner,weighted",
+                      seeds=f"0-{n_seeds - 1}").cells()
+    chunks = plan_chunks(cells, n_workers)
+    assert [c for chunk in chunks for c in chunk] == cells
+    assert all(len({session_key(c) for c in chunk}) == 1 for chunk in chunks)
+    assert max(len(chunk) for chunk in chunks) <= MAX_CHUNK
+    assert len(chunks) >= min(len(cells), 4 * n_workers)
