@@ -47,7 +47,7 @@ def _timed_sweep(grid: SweepGrid, engine: DaskEngine):
 def run(quick: bool = False) -> list[BenchRow]:
     """Time the grid on 1 and on 2 Dask workers."""
     grid = bench_grid(quick)
-    repeat = 1 if quick else 3
+    repeat = 1 if quick else 5
     times: dict[int, list[float]] = {1: [], 2: []}
     numbers = {}
     with contextlib.ExitStack() as stack:
