@@ -14,7 +14,8 @@ COLORS = {"target": "black", "som15": "tab:blue", "som5": "tab:orange", "ik": "t
 LABELS = {"som15": "15x15 SOM", "som5": "5x5 SOM", "ik": "analytic IK"}
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (files only, no display needed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -23,12 +24,14 @@ def _pyplot():
     return plt
 
 
-def _save(fig, path: Path) -> Path:
+def save_figure(fig, path: Path) -> Path:
+    """Write ``fig`` as a PNG atomically and close it; returns ``path``."""
+
     def write(f):
         fig.savefig(f, format="png", dpi=110, bbox_inches="tight")
 
     atomic_write(path, write)
-    _pyplot().close(fig)
+    pyplot().close(fig)
     return path
 
 
@@ -41,7 +44,7 @@ def lattice_figure(model, X_train: np.ndarray, path: Path, title: str, seed: int
     X_train : ndarray, shape (n, 3), m
     path : Path
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig = plt.figure(figsize=(6.5, 5.5))
     ax = fig.add_subplot(projection="3d")
     rng = np.random.default_rng(seed)
@@ -57,12 +60,12 @@ def lattice_figure(model, X_train: np.ndarray, path: Path, title: str, seed: int
     ax.set_zlabel("z up (mm)")
     ax.set_title(title)
     ax.legend(loc="upper left", fontsize=8)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def trajectory_figure(result, path: Path) -> Path:
     """Target and reached marker along the horizontal (y) axis over time (the paper's Fig. 6)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 4))
     t = result.t_s
     ax.plot(t, 1000 * result.target_true_m[:, 1], color=COLORS["target"], lw=1.6,
@@ -79,12 +82,12 @@ def trajectory_figure(result, path: Path) -> Path:
     ax.set_title("Pointing experiment: object and reached hand marker, horizontal axis")
     ax.legend(fontsize=8, ncol=3, loc="upper right")
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def errors_figure(errors: dict[str, np.ndarray], path: Path) -> Path:
     """Reach-error distributions of every model and training fraction (box plots, mm)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 4.5))
     names = list(errors)
     ax.boxplot([errors[n] for n in names], showfliers=False)
@@ -95,4 +98,4 @@ def errors_figure(errors: dict[str, np.ndarray], path: Path) -> Path:
     ax.set_title("Table 1 test session: reach error per model and training data")
     ax.legend()
     ax.grid(axis="y", alpha=0.3)
-    return _save(fig, path)
+    return save_figure(fig, path)

@@ -225,9 +225,9 @@ def tables_markdown(r: dict) -> str:
 
 def write_figures(r: dict, out: Path) -> dict[str, str]:
     """Goal vs random (coverage and reach against samples) and the readouts; file names."""
-    from eval.figures import _pyplot, _save
+    from eval.figures import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for name in ("random_targets", "goal"):
         rows = r["goal"][name]
@@ -243,7 +243,7 @@ def write_figures(r: dict, out: Path) -> dict[str, str]:
         ax.legend(fontsize=8)
     b.set_yscale("log")
     fig.suptitle("Goal vs random babbling at equal numbers of samples")
-    _save(fig, out / "goal_vs_random.png")
+    save_figure(fig, out / "goal_vs_random.png")
     fig, ax = plt.subplots(figsize=(6, 3.5))
     means = [r["readouts"][k]["mean"] for k in READOUTS]
     ax.bar(READOUTS, means, color="tab:blue")
@@ -251,7 +251,7 @@ def write_figures(r: dict, out: Path) -> dict[str, str]:
     ax.set_ylabel("mean reach error (mm)")
     ax.set_title("Readouts of one trained pair, same test targets")
     ax.legend()
-    _save(fig, out / "readouts.png")
+    save_figure(fig, out / "readouts.png")
     return {"goal": "goal_vs_random.png", "readouts": "readouts.png"}
 
 

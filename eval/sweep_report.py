@@ -158,9 +158,9 @@ def plot_curves(points: list[CurvePoint], path: str | Path, metric: str = "reach
     The band is the 95% CI over seeds; the x axis is logarithmic when the
     minutes span a factor of 8 or more.
     """
-    from eval.figures import _pyplot, _save
+    from eval.figures import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     panels = panel_fields(points)
     by_panel: dict[tuple, list[CurvePoint]] = {}
     for p in points:
@@ -193,7 +193,7 @@ def plot_curves(points: list[CurvePoint], path: str | Path, metric: str = "reach
     for ax in axes[:, 0]:
         ax.set_ylabel(f"{metric.rsplit('_', 1)[0]} error ({_UNITS[metric]})")
     fig.suptitle("Learning curves on the test sessions: mean over seeds, 95% CI (t)", fontsize=10)
-    return _save(fig, Path(path))
+    return save_figure(fig, Path(path))
 
 
 def write_report(table: pa.Table, out_dir: str | Path) -> dict[str, Path]:
