@@ -25,9 +25,8 @@ from nao_kin._checks import as_array
 from nao_kin.errors import InputError
 from nao_kin.ik_geometry import arm_geometry
 from nao_kin.ik_nearest import nearest_postures
-from nao_kin.ik_search import solve_batch
+from nao_kin.ik_search import solve_batch, workspace
 from nao_kin.model import HAND_FRAME, NaoModel
-from nao_kin.pointing import point_batch
 
 #: Status of a target the hand point reaches (residual at round-off, < 1e-9 m).
 REACHED = "reached"
@@ -51,9 +50,12 @@ N_SWIVEL, N_SWIVEL_FINE = 64, 256
 N_RADII, N_BISECT = 48, 32
 
 
-def _swivel_grid(k: int) -> tuple[np.ndarray, np.ndarray]:
+def _swivel_grid(k: int) -> np.ndarray:
+    """``[cos, sin]`` (2, k) of ``k`` swivel angles evenly spaced from 0."""
     phi = 2.0 * np.pi * np.arange(k) / k
-    return np.cos(phi), np.sin(phi)
+    grid = np.ascontiguousarray([np.cos(phi), np.sin(phi)])
+    grid.setflags(write=False)
+    return grid
 
 
 _GRIDS = (_swivel_grid(N_SWIVEL), _swivel_grid(N_SWIVEL_FINE))
@@ -139,19 +141,18 @@ def solve_ik(
     """
     flat_p, flat_pref, lead = _check_targets(nao, p_torso, q_preferred)
     geometry = arm_geometry(nao, frame)
-    args = geometry.kernel_args + (_GRIDS,)
+    args = _kernel_args(geometry)
     n = flat_p.shape[0]
     q = np.empty((n, 4))
-    reached = np.empty(n, dtype=np.bool_)
-    solve_batch(args, flat_p, flat_pref, q, reached)
+    reached, radius = np.empty(n, dtype=np.bool_), np.empty(n)
+    solve_batch(*args, flat_p, flat_pref, 0, 0, q, reached, radius)
     status = np.full(n, REACHED, dtype="<U8")
     missed = np.flatnonzero(~reached)
     if missed.size:
         q_ray = np.empty((missed.size, 4))
         on_ray = np.empty(missed.size, dtype=np.bool_)
-        radius = np.empty(missed.size)
-        point_batch(args, flat_p[missed], flat_pref[missed], N_RADII, N_BISECT, q_ray, on_ray,
-                    radius)
+        solve_batch(*args, flat_p[missed], flat_pref[missed], N_RADII, N_BISECT, q_ray, on_ray,
+                    radius[:missed.size])
         q[missed[on_ray]] = q_ray[on_ray]
         status[missed[on_ray]] = POINTING
         far = missed[~on_ray]
@@ -192,11 +193,16 @@ def reachable(nao: NaoModel, p_torso: object, frame: str = HAND_FRAME) -> np.nda
         As :func:`solve_ik`.
     """
     flat_p, flat_pref, lead = _check_targets(nao, p_torso, None)
-    args = arm_geometry(nao, frame).kernel_args + (_GRIDS,)
     q = np.empty((flat_p.shape[0], 4))
-    ok = np.empty(flat_p.shape[0], dtype=np.bool_)
-    solve_batch(args, flat_p, flat_pref, q, ok)
+    ok, radius = np.empty(flat_p.shape[0], dtype=np.bool_), np.empty(flat_p.shape[0])
+    solve_batch(*_kernel_args(arm_geometry(nao, frame)), flat_p, flat_pref, 0, 0, q, ok, radius)
     return ok.reshape(lead)
+
+
+def _kernel_args(geometry):
+    """The kernels' leading arguments: geometry, the two grids and fresh scratch arrays."""
+    g = geometry.kernel_array
+    return (g, *_GRIDS, *workspace(g, *_GRIDS))
 
 
 def _check_targets(nao, p_torso, q_preferred):

@@ -36,6 +36,14 @@ N_SEED_POSTURES = 32768
 V_SHOULDER, V_W1, V_W2P, V_W2, V_P2, V_W3, V_W4P, V_P4 = range(8)
 #: Rows of :attr:`ArmGeometry.rotations`.
 R_1, R_2, R_3 = range(3)
+#: Offsets in :attr:`ArmGeometry.kernel_array`: the vectors (3 each, in the order of the
+#: ``V_*`` rows), the rotations (9 each, row-major), the limits (4 each), the lengths
+#: ``a``, ``b``, the radius range, the two subproblems (8 each), the numbers of shoulder and
+#: elbow root branches and the branches (2 slots each); ``NG`` entries in all.
+G_S, G_W1, G_W2P, G_W2, G_P2, G_W3, G_W4P, G_P4 = range(0, 24, 3)
+G_R1, G_R2, G_R3 = range(24, 51, 9)
+G_LO, G_HI, G_A, G_B, G_RMIN, G_RMAX = 51, 55, 59, 60, 61, 62
+G_SUB_S, G_SUB_E, G_NS, G_NE, G_SIGNS_S, G_SIGNS_E, NG = 63, 71, 79, 80, 81, 83, 85
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,17 +152,28 @@ class ArmGeometry:
 
 
     @cached_property
-    def kernel_args(self) -> tuple:
-        """``(geo, signs_s, signs_e)`` as the kernels of :mod:`nao_kin.ik_search` take them.
+    def kernel_array(self) -> np.ndarray:
+        """Everything the kernels of :mod:`nao_kin.ik_search` need, in one float array.
 
-        ``geo = (vectors, rotations, lower, upper, lengths, radius_range,
-        subproblems)`` as nested tuples of floats (values, not arrays, so that
-        the kernels' loops need not reload them and vectorize).
+        Shape ``(NG,)``, read-only, laid out by the ``G_*`` offsets: the
+        :attr:`vectors` row by row, the :attr:`rotations` row-major, the
+        limits, ``a = |E - S|`` and ``b = |p_hand - E|``, the
+        :attr:`radius_range_m`, the :attr:`subproblems`, then the numbers of
+        root branches and the branches (padded with 0). One array of one type:
+        the kernels compile once, and a kernel takes it as a value
+        (``to_fixed_tuple``) where its loops must vectorize.
         """
-        lengths = (self.upper_arm_m, self.forearm_m)
-        geo = tuple(_nested(a) for a in (self.vectors, self.rotations, self.lower, self.upper,
-                                         lengths, self.radius_range_m, self.subproblems))
-        return geo, np.array(self.shoulder_signs), np.array(self.elbow_signs)
+        g = np.zeros(NG)
+        g[G_S:G_R1] = self.vectors.ravel()
+        g[G_R1:G_LO] = self.rotations.ravel()
+        g[G_LO:G_HI], g[G_HI:G_A] = self.lower, self.upper
+        g[G_A], g[G_B] = self.upper_arm_m, self.forearm_m
+        g[G_RMIN:G_SUB_S] = self.radius_range_m
+        g[G_SUB_S:G_NS] = self.subproblems.ravel()
+        g[G_NS], g[G_NE] = len(self.shoulder_signs), len(self.elbow_signs)
+        g[G_SIGNS_S:G_SIGNS_S + len(self.shoulder_signs)] = self.shoulder_signs
+        g[G_SIGNS_E:G_SIGNS_E + len(self.elbow_signs)] = self.elbow_signs
+        return _frozen(g)
 
 
 _CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -167,12 +186,6 @@ def arm_geometry(nao: NaoModel, frame: str = HAND_FRAME) -> ArmGeometry:
     if geometry is None:
         geometry = per_frame[frame] = ArmGeometry.from_model(nao, frame)
     return geometry
-
-
-def _nested(a) -> tuple | float:
-    """An array as nested tuples of Python floats."""
-    a = np.asarray(a, dtype=np.float64)
-    return float(a) if a.ndim == 0 else tuple(_nested(x) for x in a)
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:

@@ -21,6 +21,13 @@ Each subproblem has two roots (a sign); the limits keep one of each on the Nao
 (:func:`nao_kin.ik_geometry._feasible_signs`). Angles come from ``atan2`` (a
 branch-free one, :func:`atan2`, so that grids of swivel angles vectorize), so
 every posture is exact to round-off: its hand point is ``p``.
+
+The kernels take the geometry as values, ``gv``
+(:attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array` as a tuple, offsets
+``G_*``), and the target as values, ``tv`` (the target array as a tuple,
+offsets ``T_*``): loop invariants that stay in registers. The helpers are
+inlined by LLVM (``forceinline``), not by numba, which would type them again
+at every call site.
 """
 
 from __future__ import annotations
@@ -29,19 +36,28 @@ import math
 
 import numba
 import numpy as np
+from numba.core import cgutils, types
+from numba.core.errors import RequireLiteralValue, TypingError
+from numba.extending import intrinsic
 
 from nao_kin.ik_geometry import (
-    R_1,
-    R_2,
-    R_3,
-    V_P2,
-    V_P4,
-    V_SHOULDER,
-    V_W1,
-    V_W2,
-    V_W2P,
-    V_W3,
-    V_W4P,
+    G_A,
+    G_B,
+    G_HI,
+    G_LO,
+    G_P2,
+    G_P4,
+    G_R1,
+    G_R2,
+    G_R3,
+    G_S,
+    G_SUB_E,
+    G_SUB_S,
+    G_W1,
+    G_W2,
+    G_W2P,
+    G_W3,
+    G_W4P,
 )
 
 #: A subproblem whose squared gap exceeds this (relative to |p|^2) has no root.
@@ -49,23 +65,67 @@ _GAP_TOL = 1e-12
 #: Margin (rad, negated) of a swivel angle whose subproblem has no root.
 _NO_ROOT_PENALTY = 10.0
 
+#: Offsets in a target array (float, ``NT`` entries): the target ``p`` (torso, m), the
+#: elbow circle's centre ``C``, radius ``rho`` and axes ``u1``, ``u2``
+#: (:func:`swivel_frame`), the preferred posture, and the root branches searched.
+T_P, T_C, T_RHO, T_U1, T_U2, T_QP, T_SS, T_SE, NT = 0, 3, 6, 7, 10, 13, 17, 18, 19
+
+# numba slices tuples by constants only: the pieces of the geometry and target tuples
+_S, _W1, _W2P, _W2, _P2, _W3, _W4P, _P4 = (
+    slice(i, i + 3) for i in (G_S, G_W1, G_W2P, G_W2, G_P2, G_W3, G_W4P, G_P4))
+_R1, _R2, _R3 = (slice(i, i + 9) for i in (G_R1, G_R2, G_R3))
+_LO, _HI = slice(G_LO, G_LO + 4), slice(G_HI, G_HI + 4)
+_SUB_S, _SUB_E = slice(G_SUB_S, G_SUB_S + 8), slice(G_SUB_E, G_SUB_E + 8)
+_P, _C, _U1, _U2 = (slice(i, i + 3) for i in (T_P, T_C, T_U1, T_U2))
+
 #: LLVM fast-math flags: reassociation and contraction only (no NaN/inf assumptions, exact
 #: library functions).
 FASTMATH = {"nsz", "arcp", "contract", "reassoc"}
-_FAST = FASTMATH
-_jit = numba.njit(cache=True, error_model="numpy", fastmath=_FAST)
-inline = numba.njit(cache=True, error_model="numpy", inline="always", fastmath=_FAST)
+_OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": FASTMATH}
+#: Kernels called from Python.
+entry = numba.njit(**_OPTIONS)
+#: Kernels called from kernels only: no Python wrapper to compile.
+kernel = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True, **_OPTIONS)
+#: Small kernels with many call sites, inlined into their callers by LLVM.
+inline = numba.njit(forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True,
+                    **_OPTIONS)
+#: Kernels with one or few call sites, inlined by numba before typing: typed once per call
+#: site, but no module of their own (every compiled module holds, and compiles again, the
+#: code of all the kernels it calls).
+inline_ir = numba.njit(inline="always", no_cpython_wrapper=True, no_cfunc_wrapper=True,
+                       **_OPTIONS)
+
+@intrinsic
+def values(typingctx, array, n):  # pragma: no cover - jitted
+    """The first ``n`` entries (a constant) of a 1-D contiguous array, as a tuple.
+
+    Straight loads, emitted in the caller: what ``to_fixed_tuple`` does
+    with a loop (and a call) numba cannot always remove.
+    """
+    if not isinstance(n, types.IntegerLiteral):
+        raise RequireLiteralValue("values(array, n): n must be a constant")
+    if not (isinstance(array, types.Array) and array.ndim == 1 and array.layout == "C"):
+        raise TypingError(f"values(array, n): array must be 1-D contiguous, got {array}")
+    tuple_type = types.UniTuple(array.dtype, n.literal_value)
+
+    def codegen(context, builder, signature, args):
+        data = context.make_array(signature.args[0])(context, builder, args[0]).data
+        out = context.get_constant_undef(tuple_type)
+        for i in range(tuple_type.count):
+            out = builder.insert_value(out, builder.load(cgutils.gep_inbounds(builder, data, i)), i)
+        return out
+
+    return tuple_type(array, n), codegen
+
 
 # atan2 without branches, so that loops over swivel angles vectorize (numba's math.atan2 is
 # a libm call, which does not): reduction of |y|/|x| (or its inverse) to one of four
 # intervals around tan((2i + 1) pi / 16), then 11 Taylor terms of atan on |u| <= tan(pi/16),
 # where the truncation error is below 1e-17; measured against libm: within 4.5e-16 rad.
-_ATAN_EDGES = tuple(math.tan(j * math.pi / 8) for j in (1, 2, 3))
-_ATAN_CENTRES = tuple(math.tan((2 * i + 1) * math.pi / 16) for i in range(4))
-_ATAN_TAYLOR = tuple((-1) ** k / (2 * k + 1) for k in range(1, 12))
-_E1, _E2, _E3 = _ATAN_EDGES
-_C0, _C1, _C2, _C3 = _ATAN_CENTRES
-_T1, _T2, _T3, _T4, _T5, _T6, _T7, _T8, _T9, _T10, _T11 = _ATAN_TAYLOR
+_E1, _E2, _E3 = (math.tan(j * math.pi / 8) for j in (1, 2, 3))
+_C0, _C1, _C2, _C3 = (math.tan((2 * i + 1) * math.pi / 16) for i in range(4))
+#: Taylor coefficients of atan, highest first (Horner).
+_TAYLOR = tuple((-1) ** k / (2 * k + 1) for k in range(11, 0, -1))
 _PI16 = math.pi / 16
 
 
@@ -78,17 +138,9 @@ def atan2(y, x):  # pragma: no cover - jitted
     c = _C0 + s1 * (_C1 - _C0) + s2 * (_C2 - _C1) + s3 * (_C3 - _C2)
     u = (t - c) / (1.0 + t * c)
     z = u * u
-    poly = _T11
-    poly = poly * z + _T10
-    poly = poly * z + _T9
-    poly = poly * z + _T8
-    poly = poly * z + _T7
-    poly = poly * z + _T6
-    poly = poly * z + _T5
-    poly = poly * z + _T4
-    poly = poly * z + _T3
-    poly = poly * z + _T2
-    poly = poly * z + _T1
+    poly = 0.0
+    for coefficient in _TAYLOR:  # unrolled: a global tuple
+        poly = poly * z + coefficient
     a = _PI16 * (1.0 + 2.0 * (s1 + s2 + s3)) + (u + u * z * poly)
     a = a + np.float64(ay > ax) * (0.5 * math.pi - 2.0 * a)
     a = a + np.float64(x < 0.0) * (math.pi - 2.0 * a)
@@ -120,22 +172,12 @@ def diff(a, b):  # pragma: no cover - jitted
 
 
 @inline
-def row(m, i):  # pragma: no cover - jitted
-    """Row ``i`` (a 3-tuple) of the geometry's vectors (a tuple of 3-tuples)."""
-    return m[i]
-
-
-@inline
-def mat_t_vec(rot, k, x):  # pragma: no cover - jitted
-    """``rot[k]^T x``: a vector from a joint's parent frame into its own frame.
-
-    ``rot`` is a tuple of 3x3 nested tuples.
-    """
-    R0, R1, R2 = rot[k]
+def mat_t_vec(R, x):  # pragma: no cover - jitted
+    """``R^T x`` for a row-major 9-tuple ``R``: from a joint's parent frame into its own."""
     return (
-        R0[0] * x[0] + R1[0] * x[1] + R2[0] * x[2],
-        R0[1] * x[0] + R1[1] * x[1] + R2[1] * x[2],
-        R0[2] * x[0] + R1[2] * x[1] + R2[2] * x[2],
+        R[0] * x[0] + R[3] * x[1] + R[6] * x[2],
+        R[1] * x[0] + R[4] * x[1] + R[7] * x[2],
+        R[2] * x[0] + R[5] * x[1] + R[8] * x[2],
     )
 
 
@@ -172,7 +214,7 @@ def two_axes(w1, w2, p, q, sign, k):  # pragma: no cover - jitted
     The intermediate point ``z = Rot(w2, t2) p`` satisfies ``w1.z = w1.q``,
     ``w2.z = w2.p`` and ``|z| = |p|``: ``z = alpha w1 + beta w2 + gamma (w1 x w2)``
     with ``gamma = sign * sqrt(...)``. ``k``: the constants of ``(w1, w2, p)``,
-    a row of :attr:`~nao_kin.ik_geometry.ArmGeometry.subproblems`.
+    a row of :attr:`~nao_kin.ik_geometry.ArmGeometry.subproblems` (an 8-tuple).
 
     Returns
     -------
@@ -195,15 +237,17 @@ def two_axes(w1, w2, p, q, sign, k):  # pragma: no cover - jitted
     return gap, t1, c1, s1, t2, c2, s2
 
 
-@_jit
-def swivel_frame(vec, a, b, p):  # pragma: no cover - jitted
-    """The elbow circle for target ``p``: ``(ok, C, rho, u1, u2)``.
+@inline
+def swivel_frame(g, p, t):  # pragma: no cover - jitted
+    """Write the elbow circle for target ``p`` (3-tuple) into the target array ``t``.
 
-    ``ok`` is False when no posture, whatever the limits, reaches ``p``
-    (``r`` outside ``[|a - b|, a + b]``, or ``p`` at the shoulder centre);
-    the distance is then clamped so that the circle stays defined.
+    ``g``: the geometry array (``a``, ``b`` at ``G_A``, ``G_B``). Returns
+    False when no posture, whatever the limits, reaches ``p`` (``r`` outside
+    ``[|a - b|, a + b]``, or ``p`` at the shoulder centre); the distance is
+    then clamped so that the circle stays defined.
     """
-    S = row(vec, V_SHOULDER)
+    a, b = g[G_A], g[G_B]
+    S = (g[G_S], g[G_S + 1], g[G_S + 2])
     d = diff(p, S)
     r = math.sqrt(dot(d, d))
     ok = abs(a - b) <= r <= a + b and r > 0.0
@@ -213,7 +257,6 @@ def swivel_frame(vec, a, b, p):  # pragma: no cover - jitted
         dh = (1.0, 0.0, 0.0)
     r = min(max(r, abs(a - b)), a + b)
     x = (r * r + a * a - b * b) / (2.0 * r)
-    rho = math.sqrt(max(a * a - x * x, 0.0))
     # u1: the coordinate axis least aligned with d, made orthogonal to d
     k = 0
     if abs(dh[1]) < abs(dh[k]):
@@ -226,52 +269,39 @@ def swivel_frame(vec, a, b, p):  # pragma: no cover - jitted
     u1 = (u[0] / nu, u[1] / nu, u[2] / nu)
     u2 = cross(dh, u1)
     C = axpy(x, dh, S)
-    return ok, C, rho, u1, u2
-
-
-@_jit
-def preferred_swivel(vec, rot, q, C, u1, u2):  # pragma: no cover - jitted
-    """Swivel angle of the elbow of posture ``q`` (4,), projected on the circle ``(C, u1, u2)``.
-
-    The elbow is ``S + R1 A1(q1) Rot(R2 w2, q2) (R2 t3)``; when ``q`` itself
-    reaches the circle's target, the posture at this angle is ``q``.
-    """
-    w1 = row(vec, V_W1)
-    upper = rotate(row(vec, V_W2P), math.cos(q[1]), math.sin(q[1]), row(vec, V_P2))
-    upper = rotate(w1, math.cos(q[0]), math.sin(q[0]), upper)
-    R0, R1, R2 = rot[R_1]
-    S = row(vec, V_SHOULDER)
-    E = (S[0] + dot(R0, upper), S[1] + dot(R1, upper), S[2] + dot(R2, upper))
-    d = diff(E, C)
-    return atan2(dot(u2, d), dot(u1, d))
-
-
-@_jit
-def posture_at(vec, rot, sub, p, C, rho, u1, u2, cphi, sphi, sign_s, sign_e,
-               q_out):  # pragma: no cover
-    """:func:`posture`, written into ``q_out`` (4,); returns the gap."""
-    q, gap = posture(vec, rot, sub, p, C, rho, u1, u2, cphi, sphi, sign_s, sign_e)
-    q_out[0] = q[0]
-    q_out[1] = q[1]
-    q_out[2] = q[2]
-    q_out[3] = q[3]
-    return gap
+    t[T_RHO] = math.sqrt(max(a * a - x * x, 0.0))
+    for i in range(3):
+        t[T_P + i], t[T_C + i], t[T_U1 + i], t[T_U2 + i] = p[i], C[i], u1[i], u2[i]
+    return ok
 
 
 @inline
-def posture(vec, rot, sub, p, C, rho, u1, u2, cphi, sphi, sign_s, sign_e):  # pragma: no cover
-    """The posture with the elbow at swivel ``phi`` on the circle of target ``p``.
+def preferred_swivel(gv, tv):  # pragma: no cover - jitted
+    """Swivel angle of the elbow of the preferred posture, projected on the target's circle.
+
+    The elbow is ``S + R1 A1(q1) Rot(R2 w2, q2) (R2 t3)``; when the preferred
+    posture itself reaches the target, the posture at this angle is it.
+    """
+    q0, q1 = tv[T_QP], tv[T_QP + 1]
+    upper = rotate(gv[_W2P], math.cos(q1), math.sin(q1), gv[_P2])
+    upper = rotate(gv[_W1], math.cos(q0), math.sin(q0), upper)
+    R = gv[_R1]
+    S = gv[_S]
+    E = (S[0] + dot(R[0:3], upper), S[1] + dot(R[3:6], upper), S[2] + dot(R[6:9], upper))
+    d = diff(E, tv[_C])
+    return atan2(dot(tv[_U2], d), dot(tv[_U1], d))
+
+
+@inline
+def posture(gv, tv, cphi, sphi, sign_s, sign_e):  # pragma: no cover - jitted
+    """The posture with the elbow at swivel ``phi`` on the circle of the target ``tv``.
 
     Branch-free, so that a loop over swivel angles vectorizes.
 
     Parameters
     ----------
-    vec, rot, sub : ndarray
-        :attr:`ArmGeometry.vectors`, :attr:`ArmGeometry.rotations` and
-        :attr:`ArmGeometry.subproblems`.
-    p, C, u1, u2 : 3-tuples
-        Target (torso, m) and the circle from :func:`swivel_frame`.
-    rho : float
+    gv, tv : tuple of float
+        The geometry and the target (offsets ``G_*``, ``T_*``).
     cphi, sphi : float
         ``cos(phi)``, ``sin(phi)``.
     sign_s, sign_e : float
@@ -284,39 +314,41 @@ def posture(vec, rot, sub, p, C, rho, u1, u2, cphi, sphi, sign_s, sign_e):  # pr
     gap : float
         The subproblems' gap (0 when the posture is exact).
     """
-    S = row(vec, V_SHOULDER)
-    E = axpy(rho * cphi, u1, axpy(rho * sphi, u2, C))
-    w1 = row(vec, V_W1)
-    w2 = row(vec, V_W2)
-    gap_s, q1, c1, s1, q2, c2, s2 = two_axes(
-        w1, row(vec, V_W2P), row(vec, V_P2), mat_t_vec(rot, R_1, diff(E, S)), sign_s, sub[0]
-    )
-    y = rotate(w1, c1, -s1, mat_t_vec(rot, R_1, diff(p, E)))
-    y = rotate(w2, c2, -s2, mat_t_vec(rot, R_2, y))
-    gap_e, q3, _, _, q4, _, _ = two_axes(
-        row(vec, V_W3), row(vec, V_W4P), row(vec, V_P4), mat_t_vec(rot, R_3, y), sign_e, sub[1]
-    )
+    p, C, rho = tv[_P], tv[_C], tv[T_RHO]
+    E = axpy(rho * cphi, tv[_U1], axpy(rho * sphi, tv[_U2], C))
+    w1, w2 = gv[_W1], gv[_W2]
+    R1 = gv[_R1]
+    gap_s, q1, c1, s1, q2, c2, s2 = two_axes(w1, gv[_W2P], gv[_P2],
+                                             mat_t_vec(R1, diff(E, gv[_S])), sign_s,
+                                             gv[_SUB_S])
+    y = rotate(w1, c1, -s1, mat_t_vec(R1, diff(p, E)))
+    y = rotate(w2, c2, -s2, mat_t_vec(gv[_R2], y))
+    gap_e, q3, _, _, q4, _, _ = two_axes(gv[_W3], gv[_W4P],
+                                         gv[_P4], mat_t_vec(gv[_R3], y),
+                                         sign_e, gv[_SUB_E])
     return (q1, q2, q3, q4), gap_s + gap_e
 
 
 @inline
-def margin(q, lower, upper, gap):  # pragma: no cover - jitted
-    """Signed distance of ``q`` inside the limits (rad): >= 0 exactly when in limits.
+def margin(q, gv, gap):  # pragma: no cover - jitted
+    """Signed distance of ``q`` (4-tuple) inside the limits (rad): >= 0 exactly when in limits.
 
     ``-margin`` is the largest violation of a limit; a swivel angle whose
     subproblem has no root (``gap > 0``) gets a large negative margin.
     """
-    m0 = min(q[0] - lower[0], upper[0] - q[0])
-    m1 = min(q[1] - lower[1], upper[1] - q[1])
-    m2 = min(q[2] - lower[2], upper[2] - q[2])
-    m3 = min(q[3] - lower[3], upper[3] - q[3])
+    lo, hi = gv[_LO], gv[_HI]
+    m0 = min(q[0] - lo[0], hi[0] - q[0])
+    m1 = min(q[1] - lo[1], hi[1] - q[1])
+    m2 = min(q[2] - lo[2], hi[2] - q[2])
+    m3 = min(q[3] - lo[3], hi[3] - q[3])
     m = min(min(m0, m1), min(m2, m3))
     no_root = np.float64(gap > 0.0)
     return m - no_root * (m + _NO_ROOT_PENALTY + gap)
 
 
 @inline
-def distance2(q, q_pref):  # pragma: no cover - jitted
-    """Squared joint-space distance ``|q - q_pref|^2`` (rad^2), the redundancy cost."""
-    d0, d1, d2, d3 = q[0] - q_pref[0], q[1] - q_pref[1], q[2] - q_pref[2], q[3] - q_pref[3]
+def distance2(q, tv):  # pragma: no cover - jitted
+    """Squared joint-space distance of ``q`` (4-tuple) to the preferred posture (rad^2)."""
+    d0, d1 = q[0] - tv[T_QP], q[1] - tv[T_QP + 1]
+    d2, d3 = q[2] - tv[T_QP + 2], q[3] - tv[T_QP + 3]
     return d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3
