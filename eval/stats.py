@@ -21,11 +21,16 @@ class Summary:
 
     @classmethod
     def of(cls, values: np.ndarray) -> Summary:
-        """Summarize ``values`` (any shape; NaN values are not allowed)."""
+        """Summarize ``values`` (any shape; NaN values are not allowed).
+
+        Sums are exactly rounded (``math.fsum``): numpy's SIMD reductions can
+        differ in the last bit with the arrays' memory alignment, which would
+        make the same data summarize differently in two processes.
+        """
         v = np.asarray(values, dtype=np.float64).ravel()
         n = int(v.size)
-        mean = float(v.mean()) if n else math.nan
-        sd = float(v.std(ddof=1)) if n > 1 else math.nan
+        mean = math.fsum(v) / n if n else math.nan
+        sd = math.sqrt(math.fsum((v - mean) ** 2) / (n - 1)) if n > 1 else math.nan
         return cls(mean, sd, n)
 
     def to_dict(self) -> dict:
