@@ -206,7 +206,7 @@ def _kernel_args(geometry):
 
 
 def _check_targets(nao, p_torso, q_preferred):
-    """Targets (n, 3) and preferred postures (n, 4), contiguous, and the leading shape."""
+    """Targets (n, 3) and preferred postures (n, 4), fresh C arrays, and the leading shape."""
     if not isinstance(nao, NaoModel):
         raise InputError(f"nao must be a NaoModel (NaoModel.load()), got {type(nao).__name__}")
     p = as_array(p_torso, (3,), "p_torso")
@@ -218,5 +218,7 @@ def _check_targets(nao, p_torso, q_preferred):
         raise InputError(
             f"q_preferred of shape {q_pref.shape} does not broadcast to the targets' {lead + (4,)}"
         ) from None
-    flat_p = np.ascontiguousarray(p.reshape(-1, 3))
-    return flat_p, np.ascontiguousarray(q_pref.reshape(-1, 4)), lead
+    # fresh writable C arrays, whatever came in (read-only views, broadcasts): the kernel
+    # is compiled for one array type only
+    flat_p = np.array(p.reshape(-1, 3), dtype=np.float64, order="C")
+    return flat_p, np.array(q_pref.reshape(-1, 4), dtype=np.float64, order="C"), lead

@@ -13,8 +13,8 @@ where to look:
 - :func:`minimize_cost`: the nearest in-limit posture near a grid sample
   (Brent, handing over to the arc's end when a cheaper posture lies outside);
 - :func:`explore`: an arc shorter than the grid step near a grid sample
-  (a finer grid, Brent and golden sections on the violation);
-- :func:`crossing`: where one joint meets its limit (Illinois).
+  (a finer grid, Brent and golden sections on the violation), then step 2
+  there (:func:`settle_point`).
 
 Every kernel takes ``(g, t, w)``: the geometry array
 (:attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array`), the target array
@@ -30,8 +30,9 @@ import math
 
 import numpy as np
 
-from nao_kin.ik_geometry import G_HI, G_LO, NG
-from nao_kin.ik_swivel import NT, T_SE, T_SS, distance2, inline_ir, kernel, margin, posture, values
+from nao_kin.ik_geometry import NG
+from nao_kin.ik_jit import inline, inline_ir, kernel, values
+from nao_kin.ik_swivel import NT, T_SE, T_SS, distance2, margin, posture
 
 #: Postures this far outside a limit (rad) count as in limits and are clamped onto it:
 #: round-off, for a posture on a limit.
@@ -68,7 +69,7 @@ W_COST, W_Q, W_TMP, W_KEPT, W_SUB = 0, 1, 5, 9, 14
 NW = W_SUB + _N_SUB + 1
 
 
-@inline_ir
+@inline
 def keep(w, cost, q):  # pragma: no cover - jitted
     """Make the posture ``q`` (4-tuple) of cost ``cost`` the answer in ``w``."""
     w[W_COST] = cost
@@ -99,7 +100,7 @@ def evaluate(g, t, w, phi, tol):  # pragma: no cover - jitted
     return cost, m
 
 
-@inline_ir
+@inline
 def _objective(mode, cost, m):  # pragma: no cover - jitted
     violation = max(-m, 0.0)
     return cost + _PENALTY * violation if mode == MODE_COST else violation
@@ -230,20 +231,20 @@ def _to_edge(g, t, w, edge, tol):  # pragma: no cover - jitted
     t_in, c_in, m_in, t_out, m_out = edge
     if m_in != m_in or c_in != c_in:
         c_in, m_in = evaluate(g, t, w, t_in, tol)
-    side = 0
+    side = np.int64(0)  # not a literal: one compilation of illinois
     for _ in range(60):
         if abs(t_out - t_in) < _EDGE_XTOL_RAD or not m_in > 0.0 or not m_out < 0.0:
             break
         phi = t_in + (t_out - t_in) * m_in / (m_in - m_out)
         c, m = evaluate(g, t, w, phi, tol)
-        t_in, m_in, t_out, m_out, side = _illinois(t_in, m_in, t_out, m_out, phi, m, side)
+        t_in, m_in, t_out, m_out, side = illinois(t_in, m_in, t_out, m_out, phi, m, side)
         if t_in == phi:
             c_in = c
     return t_in, c_in
 
 
-@inline_ir
-def _illinois(t_a, g_a, t_b, g_b, t, g, side):  # pragma: no cover - jitted
+@inline
+def illinois(t_a, g_a, t_b, g_b, t, g, side):  # pragma: no cover - jitted
     """One Illinois update of the bracket ``(t_a, g_a), (t_b, g_b)`` by the point ``(t, g)``.
 
     The new point replaces the end whose ``g`` has its sign; the other end's
@@ -289,7 +290,7 @@ def minimize_cost(g, t, w, phi0, half, c3, m3, tol):  # pragma: no cover - jitte
         refine(g, t, w, MODE_COST, min(t_e, t_far), max(t_e, t_far), UNKNOWN3, tol, UNKNOWN3)
 
 
-@inline_ir
+@inline
 def around(row, k):  # pragma: no cover - jitted
     """``row`` (a grid table's row) at indices ``k - 1, k, k + 1`` (cyclic)."""
     K = row.shape[0]
@@ -355,7 +356,7 @@ def explore(g, t, w, phi0, half, m3, tol):  # pragma: no cover - jitted
               w[W_SUB + j_min + 1] if j_min < _N_SUB else np.inf)
         w[W_SUB + j_min] = np.inf  # explored
         phi = phi0 - half + j_min * h
-        phi, f = refine(g, t, w, MODE_VIOL, phi - h, phi + h, f3, tol, UNKNOWN3)[:2]
+        phi, f, _, _, _, _, _ = refine(g, t, w, MODE_VIOL, phi - h, phi + h, f3, tol, UNKNOWN3)
         if f > tol and f <= _NEAR_FEASIBLE_RAD:
             phi, f = _golden_violation(g, t, w, phi - 1e-6, phi + 1e-6, tol)
     if f > tol:
@@ -377,31 +378,3 @@ def settle_point(g, t, w, phi0, half, tol):  # pragma: no cover - jitted
     if w[W_COST] == np.inf or (tol <= EXACT_TOL_RAD and w[W_COST] > w[W_KEPT]):
         save_answer(w, W_KEPT, W_COST)  # nothing (better) exactly in limits here: keep what we had
     return True
-
-
-@inline_ir
-def inside(qj, j, side, g):  # pragma: no cover - jitted
-    """Signed distance of joint ``j`` at ``qj`` inside its lower (``side`` 0) or upper (1) limit."""
-    return qj - g[G_LO + j] if side == 0 else g[G_HI + j] - qj
-
-
-@inline_ir
-def crossing(g, t, w, j, side, t_a, g_a, t_b, g_b, tol):  # pragma: no cover - jitted
-    """Illinois on joint ``j`` meeting its limit between ``t_a`` and ``t_b``.
-
-    ``g_a``, ``g_b``: :func:`inside` there, of opposite signs.
-
-    To 1e-15 rad; every posture met within ``tol`` of all limits may become
-    the answer. Returns whether one did.
-    """
-    replaced = 0
-    for _ in range(60):
-        if abs(t_b - t_a) < 1e-15:
-            break
-        phi = t_a + (t_b - t_a) * g_a / (g_a - g_b)
-        _, m = evaluate(g, t, w, phi, tol)
-        if m >= -tol:
-            return True
-        g_phi = inside(w[W_TMP + j], j, side, g)
-        t_a, g_a, t_b, g_b, replaced = _illinois(t_a, g_a, t_b, g_b, phi, g_phi, replaced)
-    return False

@@ -1,8 +1,9 @@
-"""The search over one target's swivel circle for the nearest in-limit posture (numba).
+"""The search over a target's swivel circle for the nearest in-limit posture (numba).
 
 For each target the in-limit solutions form arcs of the swivel circle
-(:mod:`nao_kin.ik_swivel`). :func:`solve_one` picks the one closest to the
-preferred posture, ``min |q - q_pref|^2`` over the in-limit arcs:
+(:mod:`nao_kin.ik_swivel`). :func:`solve_batch` picks, for each target, the
+one closest to the preferred posture, ``min |q - q_pref|^2`` over the
+in-limit arcs:
 
 1. a grid of ``K`` swivel angles (a branch-free loop that vectorizes), every
    allowed root branch, each posture exact, and the angle of ``q_pref``'s own
@@ -16,7 +17,8 @@ preferred posture, ``min |q - q_pref|^2`` over the in-limit arcs:
    soon as it meets a cheaper posture outside the limits
    (:func:`nao_kin.ik_refine.minimize_cost`); then the local maxima of the
    margin just outside the limits that are cheaper are explored for arcs
-   shorter than the grid step (:func:`_explore_arcs`);
+   shorter than the grid step (:func:`_next_maximum`,
+   :func:`nao_kin.ik_refine.explore`);
 3. when no grid posture is in limits, every arc is shorter than the grid step
    (targets on the workspace's boundary, e.g. made by postures with two or
    three joints on limits, where the arc is one point): a finer grid, then
@@ -25,7 +27,9 @@ preferred posture, ``min |q - q_pref|^2`` over the in-limit arcs:
    postures within :data:`~nao_kin.ik_refine.FEASIBLE_TOL_RAD` of the limits
    (clamped onto them).
 
-The local searches are in :mod:`nao_kin.ik_refine`.
+The local searches are in :mod:`nao_kin.ik_refine`; :func:`solve_batch` also
+follows pointing rays (:mod:`nao_kin.pointing`). How the kernels are compiled:
+:mod:`nao_kin.ik_jit`.
 """
 
 from __future__ import annotations
@@ -46,17 +50,18 @@ from nao_kin.ik_geometry import (
     G_SIGNS_S,
     NG,
 )
+from nao_kin.ik_jit import entry, inline, inline_ir, values
 from nao_kin.ik_refine import (
     EXACT_TOL_RAD,
     FEASIBLE_TOL_RAD,
     NW,
     W_COST,
     W_Q,
+    W_TMP,
     around,
-    crossing,
     evaluate,
     explore,
-    inside,
+    illinois,
     keep,
     minimize_cost,
     settle_point,
@@ -67,14 +72,10 @@ from nao_kin.ik_swivel import (
     T_SE,
     T_SS,
     distance2,
-    entry,
-    inline_ir,
-    kernel,
     margin,
     posture,
     preferred_swivel,
     swivel_frame,
-    values,
 )
 
 #: Radius margin of the quick out-of-range test (m); only saves time.
@@ -90,14 +91,14 @@ _NO_ROOT_MARGIN = 5.0
 TAB_COST, TAB_MARGIN, TAB_Q = 0, 1, 2
 
 
-@inline_ir
+@inline
 def branch(g, t, ib):  # pragma: no cover - jitted
     """Select root branch ``ib`` (shoulder-major) in the target array ``t``."""
     ne = int(g[G_NE])
     t[T_SS], t[T_SE] = g[G_SIGNS_S + ib // ne], g[G_SIGNS_E + ib % ne]
 
 
-@kernel
+@inline_ir
 def _fill_grid(g, t, w, grid, tab):  # pragma: no cover - jitted
     """Postures at the swivel angles of ``grid = [cos, sin]`` (2, K), every branch, into ``tab``.
 
@@ -120,7 +121,7 @@ def _fill_grid(g, t, w, grid, tab):  # pragma: no cover - jitted
             tab[ib, TAB_Q + 1, k] = q[1]
             tab[ib, TAB_Q + 2, k] = q[2]
             tab[ib, TAB_Q + 3, k] = q[3]
-    best_k, best_b = -1, -1
+    best_k, best_b = np.int64(-1), np.int64(-1)
     for ib in range(nb):
         for k in range(K):
             if tab[ib, TAB_MARGIN, k] >= -EXACT_TOL_RAD and tab[ib, TAB_COST, k] < w[W_COST]:
@@ -130,6 +131,34 @@ def _fill_grid(g, t, w, grid, tab):  # pragma: no cover - jitted
     return best_k, best_b
 
 
+@inline
+def _inside(qj, j, side, g):  # pragma: no cover - jitted
+    """Signed distance of joint ``j`` at ``qj`` inside its lower (``side`` 0) or upper (1) limit."""
+    return qj - g[G_LO + j] if side == 0 else g[G_HI + j] - qj
+
+
+@inline_ir
+def _crossing(g, t, w, j, side, t_a, g_a, t_b, g_b, tol):  # pragma: no cover - jitted
+    """Illinois on joint ``j`` meeting its limit between ``t_a`` and ``t_b``.
+
+    ``g_a``, ``g_b``: :func:`_inside` there, of opposite signs.
+
+    To 1e-15 rad; every posture met within ``tol`` of all limits may become
+    the answer. Returns whether one did.
+    """
+    replaced = np.int64(0)
+    for _ in range(60):
+        if abs(t_b - t_a) < 1e-15:
+            break
+        phi = t_a + (t_b - t_a) * g_a / (g_a - g_b)
+        _, m = evaluate(g, t, w, phi, tol)
+        if m >= -tol:
+            return True
+        g_phi = _inside(w[W_TMP + j], j, side, g)
+        t_a, g_a, t_b, g_b, replaced = illinois(t_a, g_a, t_b, g_b, phi, g_phi, replaced)
+    return False
+
+
 @inline_ir
 def _explore_crossings(g, t, w, tab):  # pragma: no cover - jitted
     """Step 3 when no grid posture is in limits: where the joints meet their limits.
@@ -137,12 +166,12 @@ def _explore_crossings(g, t, w, tab):  # pragma: no cover - jitted
     An in-limit arc ends where a joint meets a limit, so an arc shorter than
     the fine grid's step (a point, at a corner of the workspace) lies on
     such a crossing: a sign change of ``q_j - limit`` between two fine-grid
-    postures, refined by :func:`~nao_kin.ik_refine.crossing`. Crossings where
+    postures, refined by :func:`_crossing`. Crossings where
     another joint is further outside its limits than it moves across the
     interval (twice over) cannot be in limits and are skipped. Answers within
     :data:`FEASIBLE_TOL_RAD`; returns whether there is one (if not, limits
     may still be touched without crossing, e.g. on the workspace's outer
-    sphere: the maxima in :func:`_explore_arcs`).
+    sphere: the margin's local maxima).
     """
     nb, K = tab.shape[0], tab.shape[2]
     step = 2.0 * math.pi / K
@@ -155,7 +184,7 @@ def _explore_crossings(g, t, w, tab):  # pragma: no cover - jitted
             for j in range(4):
                 qa, qb = tab[ib, TAB_Q + j, k], tab[ib, TAB_Q + j, k1]
                 for side in range(2):
-                    g_a, g_b = inside(qa, j, side, g), inside(qb, j, side, g)
+                    g_a, g_b = _inside(qa, j, side, g), _inside(qb, j, side, g)
                     if (g_a > 0.0) == (g_b > 0.0) or abs(qb - qa) > math.pi:
                         continue
                     hopeless = False
@@ -164,115 +193,79 @@ def _explore_crossings(g, t, w, tab):  # pragma: no cover - jitted
                         reach = 2.0 * abs(qb_i - qa_i)
                         for side_i in range(2):
                             if i != j or side_i != side:
-                                a_i, b_i = inside(qa_i, i, side_i, g), inside(qb_i, i, side_i, g)
+                                a_i, b_i = _inside(qa_i, i, side_i, g), _inside(qb_i, i, side_i, g)
                                 hopeless = hopeless or max(a_i, b_i) < -reach
-                    if not hopeless and crossing(g, t, w, j, side, k * step, g_a, (k + 1) * step,
+                    if not hopeless and _crossing(g, t, w, j, side, k * step, g_a, (k + 1) * step,
                                                  g_b, FEASIBLE_TOL_RAD):
                         return settle_point(g, t, w, k * step, step, FEASIBLE_TOL_RAD)
     return False
 
 
-@kernel
-def _explore_arcs(g, t, w, tab, crossings):  # pragma: no cover - jitted
-    """Step 3 (and its use beside step 2): arcs the grid ``tab`` steps over.
+@inline_ir
+def _next_maximum(tab, cost_bound, margin_bound):  # pragma: no cover - jitted
+    """The highest local maximum of the margin in ``tab`` within ``(margin_bound, 0)``.
 
-    With ``crossings`` (no posture of the fine grid ``tab`` is in limits),
-    :func:`_explore_crossings` first. Then explores, highest first, the local
-    maxima of the margin outside the limits that are cheaper than the
-    answer: within :data:`_EXPLORE_MARGIN_RAD` of the limits when there is
-    an answer (exact answers only), within :data:`_HIDDEN_MARGIN_RAD` when
-    not (answers within :data:`FEASIBLE_TOL_RAD`). Returns whether there is
-    an answer.
+    Only samples cheaper than ``cost_bound`` count. Returns ``(k, branch)``,
+    or ``(-1, -1)``.
     """
-    if crossings and _explore_crossings(g, t, w, tab):
-        return True
     nb, K = tab.shape[0], tab.shape[2]
-    step = 2.0 * math.pi / K
-    found = w[W_COST] < np.inf
-    for _ in range(_N_EXPLORE):
-        mk, mb, mv = -1, -1, -(_EXPLORE_MARGIN_RAD if found else _HIDDEN_MARGIN_RAD)
-        for ib in range(nb):
-            for k in range(K):
-                m = tab[ib, TAB_MARGIN, k]
-                if (mv < m < 0.0 and m >= tab[ib, TAB_MARGIN, (k - 1) % K]
-                        and m >= tab[ib, TAB_MARGIN, (k + 1) % K]
-                        and tab[ib, TAB_COST, k] < w[W_COST]):
-                    mk, mb, mv = k, ib, m
-        if mk < 0:
-            break
-        m3 = around(tab[mb, TAB_MARGIN], mk)
-        tab[mb, TAB_COST, mk] = np.inf  # explored
-        branch(g, t, mb)
-        if explore(g, t, w, mk * step, step, m3, EXACT_TOL_RAD if found else FEASIBLE_TOL_RAD):
-            found = True
-    return found
+    mk, mb, mv = np.int64(-1), np.int64(-1), margin_bound
+    for ib in range(nb):
+        for k in range(K):
+            m = tab[ib, TAB_MARGIN, k]
+            if (mv < m < 0.0 and m >= tab[ib, TAB_MARGIN, (k - 1) % K]
+                    and m >= tab[ib, TAB_MARGIN, (k + 1) % K]
+                    and tab[ib, TAB_COST, k] < cost_bound):
+                mk, mb, mv = k, ib, m
+    return mk, mb
 
 
 @inline_ir
-def solve_one(g, t, w, grid, grid_fine, tab, tab_fine, p, q_pref):  # pragma: no cover - jitted
-    """The in-limit posture closest to ``q_pref`` with the hand on ``p``, if any.
-
-    Parameters
-    ----------
-    g : ndarray, shape (NG,)
-        :attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array`.
-    t : ndarray, shape (NT,)
-        Scratch for the target array (:mod:`nao_kin.ik_swivel`).
-    w : ndarray, shape (NW,)
-        The work array; written: the answer ``w[W_COST]`` (inf if none) and
-        ``w[W_Q:W_Q + 4]``, up to :data:`FEASIBLE_TOL_RAD` outside the limits
-        (clamp it).
-    grid, grid_fine : ndarray, shape (2, K) and (2, K_fine)
-        Cosines and sines of the swivel angles of the grid, and of the finer
-        one searched when no grid posture is in limits.
-    tab, tab_fine : ndarray, shape (n_branches, 6, K) and (n_branches, 6, K_fine)
-        Scratch: their grid tables (see :func:`_fill_grid`).
-    p : 3-tuple
-        Target, torso frame (m).
-    q_pref : ndarray, shape (4,)
-
-    Returns
-    -------
-    bool
-        Whether an in-limit posture reaches ``p``.
-    """
-    w[W_COST] = np.inf
+def _on_circle(g, t, p):  # pragma: no cover - jitted
+    """The elbow circle of target ``p`` into ``t``; whether ``p`` is within the radius range."""
     ok = swivel_frame(g, p, t)
     dx, dy, dz = p[0] - g[G_S], p[1] - g[G_S + 1], p[2] - g[G_S + 2]
     r = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if not ok or r < g[G_RMIN] - _RADIUS_MARGIN_M or r > g[G_RMAX] + _RADIUS_MARGIN_M:
-        return False
-    for j in range(4):
-        t[T_QP + j] = q_pref[j]
-    best_k, best_b = _fill_grid(g, t, w, grid, tab)
+    return ok and g[G_RMIN] - _RADIUS_MARGIN_M <= r <= g[G_RMAX] + _RADIUS_MARGIN_M
+
+
+@inline_ir
+def _grid_steps(g, t, w, grid, grid_fine, tab, tab_fine):  # pragma: no cover - jitted
+    """Steps 1 and 2 on the grid, or, when no posture of it is in limits, step 1 on the finer one.
+
+    The answer goes into ``w``. Returns whether the finer grid was filled.
+    """
     step = 2.0 * math.pi / tab.shape[2]
     # the preferred posture's own elbow on the circle: q_pref itself when it reaches p
     # (tracking), whatever the grid sees
     phi_p = preferred_swivel(values(g, NG), values(t, NT))
-    best_pb, c_p, m_p = -1, np.inf, np.nan
-    for ib in range(tab.shape[0]):
-        branch(g, t, ib)
-        before = w[W_COST]
-        cost, m = evaluate(g, t, w, phi_p, FEASIBLE_TOL_RAD)  # q_pref on a limit may round outside
-        if w[W_COST] < before:
-            best_pb, c_p, m_p = ib, cost, m
-    # step 2 from the preferred posture's angle, else from the grid's best
-    phi0, ib, c3, m3 = phi_p, best_pb, (np.nan, c_p, np.nan), (np.nan, m_p, np.nan)
-    if ib < 0 and best_k >= 0:
-        phi0, ib = best_k * step, best_b
-        c3, m3 = around(tab[ib, TAB_COST], best_k), around(tab[ib, TAB_MARGIN], best_k)
-    if ib >= 0:
-        branch(g, t, ib)
-        minimize_cost(g, t, w, phi0, step, c3, m3, EXACT_TOL_RAD)
-    crossings = w[W_COST] == np.inf
-    if crossings:
+    crossings = False
+    while True:
+        best_k, best_b = _fill_grid(g, t, w, grid, tab)
+        if crossings:
+            return True
+        best_pb, c_p, m_p = np.int64(-1), np.inf, np.nan
+        for ib in range(tab.shape[0]):
+            branch(g, t, ib)
+            before = w[W_COST]
+            cost, m = evaluate(g, t, w, phi_p, FEASIBLE_TOL_RAD)  # q_pref on a limit: may round out
+            if w[W_COST] < before:
+                best_pb, c_p, m_p = ib, cost, m
+        # step 2 from the preferred posture's angle, else from the grid's best
+        phi0, ib, c3, m3 = phi_p, best_pb, (np.nan, c_p, np.nan), (np.nan, m_p, np.nan)
+        if ib < 0 and best_k >= 0:
+            phi0, ib = best_k * step, best_b
+            c3, m3 = around(tab[ib, TAB_COST], best_k), around(tab[ib, TAB_MARGIN], best_k)
+        if ib >= 0:
+            branch(g, t, ib)
+            minimize_cost(g, t, w, phi0, step, c3, m3, EXACT_TOL_RAD)
+        if w[W_COST] < np.inf:
+            return False
         # every arc is shorter than the grid step: a finer grid, its intervals that may hide one
-        _fill_grid(g, t, w, grid_fine, tab_fine)
-        tab = tab_fine
-    return _explore_arcs(g, t, w, tab, crossings)
+        grid, tab, crossings = grid_fine, tab_fine, True
 
 
-@inline_ir
+@inline
 def clamp_into(g, w, q_out):  # pragma: no cover - jitted
     """The answer in ``w``, clamped onto the limits, into ``q_out`` (4,)."""
     for j in range(4):
@@ -289,21 +282,40 @@ def workspace(g: np.ndarray, grid: np.ndarray, grid_fine: np.ndarray) -> tuple:
 @entry
 def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect, q_out,
                 ok_out, radius_out):  # pragma: no cover - jitted
-    """:func:`solve_one` for every row of ``p`` (n, 3) and ``q_pref`` (n, 4), or along its ray.
+    """The search for every row of ``p`` (n, 3) and ``q_pref`` (n, 4), or along its ray.
 
-    The arguments up to ``w`` as :func:`solve_one` takes them (the scratch
-    from :func:`workspace`). With ``n_radii == 0``, each target itself: writes
-    ``ok_out`` (n,) and, where True, ``q_out`` (n, 4), clamped onto the
-    limits. Otherwise (pointing, :mod:`nao_kin.pointing`) the reachable
-    point of largest radius on each shoulder->target ray: ``n_radii`` radii
-    from the outer workspace radius down to the inner one; the first
-    reachable one and its outer neighbour bracket the largest reachable
-    radius, refined by ``n_bisect`` bisections (each step an exact
-    :func:`solve_one`). Writes ``q_out`` for the answer (the bracket's
-    reachable end), ``radius_out`` (n,) its radius (m), and ``ok_out``:
-    False where no radius of the ray is reachable or the target is at the
-    shoulder centre. One kernel for both, so that :func:`solve_one` is
-    compiled once.
+    Parameters
+    ----------
+    g : ndarray, shape (NG,)
+        :attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array`.
+    grid, grid_fine : ndarray, shape (2, K) and (2, K_fine)
+        Cosines and sines of the swivel angles of the grid, and of the finer
+        one searched when no grid posture is in limits.
+    tab, tab_fine, t, w : ndarray
+        Scratch (:func:`workspace`): the grid tables (see :func:`_fill_grid`),
+        the target and the work arrays.
+    p : ndarray, shape (n, 3), m
+    q_pref : ndarray, shape (n, 4), rad
+    n_radii, n_bisect : int
+        0, 0: each target itself. Else (pointing, :mod:`nao_kin.pointing`) the
+        reachable point of largest radius on each shoulder->target ray:
+        ``n_radii`` radii from the outer workspace radius down to the inner
+        one; the first reachable one and its outer neighbour bracket the
+        largest reachable radius, refined by ``n_bisect`` bisections.
+    q_out : ndarray, shape (n, 4), rad
+        Written where ``ok_out``: the answer, clamped onto the limits.
+    ok_out : ndarray of bool, shape (n,)
+        Written: whether the target (or a point of its ray) is reached; False
+        for a ray from the shoulder centre.
+    radius_out : ndarray, shape (n,), m
+        Written for rays: the answer's radius.
+
+    Notes
+    -----
+    The search for one point (the module's steps) is written out here, not
+    called: numba compiles every kernel into each kernel that calls it again,
+    and inlining a large function copies its IR at a cost that grows with the
+    square of its size, so the few large pieces are called once from here.
     """
     ray = n_radii > 0
     r_in, r_out = g[G_RMIN], g[G_RMAX]
@@ -314,6 +326,8 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
         ok_out[i] = False
         if ray and r == 0.0:
             continue
+        for j in range(4):
+            t[T_QP + j] = q_pref[i, j]
         scanning, j, bisections = True, 0, n_bisect
         s = s_in = s_out = r_out
         while True:
@@ -326,7 +340,26 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
                     bisections -= 1
                     s = 0.5 * (s_in + s_out)
                 x = (g[G_S] + s * d[0] / r, g[G_S + 1] + s * d[1] / r, g[G_S + 2] + s * d[2] / r)
-            ok = solve_one(g, t, w, grid, grid_fine, tab, tab_fine, x, q_pref[i])
+            # the search for x: steps 1 and 2, then step 3 (see the module's docstring)
+            w[W_COST] = np.inf
+            ok = _on_circle(g, t, x)
+            if ok:
+                crossings = _grid_steps(g, t, w, grid, grid_fine, tab, tab_fine)
+                tab_x = tab_fine if crossings else tab
+                ok = crossings and _explore_crossings(g, t, w, tab_x)
+                if not ok:  # arcs the grid steps over, at the margin's local maxima
+                    step = 2.0 * math.pi / tab_x.shape[2]
+                    ok = w[W_COST] < np.inf
+                    for _ in range(_N_EXPLORE):
+                        bound = -(_EXPLORE_MARGIN_RAD if ok else _HIDDEN_MARGIN_RAD)
+                        mk, mb = _next_maximum(tab_x, w[W_COST], bound)
+                        if mk < 0:
+                            break
+                        m3 = around(tab_x[mb, TAB_MARGIN], mk)
+                        tab_x[mb, TAB_COST, mk] = np.inf  # explored
+                        branch(g, t, mb)
+                        tol = EXACT_TOL_RAD if ok else FEASIBLE_TOL_RAD
+                        ok = explore(g, t, w, mk * step, step, m3, tol) or ok
             if ok:
                 ok_out[i] = True
                 clamp_into(g, w, q_out[i])

@@ -26,19 +26,14 @@ The kernels take the geometry as values, ``gv``
 (:attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array` as a tuple, offsets
 ``G_*``), and the target as values, ``tv`` (the target array as a tuple,
 offsets ``T_*``): loop invariants that stay in registers. The helpers are
-inlined by LLVM (``forceinline``), not by numba, which would type them again
-at every call site.
+inlined by LLVM (:data:`nao_kin.ik_jit.inline`).
 """
 
 from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
-from numba.core import cgutils, types
-from numba.core.errors import RequireLiteralValue, TypingError
-from numba.extending import intrinsic
 
 from nao_kin.ik_geometry import (
     G_A,
@@ -59,6 +54,7 @@ from nao_kin.ik_geometry import (
     G_W3,
     G_W4P,
 )
+from nao_kin.ik_jit import inline
 
 #: A subproblem whose squared gap exceeds this (relative to |p|^2) has no root.
 _GAP_TOL = 1e-12
@@ -77,46 +73,6 @@ _R1, _R2, _R3 = (slice(i, i + 9) for i in (G_R1, G_R2, G_R3))
 _LO, _HI = slice(G_LO, G_LO + 4), slice(G_HI, G_HI + 4)
 _SUB_S, _SUB_E = slice(G_SUB_S, G_SUB_S + 8), slice(G_SUB_E, G_SUB_E + 8)
 _P, _C, _U1, _U2 = (slice(i, i + 3) for i in (T_P, T_C, T_U1, T_U2))
-
-#: LLVM fast-math flags: reassociation and contraction only (no NaN/inf assumptions, exact
-#: library functions).
-FASTMATH = {"nsz", "arcp", "contract", "reassoc"}
-_OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": FASTMATH}
-#: Kernels called from Python.
-entry = numba.njit(**_OPTIONS)
-#: Kernels called from kernels only: no Python wrapper to compile.
-kernel = numba.njit(no_cpython_wrapper=True, no_cfunc_wrapper=True, **_OPTIONS)
-#: Small kernels with many call sites, inlined into their callers by LLVM.
-inline = numba.njit(forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True,
-                    **_OPTIONS)
-#: Kernels with one or few call sites, inlined by numba before typing: typed once per call
-#: site, but no module of their own (every compiled module holds, and compiles again, the
-#: code of all the kernels it calls).
-inline_ir = numba.njit(inline="always", no_cpython_wrapper=True, no_cfunc_wrapper=True,
-                       **_OPTIONS)
-
-@intrinsic
-def values(typingctx, array, n):  # pragma: no cover - jitted
-    """The first ``n`` entries (a constant) of a 1-D contiguous array, as a tuple.
-
-    Straight loads, emitted in the caller: what ``to_fixed_tuple`` does
-    with a loop (and a call) numba cannot always remove.
-    """
-    if not isinstance(n, types.IntegerLiteral):
-        raise RequireLiteralValue("values(array, n): n must be a constant")
-    if not (isinstance(array, types.Array) and array.ndim == 1 and array.layout == "C"):
-        raise TypingError(f"values(array, n): array must be 1-D contiguous, got {array}")
-    tuple_type = types.UniTuple(array.dtype, n.literal_value)
-
-    def codegen(context, builder, signature, args):
-        data = context.make_array(signature.args[0])(context, builder, args[0]).data
-        out = context.get_constant_undef(tuple_type)
-        for i in range(tuple_type.count):
-            out = builder.insert_value(out, builder.load(cgutils.gep_inbounds(builder, data, i)), i)
-        return out
-
-    return tuple_type(array, n), codegen
-
 
 # atan2 without branches, so that loops over swivel angles vectorize (numba's math.atan2 is
 # a libm call, which does not): reduction of |y|/|x| (or its inverse) to one of four

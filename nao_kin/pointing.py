@@ -4,9 +4,10 @@
 shoulder centre between the ray to the hand point and the ray to the
 target. For targets out of reach (status ``"pointing"``),
 :func:`nao_kin.solve_ik` finds the reachable point of largest radius on the
-ray with :func:`nao_kin.ik_search.solve_batch` (``n_radii > 0``): each
-candidate radius solved exactly by :func:`nao_kin.ik_search.solve_one`, in
-the same compiled kernel as the reachable targets.
+ray with :func:`nao_kin.ik_search.solve_batch` (``n_radii > 0``): 48 radii
+from the outer workspace radius inwards, the first reachable one bisected
+against its outer neighbour, each candidate an exact search, in the same
+compiled kernel as the reachable targets.
 """
 
 from __future__ import annotations

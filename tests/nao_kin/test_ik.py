@@ -178,6 +178,24 @@ def test_result_is_frozen_and_read_only(nao):
         result.count("reachd")
 
 
+def test_every_kind_of_input_runs_one_compiled_kernel(nao):
+    """Read-only, single, broadcast and batched inputs, reached or pointing: one signature of
+    the kernel, so that a cold start compiles it once."""
+    from nao_kin.ik import reachable
+    from nao_kin.ik_search import solve_batch
+
+    q0 = random_arm(nao, 4, seed=23)
+    p = nao.hand_position(q0)
+    p.setflags(write=False)
+    q0.setflags(write=False)
+    solve_ik(nao, p)
+    solve_ik(nao, p, q_preferred=q0)
+    solve_ik(nao, p[0], q_preferred=q0[0])
+    solve_ik(nao, nao.shoulder_position + 2.0 * (p - nao.shoulder_position), frame="LMarker")
+    reachable(nao, p[1])
+    assert len(solve_batch.signatures) == 1, solve_batch.signatures
+
+
 def test_same_input_same_bytes(nao):
     p = nao.hand_position(random_arm(nao, 500, seed=21))
     p = np.concatenate([p, [[0.3, 0.3, 0.3], [0.0, -0.3, 0.1]]])  # pointing, nearest
