@@ -9,8 +9,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from nao_kin import InputError, JointLimitError, NaoKinError, URDFError, solve_ik
-from nao_kin.ik import NEAREST, POINTING, REACHED, REST_POSTURE, IKResult
+from nao_kin.ik import NEAREST, POINTING, REACHED, REST_POSTURE, IKResult, reachable
 from nao_kin.ik_geometry import arm_geometry
+from nao_kin.ik_search import solve_batch
 
 EXACT_M = 1e-9
 
@@ -181,9 +182,6 @@ def test_result_is_frozen_and_read_only(nao):
 def test_every_kind_of_input_runs_one_compiled_kernel(nao):
     """Read-only, single, broadcast and batched inputs, reached or pointing: one signature of
     the kernel, so that a cold start compiles it once."""
-    from nao_kin.ik import reachable
-    from nao_kin.ik_search import solve_batch
-
     q0 = random_arm(nao, 4, seed=23)
     p = nao.hand_position(q0)
     p.setflags(write=False)
