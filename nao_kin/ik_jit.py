@@ -35,9 +35,9 @@ from numba.core import cgutils, types
 from numba.core.errors import RequireLiteralValue, TypingError
 from numba.extending import intrinsic
 
-#: LLVM fast-math flags: reassociation and contraction only (no NaN/inf assumptions, exact
-#: library functions).
-FASTMATH = {"nsz", "arcp", "contract", "reassoc"}
+#: No LLVM fast-math: reassociation and contraction round differently in freshly compiled
+#: and cached code, which would make results depend on the process (see som._kernels).
+FASTMATH = False
 _OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": FASTMATH}
 _INTERNAL = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True, **_OPTIONS}
 

@@ -25,9 +25,10 @@ from math import exp, sqrt, tanh
 import numpy as np
 from numba import njit
 
-# Reassociation and fused multiply-add let the unit loops vectorize; no
-# "nnan"/"ninf", so infinities and NaNs keep their IEEE meaning.
-_FAST = {"arcp", "contract", "nsz", "reassoc"}
+# No fast-math: with reassociation or contraction, LLVM rounds differently when
+# a kernel is compiled fresh (callees inlined) than when it is loaded from
+# numba's cache, so the same seed would give different maps in two processes.
+_FAST = False
 
 # Neighbourhood factors below TINY are set to zero. Such a unit would move by
 # less than 1e-100 of its distance to the sample, far below rounding, and the
