@@ -160,8 +160,8 @@ class ArmGeometry:
         limits, ``a = |E - S|`` and ``b = |p_hand - E|``, the
         :attr:`radius_range_m`, the :attr:`subproblems`, then the numbers of
         root branches and the branches (padded with 0). One array of one type:
-        the kernels compile once, and a kernel takes it as a value
-        (``to_fixed_tuple``) where its loops must vectorize.
+        the kernels compile once, and a kernel takes it as values
+        (:func:`nao_kin.ik_jit.values`) where its loops must vectorize.
         """
         g = np.zeros(NG)
         g[G_S:G_R1] = self.vectors.ravel()

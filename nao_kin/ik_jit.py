@@ -41,8 +41,8 @@ FASTMATH = False
 _OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": FASTMATH}
 _INTERNAL = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True, **_OPTIONS}
 
-#: Kernels called from Python.
-entry = numba.njit(**_OPTIONS)
+#: Kernels called from Python (no C-callback wrapper: never passed as a function).
+entry = numba.njit(no_cfunc_wrapper=True, **_OPTIONS)
 #: Kernels called from several kernels: a module of their own, no Python wrapper.
 kernel = numba.njit(**_INTERNAL)
 #: Small kernels, inlined into their callers by LLVM.

@@ -95,7 +95,7 @@ def atan2(y, x):  # pragma: no cover - jitted
     u = (t - c) / (1.0 + t * c)
     z = u * u
     poly = 0.0
-    for coefficient in _TAYLOR:  # unrolled: a global tuple
+    for coefficient in _TAYLOR:  # a constant tuple: unrolled by LLVM
         poly = poly * z + coefficient
     a = _PI16 * (1.0 + 2.0 * (s1 + s2 + s3)) + (u + u * z * poly)
     a = a + np.float64(ay > ax) * (0.5 * math.pi - 2.0 * a)
