@@ -70,6 +70,21 @@ class PinholeCamera:
         fy = 0.5 * height / math.tan(math.radians(NAO_VFOV_DEG) / 2)
         return cls(width, height, fx, fy, width / 2.0, height / 2.0)
 
+    def resized(self, width: int, height: int) -> PinholeCamera:
+        """The same camera delivering ``width x height`` images (intrinsics scaled).
+
+        Raises
+        ------
+        InputError
+            If the new size has another aspect ratio.
+        """
+        if width * self.height != height * self.width:
+            raise InputError(f"{width}x{height} changes the aspect ratio of "
+                             f"{self.width}x{self.height}; keep it")
+        k = width / self.width
+        return PinholeCamera(int(width), int(height), self.fx * k, self.fy * k,
+                             self.cx * k, self.cy * k)
+
     def to_dict(self) -> dict:
         """Plain-dict form (for metadata)."""
         return asdict(self)
