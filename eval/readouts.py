@@ -31,7 +31,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from eval.errors import EvalInputError
-from eval.metrics import REACH_FRAME, Errors, reach_errors
+from eval.experiments.metrics import REACH_FRAME, Errors, reach_errors
 
 READOUTS = ("winner", "weighted", "body", "local_linear")
 _CHUNK = 4096

@@ -19,8 +19,8 @@ import time
 
 from eval.bench._core import BenchRow
 from eval.sweep import DaskEngine, ResultsStore, SweepGrid, run_sweep
-from eval.sweep_cell import clear_caches
-from eval.sweep_store import RUN_COLUMNS
+from eval.sweep.cell import clear_caches
+from eval.sweep.store import RUN_COLUMNS
 
 NAME = "sweep"
 GOAL_RATIO = 1.7

@@ -8,8 +8,8 @@ import pytest
 
 from babbling import babble
 from eval.errors import EvalInputError
+from eval.experiments.training import train_pair
 from eval.readouts import READOUTS, LocalLinearReadout, body_readout, readout_errors
-from eval.training import train_pair
 
 
 def _linear_pairs(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -10,7 +10,7 @@ import pytest
 from babbling.person import PersonConfig
 from eval.cli import main
 from eval.errors import EvalInputError
-from eval.reproduce import ReproduceConfig, reproduce
+from eval.experiments.reproduce import ReproduceConfig, reproduce
 
 SHORT = ReproduceConfig(
     seed=0, train_minutes=10.0, test_minutes=4.0, n_iterations=8000,

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from eval.errors import EvalInputError
-from eval.study import StudyConfig, findings, run_study
+from eval.experiments.study import StudyConfig, findings, run_study
 
 
 def test_study_writes_its_files(tmp_path):
@@ -30,8 +30,8 @@ def test_study_writes_its_files(tmp_path):
 
 
 def test_command_line(tmp_path, capsys, monkeypatch):
-    from eval import study
     from eval.cli import main
+    from eval.experiments import study
 
     seen = {}
 

@@ -10,7 +10,7 @@ import pytest
 
 from eval.cli import main
 from eval.errors import EvalInputError
-from eval.sweep_grid import SWEEP_VERSION, Cell, SweepGrid, parse_axis
+from eval.sweep.grid import SWEEP_VERSION, Cell, SweepGrid, parse_axis
 
 PAPER_CELL = Cell(map="15x15", minutes=40.0, fraction=1.0, strategy="random_targets",
                   readout="winner", noise_px=0.3, seed=0, iterations=20000, test_minutes=10.0,
@@ -108,7 +108,7 @@ def test_keys_do_not_depend_on_spelling_or_process():
     a = SweepGrid(maps="15x15", minutes="40", seeds="0").cells()[0]
     b = SweepGrid(maps=["15X15"], minutes=[40.0], seeds=[0]).cells()[0]
     assert a.key == b.key
-    code = ("from eval.sweep_grid import SweepGrid; "
+    code = ("from eval.sweep.grid import SweepGrid; "
             "print(SweepGrid(maps='15x15', minutes=40).cells()[0].key)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env={**os.environ, "PYTHONHASHSEED": "123"})
@@ -149,7 +149,7 @@ def test_cli_flags_override_the_toml_file(tmp_path, capsys):
 @pytest.mark.parametrize(("n_seeds", "n_workers"), [(1, 1), (5, 2), (2, 16)])
 def test_tasks_keep_order_share_sessions_and_feed_every_worker(n_seeds, n_workers):
     from eval.sweep import MAX_CHUNK, plan_chunks
-    from eval.sweep_cell import session_key
+    from eval.sweep.cell import session_key
 
     cells = SweepGrid(maps="5x5,10x10,15x15", minutes="1,4", readouts="winner,weighted",
                       seeds=f"0-{n_seeds - 1}").cells()

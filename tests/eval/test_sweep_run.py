@@ -27,8 +27,8 @@ from eval.sweep import (
     run_sweep,
     write_report,
 )
-from eval.sweep_report import mean_ci95
-from eval.sweep_store import RUN_COLUMNS
+from eval.sweep.report import mean_ci95
+from eval.sweep.store import RUN_COLUMNS
 
 #: Tiny cells (a few ms each): half a minute of babbling, small maps, few iterations.
 SMALL = {"maps": "3x3,4x4", "minutes": "0.5,1", "seeds": "0,1", "iterations": 300,
@@ -98,7 +98,7 @@ def test_interrupted_sweep_resumes_without_loss_or_repeat(tmp_path, jobs):
 
 
 def test_a_failing_cell_names_itself_and_keeps_the_finished_ones(tmp_path, monkeypatch):
-    import eval.sweep_cell as sweep_cell
+    import eval.sweep.cell as sweep_cell
 
     grid = SweepGrid(**SMALL)
     bad = grid.cells()[2]

@@ -28,7 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the reproduction, print Table 1 and the pointing summary."""
-    from eval.reproduce import ReproduceConfig, reproduce, stdout_text
+    from eval.experiments.reproduce import ReproduceConfig, reproduce, stdout_text
 
     config = ReproduceConfig(seed=args.seed, train_minutes=args.train_minutes,
                              test_minutes=args.test_minutes, n_iterations=args.iterations)

@@ -2,7 +2,7 @@
 
 The worker builds what it needs itself (the Pinocchio model through
 :func:`babbling.config.default_model`, the sessions) and keeps it between
-cells: nothing but the :class:`~eval.sweep_grid.Cell` (plain values) goes
+cells: nothing but the :class:`~eval.sweep.grid.Cell` (plain values) goes
 in and nothing but a dict of plain values comes out. The sessions are cached
 per process (a few training sessions, every test session seen); the cache
 changes the timings, never the numbers.
@@ -26,9 +26,9 @@ from datetime import datetime, timezone
 from babbling import BabblingConfig, BabblingDataset, ObservationConfig, babble
 from babbling.config import default_model
 from eval.errors import EvalError
-from eval.metrics import METRICS, model_errors
-from eval.sweep_grid import Cell
-from eval.training import child_seeds, train_pair
+from eval.experiments.metrics import METRICS, model_errors
+from eval.experiments.training import child_seeds, train_pair
+from eval.sweep.grid import Cell
 from som.readout import READOUTS
 
 

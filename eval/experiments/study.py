@@ -11,7 +11,7 @@ Four comparisons, each from the one seed (child seeds by numpy's SeedSequence):
   detections of each session), coverage (occupied 1 cm voxels) and the reach
   error of a pair trained on them, on a test session of ``uniform`` postures
   (neutral between the two);
-- **other bodies**: Romeo's left arm (:mod:`eval.bodies`), readouts against
+- **other bodies**: Romeo's left arm (:mod:`eval.experiments.bodies`), readouts against
   the numerical IK.
 
 The comparisons run directly here, not through the sweep machinery
@@ -27,13 +27,13 @@ from pathlib import Path
 import numpy as np
 
 from babbling import babble, occupied_voxels
-from eval.bodies import IK_LABEL, body_comparison
 from eval.errors import EvalInputError
+from eval.experiments.bodies import IK_LABEL, body_comparison
+from eval.experiments.stats import Summary
+from eval.experiments.training import child_seeds, train_pair
 from eval.io import write_json, write_text
 from eval.progress import Progress
 from eval.readouts import READOUTS, readout_errors
-from eval.stats import Summary
-from eval.training import child_seeds, train_pair
 from nao_kin import NaoModel
 from nao_kin.bodies import romeo_left_arm
 from som.growth import grow_association
@@ -225,7 +225,7 @@ def tables_markdown(r: dict) -> str:
 
 def write_figures(r: dict, out: Path) -> dict[str, str]:
     """Goal vs random (coverage and reach against samples) and the readouts; file names."""
-    from eval.figures import pyplot, save_figure
+    from eval.report.figures import pyplot, save_figure
 
     plt = pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))

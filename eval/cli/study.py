@@ -28,7 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the study and print its findings."""
-    from eval.study import StudyConfig, run_study, stdout_text
+    from eval.experiments.study import StudyConfig, run_study, stdout_text
 
     cfg = StudyConfig(seed=args.seed, train_minutes=args.minutes,
                       size=args.size, n_iterations=args.iterations)

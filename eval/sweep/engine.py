@@ -7,7 +7,7 @@ writes each result as it arrives, so the workers need no access to the store:
 a remote cluster only needs nao-pointing installed, in the same version.
 
 Results do not depend on the engine: a cell's numbers come from its config
-alone (see :mod:`eval.sweep_cell`).
+alone (see :mod:`eval.sweep.cell`).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import warnings
 from collections.abc import Callable, Iterable, Iterator
 
 from eval.errors import EvalError, EvalInputError
-from eval.sweep_cell import package_version, warm_up
+from eval.sweep.cell import package_version, warm_up
 
 
 class JoblibEngine:

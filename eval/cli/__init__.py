@@ -1,9 +1,13 @@
-"""The ``nao-pointing`` command line.
+"""The ``nao-pointing`` command line: one thin module per sub-command.
 
-Each sub-command lives in its own module of :mod:`eval.commands` and exposes
-``register(subparsers)``; this module discovers them, parses the arguments and
-maps the packages' own exceptions to a one-line message and exit status 2.
-Results go to stdout, progress to stderr.
+Each sub-command lives in its own module of this package (``babble``,
+``bench``, ``evaluate``, ``reproduce``, ``study``, ``sweep``, ``train``,
+``view``) and exposes ``register(subparsers)``, which adds its parser and sets
+``func`` to a callable taking the parsed arguments and returning an exit
+status. A command parses its flags, calls the library and prints: results on
+stdout, progress on stderr. :func:`main` maps the packages' own exceptions to
+a one-line message and exit status 2. Modules starting with ``_`` are helpers
+shared by the commands (:mod:`eval.cli._options`).
 """
 
 from __future__ import annotations
@@ -13,8 +17,6 @@ import importlib
 import pkgutil
 import sys
 from collections.abc import Sequence
-
-import eval.commands
 
 EXIT_USAGE = 2
 
@@ -29,8 +31,14 @@ def _package_errors() -> tuple[type[BaseException], ...]:
     return (NaoKinError, BabblingError, SomError, EvalError)
 
 
+def command_names() -> tuple[str, ...]:
+    """The sub-commands: the modules of this package not starting with ``_``, sorted."""
+    return tuple(sorted(info.name for info in pkgutil.iter_modules(__path__)
+                        if not info.name.startswith("_")))
+
+
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every sub-command of :mod:`eval.commands`."""
+    """The argument parser with every sub-command of :func:`command_names`."""
     parser = argparse.ArgumentParser(
         prog="nao-pointing",
         description="Pointing from motor babbling on a Nao robot: babble, train, "
@@ -38,11 +46,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for info in sorted(pkgutil.iter_modules(eval.commands.__path__), key=lambda m: m.name):
-        if info.name.startswith("_"):
-            continue
-        module = importlib.import_module(f"eval.commands.{info.name}")
-        module.register(sub)
+    for name in command_names():
+        importlib.import_module(f"{__name__}.{name}").register(sub)
     return parser
 
 
@@ -60,5 +65,4 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+__all__ = ["EXIT_USAGE", "build_parser", "command_names", "main"]

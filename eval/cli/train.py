@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Load, train, save, print a one-line summary."""
     from babbling import BabblingDataset
-    from eval.training import parse_map_size, train_pair
+    from eval.experiments.training import parse_map_size, train_pair
 
     rows, cols = parse_map_size(args.map)
     data = BabblingDataset.load(args.dataset).first_fraction(args.fraction)

@@ -57,8 +57,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def grid_from_args(args: argparse.Namespace):
-    """The :class:`~eval.sweep_grid.SweepGrid` of ``--grid`` and the axis flags."""
-    from eval.sweep_grid import SweepGrid
+    """The :class:`~eval.sweep.grid.SweepGrid` of ``--grid`` and the axis flags."""
+    from eval.sweep.grid import SweepGrid
 
     grid = SweepGrid() if args.grid is None else SweepGrid.from_toml(args.grid)
     changes = {_FIELD.get(flag, flag): getattr(args, flag) for flag in AXIS_FLAGS

@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
+from eval.experiments.metrics import METRICS
 from eval.io import write_text
-from eval.metrics import METRICS
-from eval.sweep_grid import Cell
+from eval.sweep.grid import Cell
 
 #: Config fields that make a point (all but the seed).
 POINT_FIELDS = tuple(f.name for f in fields(Cell) if f.name != "seed")
@@ -44,7 +44,7 @@ class CurvePoint:
         ``minutes * fraction``: babbling time trained on (the x axis).
     n_seeds : int
     mean, sd, ci95 : dict of str to float
-        Per metric (:data:`eval.metrics.METRICS`): the mean over seeds of the
+        Per metric (:data:`eval.experiments.metrics.METRICS`): the mean over seeds of the
         cells' means, their SD and the half-width of the 95% CI (NaN with
         fewer than two seeds).
     """
@@ -88,7 +88,7 @@ def learning_curves(table: pa.Table) -> list[CurvePoint]:
     Parameters
     ----------
     table : pyarrow.Table
-        Rows of :data:`eval.sweep_store.SCHEMA` (e.g. ``ResultsStore.read()``).
+        Rows of :data:`eval.sweep.store.SCHEMA` (e.g. ``ResultsStore.read()``).
     """
     groups: dict[tuple, list[dict]] = {}
     for row in table.to_pylist():
@@ -158,7 +158,7 @@ def plot_curves(points: list[CurvePoint], path: str | Path, metric: str = "reach
     The band is the 95% CI over seeds; the x axis is logarithmic when the
     minutes span a factor of 8 or more.
     """
-    from eval.figures import pyplot, save_figure
+    from eval.report.figures import pyplot, save_figure
 
     plt = pyplot()
     panels = panel_fields(points)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import time
 
+import numpy as np
+
 from eval.progress import Progress
 
 
@@ -38,9 +40,7 @@ def run(args: argparse.Namespace) -> int:
     from babbling.session import STAGES, babble
 
     if args.robot != "nao":
-        from eval.bodies import run_babble
-
-        return run_babble(args)
+        return run_body(args)
     steps = len(STAGES) + (1 if args.out else 0)
     started: list[str] = []
     with Progress(steps, "babbling", enabled=not args.quiet) as bar:
@@ -63,6 +63,15 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def workspace_lines(lo_m: np.ndarray, hi_m: np.ndarray) -> list[str]:
+    """The summary's workspace lines: the detections' bounding box per axis, mm."""
+    lines = []
+    for axis, lo, hi in zip("xyz", lo_m, hi_m, strict=True):
+        label = "workspace (mm)    " if axis == "x" else " " * 18
+        lines.append(f"{label}{axis} {1000 * lo:7.1f} .. {1000 * hi:7.1f}")
+    return lines
+
+
 def format_summary(dataset, args: argparse.Namespace, elapsed_s: float) -> str:
     """The one-screen summary of a session."""
     s = dataset.summary()
@@ -76,11 +85,40 @@ def format_summary(dataset, args: argparse.Namespace, elapsed_s: float) -> str:
         "frames lost       " + (", ".join(f"{k.lower()} {v:,}" for k, v in lost.items()) or "none"),
     ]
     if s.n_detections:
-        for axis, lo, hi in zip("xyz", s.bbox_min_m, s.bbox_max_m, strict=True):
-            label = "workspace (mm)    " if axis == "x" else " " * 18
-            lines.append(f"{label}{axis} {1000 * lo:7.1f} .. {1000 * hi:7.1f}")
+        lines += workspace_lines(s.bbox_min_m, s.bbox_max_m)
     lines.append(f"occupied voxels   {s.n_voxels_1cm:,} of 1 cm")
     lines.append(f"generated in      {elapsed_s:.2f} s")
     if args.out:
         lines.append(f"written to        {args.out}")
     return "\n".join(lines)
+
+
+def run_body(args: argparse.Namespace) -> int:
+    """``--robot NAME`` other than the Nao: babble on a built-in arm body and print a summary.
+
+    Raises
+    ------
+    EvalInputError
+        With ``--out``: the dataset files name the Nao's joints.
+    """
+    from babbling.bodies import babble_body
+    from eval.errors import EvalInputError
+    from nao_kin.bodies import load_body
+
+    if args.out:
+        raise EvalInputError(f"--out is not supported with --robot {args.robot}: the Parquet "
+                             "schema names the Nao's joints")
+    t0 = time.perf_counter()
+    session = babble_body(load_body(args.robot), args.minutes, args.seed)
+    lines = [
+        f"babbling session  robot {args.robot}, random walk, {args.minutes:g} min, "
+        f"seed {args.seed}",
+        f"frames            {session.n_frames:,} at {session.frame_rate_hz:g} Hz",
+        f"detections        {session.X.shape[0]:,}",
+        f"detection rate    {100 * session.detection_rate:.1f} %",
+        *workspace_lines(np.nanmin(session.X, axis=0), np.nanmax(session.X, axis=0)),
+        f"occupied voxels   {session.n_voxels():,} of 1 cm",
+        f"generated in      {time.perf_counter() - t0:.2f} s",
+    ]
+    print("\n".join(lines))
+    return 0

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eval.stats import Summary
+from eval.experiments.stats import Summary
 from nao_kin import NaoModel, pointing_angle_deg, solve_ik
 
 #: The frame whose position the models learn and are judged on.

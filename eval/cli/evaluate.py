@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Evaluate and print the metrics."""
     from babbling import BabblingDataset
-    from eval.metrics import METRICS, ik_errors, model_errors
+    from eval.experiments.metrics import METRICS, ik_errors, model_errors
     from nao_kin import NaoModel
     from som import HebbianAssociation
 

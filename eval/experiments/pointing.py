@@ -26,9 +26,9 @@ import numpy as np
 
 from babbling import Observer
 from babbling.person import PersonConfig, PersonTrajectory, person_trajectory
+from eval.experiments.metrics import REACH_FRAME, reach_errors
+from eval.experiments.stats import PairedTTest, Summary
 from eval.io import write_text
-from eval.metrics import REACH_FRAME, reach_errors
-from eval.stats import PairedTTest, Summary
 from nao_kin import NaoModel, solve_ik
 from nao_kin.ik import REST_POSTURE
 

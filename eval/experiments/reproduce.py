@@ -16,15 +16,16 @@ import numpy as np
 
 from babbling import babble
 from babbling.person import PersonConfig
-from eval import figures
 from eval.errors import EvalInputError
+from eval.experiments.pointing import run_pointing
+from eval.experiments.table1 import reach_by_model, run_table1
+from eval.experiments.table1 import write as write_table1
+from eval.experiments.training import child_seeds, map_label, parse_map_size
 from eval.io import write_json, write_text
-from eval.pointing_experiment import run_pointing
 from eval.progress import Progress
-from eval.report import render
-from eval.table1 import run_table1, to_markdown
-from eval.table1 import write as write_table1
-from eval.training import child_seeds, map_label, parse_map_size
+from eval.report import figures
+from eval.report.page import render
+from eval.report.tables import table1_markdown
 from nao_kin import NaoModel
 
 
@@ -141,8 +142,6 @@ def reproduce(
             figures.lattice_figure(models[(label, full)], X_train, out / figs[key],
                                    f"{label} input map over the training marker positions")
         figures.trajectory_figure(pointing, out / figs["trajectory"])
-        from eval.table1 import reach_by_model
-
         figures.errors_figure(reach_by_model(rows), out / figs["errors"])
         bar.update()
         point_summary = pointing.summary()
@@ -192,7 +191,7 @@ def pointing_text(summary: dict) -> str:
 def stdout_text(result: ReproduceResult) -> str:
     """What ``nao-pointing reproduce`` prints: Table 1 and the pointing summary."""
     return (
-        "Table 1 (test session; mean ± SD)\n\n" + to_markdown(result.table1) + "\n"
+        "Table 1 (test session; mean ± SD)\n\n" + table1_markdown(result.table1) + "\n"
         + pointing_text(result.summary["pointing"]) + "\n"
         + f"\nReport written to {result.out_dir}/README.md\n"
     )

@@ -1,18 +1,9 @@
-"""Parameter sweeps: every cell of a grid babbled, trained and evaluated, resumable, anywhere.
+"""Running a sweep: the grid's cells that are not in the store yet, on an engine, in chunks.
 
->>> grid = SweepGrid(maps="5x5,15x15", minutes="1,4,16,40", seeds="0-2")  # doctest: +SKIP
->>> result = run_sweep(grid, "results/", engine=JoblibEngine(2))         # doctest: +SKIP
->>> write_report(ResultsStore("results/").read(result.keys), "results/_report")  # doctest: +SKIP
-
-The pieces, one module each:
-
-- :mod:`eval.sweep_grid`: the axes (:class:`SweepGrid`), the cells and their keys (:class:`Cell`);
-- :mod:`eval.sweep_cell`: one cell in a worker (:func:`run_cell`);
-- :mod:`eval.sweep_store`: the Parquet results folder (:class:`ResultsStore`);
-- :mod:`eval.sweep_engine`: joblib or Dask (:class:`JoblibEngine`, :class:`DaskEngine`);
-- :mod:`eval.sweep_report`: learning curves with 95% confidence intervals over seeds.
-
-See ``docs/sweep.md``.
+:func:`run_sweep` plans the tasks (:func:`plan_chunks`: neighbours that share
+a training session go together), hands them to the engine and writes each
+row to the store as it comes back, so an interrupted sweep resumes where it
+stopped.
 """
 
 from __future__ import annotations
@@ -24,35 +15,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from eval.progress import Progress, status
-from eval.sweep_cell import CellError, run_cell, run_cells, session_key, warm_up
-from eval.sweep_engine import DaskEngine, JoblibEngine, make_engine
-from eval.sweep_grid import SWEEP_VERSION, Cell, SweepGrid
-from eval.sweep_report import CurvePoint, learning_curves, to_csv, to_markdown, write_report
-from eval.sweep_store import SCHEMA, ResultsStore
-
-__all__ = [
-    "SCHEMA",
-    "SWEEP_VERSION",
-    "Cell",
-    "CellError",
-    "CurvePoint",
-    "DaskEngine",
-    "JoblibEngine",
-    "ResultsStore",
-    "SweepGrid",
-    "SweepResult",
-    "learning_curves",
-    "make_engine",
-    "plan_chunks",
-    "run_cell",
-    "run_cells",
-    "run_sweep",
-    "to_csv",
-    "to_markdown",
-    "warm_up",
-    "write_report",
-]
-
+from eval.sweep.cell import run_cells, session_key
+from eval.sweep.engine import DaskEngine, JoblibEngine
+from eval.sweep.grid import Cell, SweepGrid
+from eval.sweep.store import ResultsStore
 
 #: Most cells per task (see :func:`plan_chunks`).
 MAX_CHUNK = 8

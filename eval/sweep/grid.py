@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from eval.errors import EvalInputError
-from eval.training import map_label, parse_map_size
+from eval.experiments.training import map_label, parse_map_size
 
 #: Bumped when the meaning of a cell changes (what it babbles, trains or measures),
 #: so that old rows are not mistaken for new ones: it is part of every key.

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from babbling.bodies import babble_body
+from eval.experiments.stats import Summary
+from eval.experiments.training import child_seeds, train_pair
 from eval.readouts import LocalLinearReadout, readout_postures
-from eval.stats import Summary
-from eval.training import child_seeds, train_pair
 from nao_kin.bodies import ArmBody
 
 BODY_READOUTS = ("winner", "body", "local_linear")
@@ -97,40 +97,4 @@ def body_comparison(
                       train.n_voxels(), reach)
 
 
-
-
-
-def run_babble(args) -> int:
-    """``nao-pointing babble --robot NAME``: babble on a built-in body and print a summary.
-
-    Raises
-    ------
-    EvalInputError
-        With ``--out``: the dataset files name the Nao's joints.
-    """
-    import time
-
-    from eval.errors import EvalInputError
-    from nao_kin.bodies import load_body
-
-    if args.out:
-        raise EvalInputError(f"--out is not supported with --robot {args.robot}: the Parquet "
-                             "schema names the Nao's joints")
-    t0 = time.perf_counter()
-    session = babble_body(load_body(args.robot), args.minutes, args.seed)
-    lo, hi = np.nanmin(session.X, axis=0), np.nanmax(session.X, axis=0)
-    lines = [
-        f"babbling session  robot {args.robot}, random walk, {args.minutes:g} min, "
-        f"seed {args.seed}",
-        f"frames            {session.n_frames:,} at {session.frame_rate_hz:g} Hz",
-        f"detections        {session.X.shape[0]:,}",
-        f"detection rate    {100 * session.detection_rate:.1f} %",
-    ]
-    for axis, a, b in zip("xyz", lo, hi, strict=True):
-        label = "workspace (mm)    " if axis == "x" else " " * 18
-        lines.append(f"{label}{axis} {1000 * a:7.1f} .. {1000 * b:7.1f}")
-    lines.append(f"occupied voxels   {session.n_voxels():,} of 1 cm")
-    lines.append(f"generated in      {time.perf_counter() - t0:.2f} s")
-    print("\n".join(lines))
-    return 0
-__all__ = ["BODY_READOUTS", "IK_LABEL", "BodyResult", "body_comparison", "run_babble"]
+__all__ = ["BODY_READOUTS", "IK_LABEL", "BodyResult", "body_comparison"]

@@ -2,7 +2,7 @@
 
 Models are trained on the first fraction (in time order) of one babbling
 session and tested on an independent session; the analytic IK is added as a
-row of its own. Each cell reports the metrics of :mod:`eval.metrics` as
+row of its own. Each cell reports the metrics of :mod:`eval.experiments.metrics` as
 mean and SD, beside the paper's figure.
 """
 
@@ -15,10 +15,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from eval.experiments.metrics import METRICS, Errors, ik_errors, model_errors
+from eval.experiments.stats import Summary
+from eval.experiments.training import child_seeds, map_label, train_pair
 from eval.io import write_text
-from eval.metrics import METRICS, Errors, ik_errors, model_errors
-from eval.stats import Summary
-from eval.training import child_seeds, map_label, train_pair
+from eval.report.tables import table1_markdown
 
 #: Table 1 of the paper (mm, mean and SD), by map and training fraction.
 PAPER_TABLE1 = {
@@ -53,6 +54,11 @@ class Table1Row:
     metrics: dict[str, Summary | None]
     paper: tuple[float, float] | None
     errors: Errors = field(repr=False, compare=False)
+
+    @property
+    def is_ik(self) -> bool:
+        """Whether this is the analytic IK's row (no map, no training data)."""
+        return self.map == IK_LABEL
 
     def to_record(self) -> dict:
         """The CSV row (NaN where a value is not defined)."""
@@ -132,39 +138,15 @@ def to_csv(rows: list[Table1Row]) -> str:
     return buf.getvalue()
 
 
-def _cell(s: Summary | None, digits: int = 2) -> str:
-    if s is None:
-        return "n/a"
-    return f"{s.mean:.{digits}f} ± {s.sd:.{digits}f}"
-
-
-def to_markdown(rows: list[Table1Row]) -> str:
-    """Table 1 as a Markdown table, the paper's figures in their own column."""
-    lines = [
-        "| map | data | n train | paper (mm) | quantization (mm) | reach (mm) | pointing (deg) |",
-        "| --- | --- | ---: | ---: | ---: | ---: | ---: |",
-    ]
-    for r in rows:
-        paper = "-" if r.paper is None else f"{r.paper[0]:.2f} ± {r.paper[1]:.2f}"
-        data = "none (closed form)" if r.map == IK_LABEL else f"first {r.fraction:.0%}"
-        quant = "n/a (no map)" if r.metrics["quantization_mm"] is None else _cell(
-            r.metrics["quantization_mm"])
-        lines.append(
-            f"| {r.map} | {data} | {r.n_train:,} | {paper} | {quant} | "
-            f"{_cell(r.metrics['reach_mm'])} | {_cell(r.metrics['pointing_deg'])} |"
-        )
-    return "\n".join(lines) + "\n"
-
-
 def write(rows: list[Table1Row], out_dir) -> None:
     """Write ``table1.csv`` and ``table1.md`` into ``out_dir`` (atomically)."""
     write_text(out_dir / "table1.csv", to_csv(rows))
-    write_text(out_dir / "table1.md", to_markdown(rows))
+    write_text(out_dir / "table1.md", table1_markdown(rows))
 
 
 def reach_by_model(rows: list[Table1Row]) -> dict[str, np.ndarray]:
     """Per-target reach errors of every row, keyed ``"15x15 100%"`` etc. (for the figures)."""
     return {
-        (r.map if r.map == IK_LABEL else f"{r.map} {r.fraction:.0%}"): r.errors.reach_mm
+        (r.map if r.is_ik else f"{r.map} {r.fraction:.0%}"): r.errors.reach_mm
         for r in rows
     }

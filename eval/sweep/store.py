@@ -7,7 +7,7 @@ Layout::
         .cell-<key>.parquet.*.tmp a write in progress (or killed): ignored, safe to delete
         _report/                  learning curves (``--plot``): ignored by readers
 
-``<key>`` is the cell's SHA-256 (:attr:`eval.sweep_grid.Cell.key`). A file is
+``<key>`` is the cell's SHA-256 (:attr:`eval.sweep.grid.Cell.key`). A file is
 written to a temporary name in the folder, flushed to disk and renamed into
 place (:func:`eval.io.atomic_write`), so it exists complete or not at all: a
 sweep killed at any moment loses no finished cell, and the files present are
@@ -27,8 +27,8 @@ import pyarrow.dataset as ds
 import pyarrow.parquet as pq
 
 from eval.errors import EvalError, EvalInputError
+from eval.experiments.metrics import METRICS
 from eval.io import atomic_write
-from eval.metrics import METRICS
 
 #: Version of the file layout and schema below (in each file's metadata).
 STORE_SCHEMA_VERSION = 1

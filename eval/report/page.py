@@ -6,24 +6,24 @@ including whether the finding holds; nothing is copied from an earlier run.
 
 from __future__ import annotations
 
-from eval.table1 import IK_LABEL, Table1Row, to_markdown
+from eval.report.tables import table1_markdown
 
 PAPER_POINTING = {"som5": (99.93, 32.10), "som15": (80.32, 33.41), "t": 76.47, "df": 1400}
 
 
-def _find(rows: list[Table1Row], label: str, fraction: float) -> Table1Row:
+def _find(rows: list, label: str, fraction: float) -> object:
     return next(r for r in rows if r.map == label and r.fraction == fraction)
 
 
-def _m(row: Table1Row, metric: str) -> float:
+def _m(row, metric: str) -> float:
     return row.metrics[metric].mean
 
 
-def table1_findings(rows: list[Table1Row]) -> list[str]:
+def table1_findings(rows: list) -> list[str]:
     """Paragraphs on Table 1: data amount, map size, reach against quantization, the IK."""
-    maps = [r.map for r in rows if r.map != IK_LABEL]
+    maps = [r.map for r in rows if not r.is_ik]
     labels = list(dict.fromkeys(maps))
-    fractions = sorted({r.fraction for r in rows if r.map != IK_LABEL})
+    fractions = sorted({r.fraction for r in rows if not r.is_ik})
     lo, hi = fractions[0], fractions[-1]
     out = []
     parts, q_fall, r_fall = [], [], []
@@ -69,7 +69,7 @@ def table1_findings(rows: list[Table1Row]) -> list[str]:
                 "therefore the spacing of the units over it, is not the paper's. The noise "
                 "was not tuned to match the paper."
             )
-    ik = next((r for r in rows if r.map == IK_LABEL), None)
+    ik = next((r for r in rows if r.is_ik), None)
     if ik is not None and len(labels):
         best = _find(rows, labels[-1], hi)
         n_off = int((ik.errors.reach_mm > 1e-6).sum())
@@ -126,7 +126,7 @@ def pointing_findings(summary: dict) -> list[str]:
     ]
 
 
-def render(rows: list[Table1Row], pointing: dict, figures: dict[str, str], meta: dict) -> str:
+def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict) -> str:
     """The whole report page as Markdown."""
     lines = [
         "# nao-pointing: the paper, reproduced",
@@ -145,7 +145,7 @@ def render(rows: list[Table1Row], pointing: dict, figures: dict[str, str], meta:
         "kinematics). *Pointing*: angle at the shoulder between the rays to the reached "
         "marker and to the target. The IK has no map, so no quantization error.",
         "",
-        to_markdown(rows),
+        table1_markdown(rows),
     ]
     lines += [p + "\n" for p in table1_findings(rows)]
     lines += [
