@@ -1,5 +1,9 @@
 """The brain: self-organizing maps, Hebbian association between two maps, map metrics.
 
+Also the values every caller shares: :class:`MapSize` (a map size parsed once,
+with its one label) and :data:`PAPER_TRAINING` (:class:`TrainingConfig`, the
+paper's training settings that every default reads).
+
 Robot-independent: numpy and numba only; nothing here imports ``nao_kin``,
 ``babbling`` or ``eval``.
 
@@ -32,11 +36,16 @@ from som.io import load
 from som.map import SelfOrganizingMap
 from som.scaling import Standardizer
 from som.schedule import annealed
+from som.size import MAX_SIDE, MapSize
+from som.training import PAPER_TRAINING, TrainingConfig
 
 __all__ = [
     "Grid",
     "HebbianAssociation",
+    "MAX_SIDE",
+    "MapSize",
     "NotFittedError",
+    "PAPER_TRAINING",
     "SelfOrganizingMap",
     "SomDataError",
     "SomError",
@@ -45,6 +54,7 @@ __all__ = [
     "SomParameterError",
     "SomTrainingError",
     "Standardizer",
+    "TrainingConfig",
     "UnlinkedUnitError",
     "annealed",
     "grow_association",

@@ -59,6 +59,29 @@ def check_float(
     return v
 
 
+def check_schedule(
+    n_iterations: object,
+    learning_rate: object,
+    learning_rate_end: object,
+    sigma: object,
+    sigma_end: object,
+    anneal_start: object,
+) -> tuple[int, float, float, float, float, float]:
+    """Check a map's training schedule; return it as ``(int, float, ...)`` in the same order.
+
+    ``n_iterations >= 1``; ``learning_rate`` in (0, 1]; ``learning_rate_end`` in
+    (0, learning_rate]; ``sigma > 0``; ``sigma_end`` in (0, sigma];
+    ``anneal_start`` in [0, 1].
+    """
+    n = check_int(n_iterations, "n_iterations")
+    eta = check_float(learning_rate, "learning_rate", 0.0, 1.0)
+    eta_end = check_float(learning_rate_end, "learning_rate_end", 0.0, eta)
+    s = check_float(sigma, "sigma")
+    s_end = check_float(sigma_end, "sigma_end", 0.0, s)
+    start = check_float(anneal_start, "anneal_start", 0.0, 1.0, low_open=False)
+    return n, eta, eta_end, s, s_end, start
+
+
 def check_random_state(random_state: RandomState) -> np.random.Generator:
     """A ``numpy.random.Generator`` from ``None``, an int seed, a SeedSequence or a Generator."""
     if isinstance(random_state, np.random.Generator):

@@ -21,6 +21,7 @@ from som.errors import SomParameterError
 from som.map import SelfOrganizingMap
 from som.readout import READOUTS, UNLINKED, linked_outputs, weighted_readout, winner_readout
 from som.scaling import Standardizer
+from som.training import PAPER_TRAINING
 
 ACTIVATIONS = {"constant": K.ACT_CONSTANT, "gaussian": K.ACT_GAUSSIAN, "tanh": K.ACT_TANH}
 LINK_SCOPES = ("neighborhood", "winners")
@@ -52,7 +53,8 @@ class HebbianAssociation(ParamsMixin):
         Unfitted maps for ``X`` and ``Y``; ``fit`` trains them in place. Both
         need the same ``n_iterations`` and ``training``.
     hebbian_rate : float > 0, default 0.01
-        ``eta_h``, the paper's scaling factor.
+        ``eta_h``, the paper's scaling factor (default read from
+        :data:`som.training.PAPER_TRAINING`).
     readout : {"winner", "weighted"}, default "winner"
         See :mod:`som.readout`.
     random_state : None, int, SeedSequence or Generator
@@ -97,7 +99,7 @@ class HebbianAssociation(ParamsMixin):
         input_map: SelfOrganizingMap,
         output_map: SelfOrganizingMap,
         *,
-        hebbian_rate: float = 0.01,
+        hebbian_rate: float = PAPER_TRAINING.hebbian_rate,
         readout: str = "winner",
         random_state: RandomState = None,
         activation: str = "tanh",

@@ -11,15 +11,16 @@ from som._base import ParamsMixin
 from som._validation import (
     RandomState,
     check_data,
-    check_float,
     check_int,
     check_option,
     check_random_state,
+    check_schedule,
 )
 from som.errors import SomParameterError, SomTrainingError
 from som.grid import TOPOLOGIES, Grid
 from som.init import INITS, initial_weights
 from som.schedule import annealed
+from som.training import PAPER_TRAINING
 
 NEIGHBORHOODS = ("gaussian", "paper", "printed")
 UPDATES = ("kohonen", "printed")
@@ -51,7 +52,9 @@ class SelfOrganizingMap(ParamsMixin):
     rows, cols : int
         Grid size (>= 1 each); the map has ``rows * cols`` units.
     n_iterations : int, default 20000
-        Online iterations (one sample each), as in the paper.
+        Online iterations (one sample each), as in the paper. The defaults of
+        this and of the five schedule parameters below are read from
+        :data:`som.training.PAPER_TRAINING`.
     learning_rate : float in (0, 1], default 0.9
         ``eta`` during the hold phase.
     sigma : float > 0, default 0.7
@@ -105,13 +108,13 @@ class SelfOrganizingMap(ParamsMixin):
         rows: int,
         cols: int,
         *,
-        n_iterations: int = 20000,
-        learning_rate: float = 0.9,
-        sigma: float = 0.7,
+        n_iterations: int = PAPER_TRAINING.n_iterations,
+        learning_rate: float = PAPER_TRAINING.learning_rate,
+        sigma: float = PAPER_TRAINING.sigma,
         random_state: RandomState = None,
-        learning_rate_end: float = 0.01,
-        sigma_end: float = 0.1,
-        anneal_start: float = 0.5,
+        learning_rate_end: float = PAPER_TRAINING.learning_rate_end,
+        sigma_end: float = PAPER_TRAINING.sigma_end,
+        anneal_start: float = PAPER_TRAINING.anneal_start,
         neighborhood: str = "paper",
         update: str = "kohonen",
         topology: str = "rectangular",
@@ -139,13 +142,9 @@ class SelfOrganizingMap(ParamsMixin):
     # ------------------------------------------------------------------ params
     def _validate_params(self) -> None:
         Grid(self.rows, self.cols, self.topology)
-        check_int(self.n_iterations, "n_iterations")
+        check_schedule(self.n_iterations, self.learning_rate, self.learning_rate_end,
+                       self.sigma, self.sigma_end, self.anneal_start)
         check_int(self.n_epochs, "n_epochs")
-        check_float(self.learning_rate, "learning_rate", 0.0, 1.0)
-        check_float(self.learning_rate_end, "learning_rate_end", 0.0, float(self.learning_rate))
-        check_float(self.sigma, "sigma")
-        check_float(self.sigma_end, "sigma_end", 0.0, float(self.sigma))
-        check_float(self.anneal_start, "anneal_start", 0.0, 1.0, low_open=False)
         check_option(self.neighborhood, "neighborhood", NEIGHBORHOODS)
         check_option(self.update, "update", UPDATES)
         check_option(self.topology, "topology", TOPOLOGIES)
