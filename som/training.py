@@ -86,7 +86,7 @@ class TrainingConfig:
         return {name: getattr(self, name) for name in MAP_FIELDS}
 
     def association_kwargs(self) -> dict[str, float]:
-        """Keyword arguments for :class:`~som.hebbian.HebbianAssociation` (``ASSOCIATION_FIELDS``)."""
+        """Keyword arguments for :class:`~som.hebbian.HebbianAssociation`."""
         return {name: getattr(self, name) for name in ASSOCIATION_FIELDS}
 
     def to_dict(self) -> dict[str, int | float]:
