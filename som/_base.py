@@ -11,8 +11,11 @@ class ParamsMixin:
     """``get_params`` / ``set_params`` / ``repr`` from the ``__init__`` signature.
 
     Subclasses store every ``__init__`` argument under its own name, unchanged,
-    and implement ``_validate_params`` (called by ``set_params`` and ``fit``).
+    implement :meth:`validate_params` (called by ``set_params`` and ``fit``),
+    and name in ``_fitted_attribute`` the learned attribute that ``fit`` sets.
     """
+
+    _fitted_attribute = ""
 
     @classmethod
     def _param_names(cls) -> list[str]:
@@ -45,14 +48,21 @@ class ParamsMixin:
                 getattr(self, name).set_params(**{sub: value})
             else:
                 setattr(self, name, value)
-        self._validate_params()
+        self.validate_params()
         return self
 
-    def _validate_params(self) -> None:  # pragma: no cover - every subclass overrides it
+    def validate_params(self) -> None:  # pragma: no cover - every subclass overrides it
+        """Raise :class:`~som.errors.SomParameterError` if a parameter is invalid."""
         raise NotImplementedError
 
-    def _check_fitted(self, attribute: str) -> None:
-        if not hasattr(self, attribute):
+    @property
+    def is_fitted(self) -> bool:
+        """Whether ``fit``, ``partial_fit`` or ``load`` has given this estimator its state."""
+        return hasattr(self, self._fitted_attribute)
+
+    def check_fitted(self) -> None:
+        """Raise :class:`~som.errors.NotFittedError` unless :attr:`is_fitted`."""
+        if not self.is_fitted:
             raise NotFittedError(
                 f"this {type(self).__name__} is not fitted yet; call fit() or load() first"
             )

@@ -1,4 +1,4 @@
-"""Compiled inner loops (numba, cached on disk).
+"""Compiled inner loops (numba, cached on disk, options in :mod:`som._jit`).
 
 Everything here trusts its arguments: the callers in ``som.map`` and
 ``som.hebbian`` validate them. Weights are passed *feature-major*, shape
@@ -23,12 +23,8 @@ from __future__ import annotations
 from math import exp, sqrt, tanh
 
 import numpy as np
-from numba import njit
 
-# No fast-math: with reassociation or contraction, LLVM rounds differently when
-# a kernel is compiled fresh (callees inlined) than when it is loaded from
-# numba's cache, so the same seed would give different maps in two processes.
-_FAST = False
+from som._jit import kernel
 
 # Neighbourhood factors below TINY are set to zero. Such a unit would move by
 # less than 1e-100 of its distance to the sample, far below rounding, and the
@@ -43,7 +39,7 @@ ACT_GAUSSIAN = 1
 ACT_CONSTANT = 2
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def activation(d, act, width):
     """Activation of a unit at Euclidean distance ``d`` from the input."""
     if act == ACT_TANH:
@@ -53,7 +49,7 @@ def activation(d, act, width):
     return 1.0
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def activations(d, act, width):
     """:func:`activation` of every element of ``d`` (any shape, float64)."""
     out = np.empty_like(d)
@@ -64,7 +60,7 @@ def activations(d, act, width):
     return out
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _sq_distances(W, x, dist):
     """Squared distances from ``x`` (n_features,) to every unit, written into ``dist``."""
     d, n = W.shape
@@ -79,7 +75,7 @@ def _sq_distances(W, x, dist):
             dist[j] += t * t
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _argmin(dist):
     """Index of the smallest entry (the first one on ties).
 
@@ -109,7 +105,7 @@ def _argmin(dist):
     return best
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _winner_sq_distance(W, x, w):
     s = 0.0
     for k in range(W.shape[0]):
@@ -118,7 +114,7 @@ def _winner_sq_distance(W, x, w):
     return s
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _fill_tables(ty, tx, c, y_step):
     """Per-axis Gaussian factors for every possible row and half-column offset.
 
@@ -131,7 +127,7 @@ def _fill_tables(ty, tx, c, y_step):
     _powers_of_squares(tx, exp(-0.25 * c))
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _powers_of_squares(out, q):
     """``out[k] = q ** (k * k)``, with values below ``TINY`` set to 0."""
     value = 1.0
@@ -146,7 +142,7 @@ def _powers_of_squares(out, q):
         step *= q2
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _grid_neighbourhood(g, w, cols, hexagonal, ty, tx, fy, fx):
     """``g_j = h(w, j)`` on the grid, from the per-axis tables."""
     rows = fy.shape[0]
@@ -164,7 +160,7 @@ def _grid_neighbourhood(g, w, cols, hexagonal, ty, tx, fy, fx):
             g[a * cols + b] = fy[a] * fx[base + b]
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _printed_neighbourhood(g, W, w, c):
     """The printed weight-space formula ``exp((|w_w|^2 - |w_j|^2) * c)``."""
     d, n = W.shape
@@ -175,7 +171,7 @@ def _printed_neighbourhood(g, W, w, c):
         g[j] = exp(-s * c)
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _update(W, x, g, rate):
     """``w_j += rate * g_j * (x - w_j)`` for every unit."""
     d, n = W.shape
@@ -185,7 +181,7 @@ def _update(W, x, g, rate):
             W[k, j] += rate * g[j] * (xk - W[k, j])
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def _step(W, x, eta, c, refresh, cols, hexagonal, y_step, mode, sign, dist, g, ty, tx, fy, fx):
     """One online iteration on one map; returns the winner. ``g`` holds ``h`` afterwards."""
     _sq_distances(W, x, dist)
@@ -212,7 +208,7 @@ def workspace(n_units, rows, cols):
     )
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def train_online(W, X, idx, eta, c, cols, hexagonal, y_step, mode, sign, work):
     """Online training of one map on ``X[idx[t]]``, ``t = 0 .. len(idx) - 1``.
 
@@ -226,7 +222,7 @@ def train_online(W, X, idx, eta, c, cols, hexagonal, y_step, mode, sign, work):
               dist, g, ty, tx, fy, fx)
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work_y,
                links, link_rate, act, widths, neighbourhood_links):
     """Online training of two maps on the same sample each iteration, with Hebbian links.
@@ -268,7 +264,7 @@ def train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work
                 links[i, j] += a * dist_y[j]
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def best_units(W, X):
     """Winner and squared distance for every row of ``X``: two arrays of shape (n_samples,)."""
     n = X.shape[0]
@@ -282,7 +278,7 @@ def best_units(W, X):
     return win, d2
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def two_best_units(W, X):
     """First and second best-matching units of every row of ``X`` (needs >= 2 units)."""
     n = X.shape[0]
@@ -298,7 +294,7 @@ def two_best_units(W, X):
     return first, second
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def all_sq_distances(W, X):
     """Squared distances of every row of ``X`` to every unit, shape (n_samples, n_units)."""
     out = np.empty((X.shape[0], W.shape[1]))
@@ -307,7 +303,7 @@ def all_sq_distances(W, X):
     return out
 
 
-@njit(cache=True, fastmath=_FAST)
+@kernel
 def winner_sums(W, X):
     """Per-unit sum of the samples each unit wins, (n_units, n_features), and their count."""
     d, n = W.shape

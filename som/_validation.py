@@ -25,6 +25,13 @@ def check_option(value: object, name: str, valid: Sequence[str]) -> str:
     return value
 
 
+def check_bool(value: object, name: str) -> bool:
+    """Return ``value`` as a ``bool`` if it is ``True`` or ``False`` (numpy's too)."""
+    if not isinstance(value, bool | np.bool_):
+        raise SomParameterError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
 def check_int(value: object, name: str, minimum: int = 1) -> int:
     """Return ``value`` as an ``int`` if it is an integer ``>= minimum``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):

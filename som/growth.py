@@ -96,17 +96,14 @@ def grow_map(
     SelfOrganizingMap
         Fitted (``n_iter_ = 0``: the schedule starts afresh).
     """
-    som_map._check_fitted("weights_")
+    som_map.check_fitted()
     params = som_map.get_params(deep=False)
     params.update(rows=new_rows, cols=new_cols)
     if n_iterations is not None:
         params["n_iterations"] = n_iterations
     grown = SelfOrganizingMap(**params)
     B = interpolation_matrix(som_map.rows, som_map.cols, new_rows, new_cols)
-    grown.weights_ = np.ascontiguousarray(B @ som_map.weights_)
-    grown.n_features_in_ = som_map.n_features_in_
-    grown.n_iter_ = 0
-    return grown
+    return grown.set_fitted_state(B @ som_map.weights_, n_iter=0)
 
 
 def grow_association(
@@ -142,7 +139,7 @@ def grow_association(
         the data is narrowed by ``sqrt(n_old / n_new)``, as a fit at the new
         size would have derived it.
     """
-    model._check_fitted("links_")
+    model.check_fitted()
     a, b = model.input_map, model.output_map
     new_in = grow_map(a, new_rows, new_cols, n_iterations=n_iterations)
     new_out = grow_map(b, new_rows, new_cols, n_iterations=n_iterations)
@@ -150,22 +147,18 @@ def grow_association(
         link_scale = check_float(link_scale, "link_scale", 0.0, np.inf, high_open=True)
     params = model.get_params(deep=False)
     params.update(input_map=new_in, output_map=new_out)
-    grown = HebbianAssociation(**params)
-    grown.x_scaler_, grown.y_scaler_ = model.x_scaler_, model.y_scaler_
     widths = model.activation_widths_.copy()
     if model.activation == "gaussian" and model.activation_width is None:
         widths *= np.sqrt(np.array([a.n_units / new_in.n_units, b.n_units / new_out.n_units]))
-    grown.activation_widths_ = widths
     B_in = interpolation_matrix(a.rows, a.cols, new_rows, new_cols)
     B_out = interpolation_matrix(b.rows, b.cols, new_rows, new_cols)
     links = B_in @ model.raw_links_ @ B_out.T
     if link_scale is None:
         total = links.sum()
         link_scale = model.raw_links_.sum() / total if total > 0 else 1.0
-    grown.raw_links_ = link_scale * links
-    grown.n_iter_ = 0
-    grown._refresh_links()
-    return grown
+    return HebbianAssociation(**params).set_fitted_state(
+        raw_links=link_scale * links, activation_widths=widths, x_scaler=model.x_scaler_,
+        y_scaler=model.y_scaler_, n_iter=0)
 
 
 def corner_units(rows: int, cols: int) -> np.ndarray:

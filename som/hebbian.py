@@ -8,8 +8,10 @@ import numpy as np
 
 from som import _kernels as K
 from som._base import ParamsMixin
+from som._format import ASSOCIATION_KIND, read_model, restore_association, save_association_file
 from som._validation import (
     RandomState,
+    check_bool,
     check_data,
     check_float,
     check_int,
@@ -17,7 +19,7 @@ from som._validation import (
     check_paired,
     check_random_state,
 )
-from som.errors import SomParameterError
+from som.errors import SomDataError, SomParameterError
 from som.map import SelfOrganizingMap
 from som.readout import READOUTS, UNLINKED, linked_outputs, weighted_readout, winner_readout
 from som.scaling import Standardizer
@@ -94,6 +96,8 @@ class HebbianAssociation(ParamsMixin):
         Training iterations run so far.
     """
 
+    _fitted_attribute = "links_"
+
     def __init__(
         self,
         input_map: SelfOrganizingMap,
@@ -122,16 +126,17 @@ class HebbianAssociation(ParamsMixin):
         self.top_k = top_k
         self.unlinked = unlinked
         self.standardize = standardize
-        self._validate_params()
+        self.validate_params()
 
-    def _validate_params(self) -> None:
+    def validate_params(self) -> None:
+        """Raise :class:`~som.errors.SomParameterError` if a parameter (or a map's) is invalid."""
         for name in ("input_map", "output_map"):
             m = getattr(self, name)
             if not isinstance(m, SelfOrganizingMap):
                 raise SomParameterError(
                     f"{name} must be a SelfOrganizingMap, got {type(m).__name__}"
                 )
-            m._validate_params()
+            m.validate_params()
         a, b = self.input_map, self.output_map
         for attr in ("n_iterations", "training"):
             if getattr(a, attr) != getattr(b, attr):
@@ -147,8 +152,7 @@ class HebbianAssociation(ParamsMixin):
         check_option(self.unlinked, "unlinked", UNLINKED)
         check_int(self.top_k, "top_k")
         check_random_state(self.random_state)
-        if not isinstance(self.standardize, bool | np.bool_):
-            raise SomParameterError(f"standardize must be True or False, got {self.standardize!r}")
+        check_bool(self.standardize, "standardize")
         w = self.activation_width
         if w is not None:
             for v in np.broadcast_to(np.asarray(w, dtype=object), (2,)):
@@ -169,14 +173,14 @@ class HebbianAssociation(ParamsMixin):
         -------
         self
         """
-        self._validate_params()
+        self.validate_params()
         X, Y = self._check_pairs(X, Y)
         rng = check_random_state(self.random_state)
         Xm, Ym = self._start(X, Y, rng)
         idx = rng.integers(0, X.shape[0], size=self.input_map.n_iterations)
         if self.input_map.training == "batch":
-            self.input_map._train_batch(Xm)
-            self.output_map._train_batch(Ym)
+            self.input_map.train_batch(Xm)
+            self.output_map.train_batch(Ym)
             self._train(Xm, Ym, idx, learn=False)
         else:
             self._train(Xm, Ym, idx, learn=True)
@@ -188,8 +192,8 @@ class HebbianAssociation(ParamsMixin):
         An unfitted model is first initialized from this data (including the
         standardization). Always online.
         """
-        self._validate_params()
-        if not hasattr(self, "links_"):
+        self.validate_params()
+        if not self.is_fitted:
             X, Y = self._check_pairs(X, Y)
             Xm, Ym = self._start(X, Y, check_random_state(self.random_state))
         else:
@@ -216,7 +220,7 @@ class HebbianAssociation(ParamsMixin):
         Xm, Ym = self.x_scaler_.transform(X), self.y_scaler_.transform(Y)
         for m, Z in ((self.input_map, Xm), (self.output_map, Ym)):
             own = m.random_state is not None
-            m._initialize(Z, check_random_state(m.random_state) if own else rng)
+            m.initialize(Z, check_random_state(m.random_state) if own else rng)
         self.activation_widths_ = self._widths(Xm, Ym)
         self.raw_links_ = np.zeros((self.input_map.n_units, self.output_map.n_units))
         self.n_iter_ = 0
@@ -235,22 +239,65 @@ class HebbianAssociation(ParamsMixin):
     def _train(self, Xm: np.ndarray, Ym: np.ndarray, idx: np.ndarray, learn: bool) -> None:
         """Run the paired kernel; with ``learn=False`` the maps stay put and only links grow."""
         a, b = self.input_map, self.output_map
-        sched = []
-        for m in (a, b):
-            eta, c = m._schedule(idx.shape[0])
-            if not learn:
-                eta, c = np.zeros_like(eta), np.full_like(c, c[-1])
-            sched.append((eta, c))
-        Wx, Wy = np.ascontiguousarray(a.weights_.T), np.ascontiguousarray(b.weights_.T)
-        K.train_pair(Wx, Wy, Xm, Ym, idx.astype(np.int64), sched[0], sched[1],
-                     a._geometry(), b._geometry(), a._workspace(), b._workspace(),
+        n = idx.shape[0]
+        pa, pb = (m.online_plan(n) if learn else m.online_plan(n).without_learning()
+                  for m in (a, b))
+        K.train_pair(pa.weights, pb.weights, Xm, Ym, idx.astype(np.int64), (pa.eta, pa.c),
+                     (pb.eta, pb.c), pa.geometry, pb.geometry, pa.workspace, pb.workspace,
                      self.raw_links_, float(self.hebbian_rate), ACTIVATIONS[self.activation],
                      self.activation_widths_, self.link_scope == "neighborhood")
         if learn:
-            a._set_trained(Wx, idx.shape[0])
-            b._set_trained(Wy, idx.shape[0])
+            a.set_trained_weights(pa.weights, n)
+            b.set_trained_weights(pb.weights, n)
         self.n_iter_ += idx.shape[0]
         self._refresh_links()
+
+    def set_fitted_state(
+        self,
+        *,
+        raw_links: object,
+        activation_widths: object,
+        x_scaler: Standardizer,
+        y_scaler: Standardizer,
+        n_iter: int = 0,
+    ) -> HebbianAssociation:
+        """Make the association fitted from given state (growth, loading a file).
+
+        Both maps must be fitted already (:meth:`SelfOrganizingMap.set_fitted_state`).
+
+        Parameters
+        ----------
+        raw_links : array-like, shape (n_in, n_out)
+            Link strengths before ``link_normalization``, finite and >= 0; copied.
+        activation_widths : array-like, shape (2,)
+            Gaussian widths of the input and output activations (model units), > 0.
+        x_scaler, y_scaler : Standardizer
+            Original units to model units, of ``n_features_in_`` dimensions each.
+        n_iter : int >= 0, default 0
+
+        Returns
+        -------
+        self
+        """
+        a, b = self.input_map, self.output_map
+        a.check_fitted()
+        b.check_fitted()
+        links = check_data(raw_links, "raw_links")
+        if links.shape != (a.n_units, b.n_units) or (links < 0).any():
+            raise SomDataError(f"raw_links must be >= 0 with shape {(a.n_units, b.n_units)}, "
+                               f"got shape {links.shape}")
+        widths = np.asarray(activation_widths, dtype=np.float64)
+        if widths.shape != (2,) or not (np.isfinite(widths) & (widths > 0)).all():
+            raise SomDataError(f"activation_widths must be two numbers > 0, got {widths}")
+        for name, scaler, m in (("x_scaler", x_scaler, a), ("y_scaler", y_scaler, b)):
+            if not isinstance(scaler, Standardizer) or scaler.mean.shape != (m.n_features_in_,):
+                raise SomDataError(f"{name} must be a Standardizer of {m.n_features_in_} "
+                                   "dimensions, matching its map")
+        self.raw_links_, self.activation_widths_ = links.copy(), widths.copy()
+        self.x_scaler_, self.y_scaler_ = x_scaler, y_scaler
+        self.n_iter_ = check_int(n_iter, "n_iter", minimum=0)
+        self._refresh_links()
+        return self
 
     def _refresh_links(self) -> None:
         raw = self.raw_links_
@@ -265,17 +312,17 @@ class HebbianAssociation(ParamsMixin):
     @property
     def input_weights_(self) -> np.ndarray:
         """Input-map weights in the original units of ``X``, shape (n_in, n_in_features)."""
-        self._check_fitted("links_")
+        self.check_fitted()
         return self.x_scaler_.inverse_transform(self.input_map.weights_)
 
     @property
     def output_weights_(self) -> np.ndarray:
         """Output-map weights in the original units of ``Y``, shape (n_out, n_out_features)."""
-        self._check_fitted("links_")
+        self.check_fitted()
         return self.y_scaler_.inverse_transform(self.output_map.weights_)
 
     def _model_x(self, X: object) -> np.ndarray:
-        self._check_fitted("links_")
+        self.check_fitted()
         X = check_data(X, "X", self.input_map.n_features_in_)
         return self.x_scaler_.transform(X)
 
@@ -298,7 +345,7 @@ class HebbianAssociation(ParamsMixin):
         Unlinked input units follow ``unlinked``: the nearest linked unit's
         choice, or ``-1`` with ``unlinked="raise"``.
         """
-        self._check_fitted("links_")
+        self.check_fitted()
         return linked_outputs(self.links_, self.input_map.weights_, self.unlinked)
 
     def predict(self, X: object, readout: str | None = None) -> np.ndarray:
@@ -330,13 +377,10 @@ class HebbianAssociation(ParamsMixin):
     # ------------------------------------------------------------- persistence
     def save(self, path: str | Path) -> Path:
         """Write the fitted model to ``path`` (``.npz`` with JSON metadata, atomic)."""
-        from som.io import save_association
-
-        return save_association(self, path)
+        return save_association_file(self, path)
 
     @classmethod
     def load(cls, path: str | Path) -> HebbianAssociation:
         """Read a model written by :meth:`save`, validating it."""
-        from som.io import load_association
-
-        return load_association(path)
+        return restore_association(cls, SelfOrganizingMap, *read_model(path, ASSOCIATION_KIND),
+                                   path)

@@ -8,6 +8,7 @@ import numpy as np
 
 from som import _kernels as K
 from som._base import ParamsMixin
+from som._format import MAP_KIND, read_model, restore_map, save_map_file
 from som._validation import (
     RandomState,
     check_data,
@@ -16,9 +17,10 @@ from som._validation import (
     check_random_state,
     check_schedule,
 )
-from som.errors import SomParameterError, SomTrainingError
+from som.errors import SomDataError, SomParameterError, SomTrainingError
 from som.grid import TOPOLOGIES, Grid
 from som.init import INITS, initial_weights
+from som.plan import OnlinePlan
 from som.schedule import annealed
 from som.training import PAPER_TRAINING
 
@@ -101,7 +103,18 @@ class SelfOrganizingMap(ParamsMixin):
         Dimension of the training data.
     n_iter_ : int
         Online iterations (or batch epochs) run so far.
+
+    Notes
+    -----
+    Besides the estimator methods, a small public API lets other trainers
+    (:class:`~som.hebbian.HebbianAssociation`, :mod:`som.growth`,
+    :mod:`som.io`) drive the map without touching its private state:
+    :meth:`initialize`, :meth:`online_plan` with :meth:`set_trained_weights`
+    (one run of a compiled online kernel), :meth:`train_batch`, and
+    :meth:`set_fitted_state`.
     """
+
+    _fitted_attribute = "weights_"
 
     def __init__(
         self,
@@ -137,10 +150,11 @@ class SelfOrganizingMap(ParamsMixin):
         self.init = init
         self.training = training
         self.n_epochs = n_epochs
-        self._validate_params()
+        self.validate_params()
 
     # ------------------------------------------------------------------ params
-    def _validate_params(self) -> None:
+    def validate_params(self) -> None:
+        """Raise :class:`~som.errors.SomParameterError` if a parameter is invalid."""
         Grid(self.rows, self.cols, self.topology)
         check_schedule(self.n_iterations, self.learning_rate, self.learning_rate_end,
                        self.sigma, self.sigma_end, self.anneal_start)
@@ -180,12 +194,12 @@ class SelfOrganizingMap(ParamsMixin):
         -------
         self
         """
-        self._validate_params()
+        self.validate_params()
         X = check_data(X)
         rng = check_random_state(self.random_state)
-        self._initialize(X, rng)
+        self.initialize(X, rng)
         if self.training == "batch":
-            self._train_batch(X)
+            self.train_batch(X)
         else:
             self._train_online(X, rng.integers(0, X.shape[0], size=self.n_iterations))
         return self
@@ -204,58 +218,48 @@ class SelfOrganizingMap(ParamsMixin):
         -------
         self
         """
-        self._validate_params()
-        if not hasattr(self, "weights_"):
-            X = check_data(X)
-            self._initialize(X, check_random_state(self.random_state))
+        self.validate_params()
+        if not self.is_fitted:
+            self.initialize(X, check_random_state(self.random_state))
         X = check_data(X, n_features=self.n_features_in_)
         self._train_online(X, np.arange(X.shape[0]))
         return self
 
-    def _initialize(self, X: np.ndarray, rng: np.random.Generator) -> None:
-        self.weights_ = np.ascontiguousarray(initial_weights(X, self.grid, self.init, rng))
+    def initialize(self, X: object, rng: np.random.Generator) -> SelfOrganizingMap:
+        """Set the initial weights from ``X`` (``init`` method) and reset ``n_iter_`` to 0.
+
+        Parameters
+        ----------
+        X : array-like, shape (n_samples, n_features)
+            Data the map will be trained on (in the units it is trained in).
+        rng : numpy.random.Generator
+            Drawn from by ``init="random"`` and ``"sample"``.
+
+        Returns
+        -------
+        self
+            Fitted, untrained.
+        """
+        X = check_data(X)
+        self.weights_ = np.ascontiguousarray(
+            initial_weights(X, self.grid, self.init, check_random_state(rng)))
         self.n_features_in_ = X.shape[1]
         self.n_iter_ = 0
+        return self
 
-    def _schedule(self, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
-        """``(eta, c)`` for the next ``n_steps`` online iterations, ``c = 1 / (k sigma^2)``."""
-        steps = np.arange(self.n_iter_, self.n_iter_ + n_steps)
-        eta = annealed(self.learning_rate, self.learning_rate_end, self.n_iterations, steps,
-                       self.anneal_start)
-        sigma = annealed(self.sigma, self.sigma_end, self.n_iterations, steps, self.anneal_start)
-        return eta, 1.0 / (self._sigma_factor() * sigma**2)
+    def train_batch(self, X: object) -> SelfOrganizingMap:
+        """Run ``n_epochs`` epochs of the batch SOM on ``X`` from the current weights.
 
-    def _sigma_factor(self) -> float:
-        return 2.0 if self.neighborhood == "gaussian" else 2.0 * np.pi
+        Parameters
+        ----------
+        X : array-like, shape (n_samples, n_features_in_)
 
-    def _geometry(self) -> tuple[int, bool, float, int, float]:
-        """``(cols, hexagonal, y_step, mode, sign)`` as the kernels take them."""
-        grid = self.grid
-        mode = K.PRINTED if self.neighborhood == "printed" else K.GRID
-        sign = -1.0 if self.update == "printed" else 1.0
-        return grid.cols, grid.hexagonal, grid.y_step, mode, sign
-
-    def _workspace(self) -> tuple[np.ndarray, ...]:
-        return K.workspace(self.n_units, self.rows, self.cols)
-
-    def _train_online(self, X: np.ndarray, idx: np.ndarray) -> None:
-        eta, c = self._schedule(idx.shape[0])
-        W = np.ascontiguousarray(self.weights_.T)
-        K.train_online(W, X, idx.astype(np.int64), eta, c, *self._geometry(), self._workspace())
-        self._set_trained(W, idx.shape[0])
-
-    def _set_trained(self, W_feature_major: np.ndarray, n_steps: int) -> None:
-        """Store weights trained by a kernel; raise if they diverged."""
-        self.weights_ = np.ascontiguousarray(W_feature_major.T)
-        self.n_iter_ += int(n_steps)
-        if not np.isfinite(self.weights_).all():
-            raise SomTrainingError(
-                f"training diverged: non-finite weights after {self.n_iter_} iterations "
-                f"(neighborhood={self.neighborhood!r}, update={self.update!r}); the printed "
-                "forms diverge, use neighborhood='paper' and update='kohonen'"
-            )
-
-    def _train_batch(self, X: np.ndarray) -> None:
+        Returns
+        -------
+        self
+        """
+        self.check_fitted()
+        X = check_data(X, n_features=self.n_features_in_)
         d2 = self.grid.sq_distances()
         epochs = np.arange(self.n_epochs)
         sigma = annealed(self.sigma, self.sigma_end, self.n_epochs, epochs, self.anneal_start)
@@ -266,12 +270,106 @@ class SelfOrganizingMap(ParamsMixin):
             num, den = h @ sums, h @ counts
             hit = den > 0.0
             W[hit] = num[hit] / den[hit, None]
-        self._set_trained(W.T, self.n_epochs)
+        self.set_trained_weights(W.T, self.n_epochs)
+        return self
+
+    def online_plan(self, n_steps: int) -> OnlinePlan:
+        """The arguments of a compiled online kernel for the next ``n_steps`` iterations.
+
+        The iterations continue the schedule at ``n_iter_``. Run the kernel on
+        ``plan.weights`` (trained in place) and hand them back with
+        :meth:`set_trained_weights`.
+
+        Parameters
+        ----------
+        n_steps : int >= 1
+
+        Returns
+        -------
+        OnlinePlan
+        """
+        self.check_fitted()
+        steps = np.arange(self.n_iter_, self.n_iter_ + check_int(n_steps, "n_steps"))
+        eta = annealed(self.learning_rate, self.learning_rate_end, self.n_iterations, steps,
+                       self.anneal_start)
+        sigma = annealed(self.sigma, self.sigma_end, self.n_iterations, steps, self.anneal_start)
+        mode = K.PRINTED if self.neighborhood == "printed" else K.GRID
+        sign = -1.0 if self.update == "printed" else 1.0
+        grid = self.grid
+        return OnlinePlan(np.ascontiguousarray(self.weights_.T), eta,
+                          1.0 / (self._sigma_factor() * sigma**2),
+                          (grid.cols, grid.hexagonal, grid.y_step, mode, sign),
+                          K.workspace(self.n_units, self.rows, self.cols))
+
+    def set_trained_weights(self, weights_feature_major: np.ndarray, n_steps: int) -> None:
+        """Store weights trained by a kernel and count ``n_steps`` more iterations.
+
+        Parameters
+        ----------
+        weights_feature_major : ndarray, shape (n_features_in_, n_units)
+            ``OnlinePlan.weights`` after the kernel ran.
+        n_steps : int
+            Iterations (or epochs) the kernel ran.
+
+        Raises
+        ------
+        SomTrainingError
+            If the weights are not finite (the printed forms diverge).
+        """
+        self.check_fitted()
+        shape = (self.n_features_in_, self.n_units)
+        if np.shape(weights_feature_major) != shape:
+            raise SomDataError(
+                f"trained weights must have shape {shape} (feature-major), got "
+                f"{np.shape(weights_feature_major)}"
+            )
+        self.weights_ = np.ascontiguousarray(weights_feature_major.T)
+        self.n_iter_ += int(n_steps)
+        if not np.isfinite(self.weights_).all():
+            raise SomTrainingError(
+                f"training diverged: non-finite weights after {self.n_iter_} iterations "
+                f"(neighborhood={self.neighborhood!r}, update={self.update!r}); the printed "
+                "forms diverge, use neighborhood='paper' and update='kohonen'"
+            )
+
+    def set_fitted_state(self, weights: object, n_iter: int = 0) -> SelfOrganizingMap:
+        """Make the map fitted with the given weights (growth, loading a file).
+
+        Parameters
+        ----------
+        weights : array-like, shape (rows * cols, n_features)
+            Unit weights, finite; copied.
+        n_iter : int >= 0, default 0
+            Iterations already run (0: the schedule starts afresh).
+
+        Returns
+        -------
+        self
+        """
+        W = check_data(weights, "weights")
+        if W.shape[0] != self.n_units:
+            raise SomDataError(
+                f"weights have {W.shape[0]} rows but a {self.rows}x{self.cols} map has "
+                f"{self.n_units} units"
+            )
+        self.weights_ = W.copy()
+        self.n_features_in_ = W.shape[1]
+        self.n_iter_ = check_int(n_iter, "n_iter", minimum=0)
+        return self
+
+    def _sigma_factor(self) -> float:
+        return 2.0 if self.neighborhood == "gaussian" else 2.0 * np.pi
+
+    def _train_online(self, X: np.ndarray, idx: np.ndarray) -> None:
+        plan = self.online_plan(idx.shape[0])
+        K.train_online(plan.weights, X, idx.astype(np.int64), plan.eta, plan.c, *plan.geometry,
+                       plan.workspace)
+        self.set_trained_weights(plan.weights, idx.shape[0])
 
     # ----------------------------------------------------------------- queries
     def _query(self, X: object) -> tuple[np.ndarray, np.ndarray]:
         """Validated ``X`` and the weights feature-major, for the kernels."""
-        self._check_fitted("weights_")
+        self.check_fitted()
         X = check_data(X, n_features=self.n_features_in_)
         return X, np.ascontiguousarray(self.weights_.T)
 
@@ -319,14 +417,10 @@ class SelfOrganizingMap(ParamsMixin):
 
     # ------------------------------------------------------------- persistence
     def save(self, path: str | Path) -> Path:
-        """Write the fitted map to ``path`` (``.npz`` with JSON metadata, atomic)."""
-        from som.io import save_map
-
-        return save_map(self, path)
+        """Write the fitted map to ``path`` (``.npz`` with JSON metadata, atomic; :mod:`som.io`)."""
+        return save_map_file(self, path)
 
     @classmethod
     def load(cls, path: str | Path) -> SelfOrganizingMap:
         """Read a map written by :meth:`save`, validating it."""
-        from som.io import load_map
-
-        return load_map(path)
+        return restore_map(cls, *read_model(path, MAP_KIND), path)

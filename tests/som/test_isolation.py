@@ -12,7 +12,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_import_som_does_not_import_robot_packages() -> None:
     code = (
-        "import json, sys; import som; "
+        "import json, pkgutil, importlib, sys; import som; "
+        "[importlib.import_module(m.name) for m in pkgutil.walk_packages(som.__path__, 'som.')]; "
         "print(json.dumps(sorted(m for m in sys.modules "
         "if m.split('.')[0] in ('pinocchio', 'nao_kin', 'babbling', 'eval', 'minisom'))))"
     )
