@@ -25,6 +25,13 @@ def check_option(value: object, name: str, valid: Sequence[str]) -> str:
     return value
 
 
+def check_bool(value: object, name: str) -> bool:
+    """Return ``value`` as a ``bool`` if it is ``True`` or ``False`` (numpy's too)."""
+    if not isinstance(value, bool | np.bool_):
+        raise SomParameterError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
 def check_int(value: object, name: str, minimum: int = 1) -> int:
     """Return ``value`` as an ``int`` if it is an integer ``>= minimum``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
@@ -57,6 +64,29 @@ def check_float(
     if not np.isfinite(v) or below or above:
         raise SomParameterError(f"{name} must be a number in {interval}, got {v!r}")
     return v
+
+
+def check_schedule(
+    n_iterations: object,
+    learning_rate: object,
+    learning_rate_end: object,
+    sigma: object,
+    sigma_end: object,
+    anneal_start: object,
+) -> tuple[int, float, float, float, float, float]:
+    """Check a map's training schedule; return it as ``(int, float, ...)`` in the same order.
+
+    ``n_iterations >= 1``; ``learning_rate`` in (0, 1]; ``learning_rate_end`` in
+    (0, learning_rate]; ``sigma > 0``; ``sigma_end`` in (0, sigma];
+    ``anneal_start`` in [0, 1].
+    """
+    n = check_int(n_iterations, "n_iterations")
+    eta = check_float(learning_rate, "learning_rate", 0.0, 1.0)
+    eta_end = check_float(learning_rate_end, "learning_rate_end", 0.0, eta)
+    s = check_float(sigma, "sigma")
+    s_end = check_float(sigma_end, "sigma_end", 0.0, s)
+    start = check_float(anneal_start, "anneal_start", 0.0, 1.0, low_open=False)
+    return n, eta, eta_end, s, s_end, start
 
 
 def check_random_state(random_state: RandomState) -> np.random.Generator:
