@@ -7,3 +7,7 @@ class EvalError(Exception):
 
 class EvalInputError(EvalError, ValueError):
     """An argument or a file given to an experiment is not usable."""
+
+
+class EvalFileError(EvalError, OSError):
+    """A result file could not be written; the message names the path."""

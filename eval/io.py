@@ -1,61 +1,46 @@
-"""Atomic file writes for the reports: a temporary file in the same folder, then a rename."""
+"""Atomic file writes for the reports, through :func:`nao_kin.files.atomic_write`.
+
+Readers see the old file or the new one, never half of one (a temporary file
+beside the target, flushed to disk, renamed over it); files get the mode the
+process umask gives. A file-system error becomes an :class:`~eval.errors.EvalFileError`
+naming the path.
+"""
 
 from __future__ import annotations
 
-import contextlib
 import json
-import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
-from eval.errors import EvalInputError
+from eval.errors import EvalFileError
+from nao_kin import files
 
 
 def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> Path:
-    """Write a file through ``write(file)`` so that readers see the old file or the new one.
-
-    The data go to a temporary file beside ``path``, are flushed to disk, and
-    the file is renamed over ``path``; on any error the temporary file is
-    removed and ``path`` is untouched.
+    """Write ``path`` through ``write(file)`` (a binary file) all or nothing.
 
     Raises
     ------
-    EvalInputError
-        If the folder does not exist.
+    EvalFileError
+        If the file cannot be written (a missing or read-only folder, a full
+        disk); the message names the path. ``path`` is then as it was.
     """
     path = Path(path)
-    if not path.parent.is_dir():
-        raise EvalInputError(f"folder {str(path.parent)!r} does not exist; create it first")
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-    return path
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+        return files.atomic_write(path, write)
+    except OSError as exc:
+        hint = ("; create the folder first" if not path.parent.is_dir() else "")
+        raise EvalFileError(f"cannot write {str(path)!r}: {exc.strerror or exc}{hint}") from exc
 
 
 def write_text(path: str | Path, text: str) -> Path:
-    """Atomically write UTF-8 text."""
+    """Atomically write UTF-8 text (see :func:`atomic_write`)."""
     return atomic_write(path, lambda f: f.write(text.encode("utf-8")))
 
 
 def write_json(path: str | Path, data: object) -> Path:
-    """Atomically write JSON (indented, NaN written as null)."""
+    """Atomically write JSON (indented, NaN written as null; see :func:`atomic_write`)."""
     return write_text(path, json.dumps(_nan_to_none(data), indent=2, sort_keys=False) + "\n")
 
 
@@ -67,3 +52,6 @@ def _nan_to_none(value: object) -> object:
     if isinstance(value, (list, tuple)):
         return [_nan_to_none(v) for v in value]
     return value
+
+
+__all__ = ["atomic_write", "write_json", "write_text"]

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from babbling.config import BabblingConfig, default_model
+from babbling.config import BabblingConfig
 from babbling.observation import Observer
 from babbling.reference import babble_frames_per_frame
 from babbling.session import babble, draw_session, n_frames_for
 from babbling.strategies import get_strategy
 from eval.bench._core import BenchRow, best_time_s
+from eval.experiments import paper
+from nao_kin import NaoModel
 
 NAME = "babbling"
 GOAL_RATE = 1_000_000
@@ -17,7 +19,7 @@ GOAL_RATIO = 10.0
 
 
 def run(quick: bool = False) -> list[BenchRow]:
-    """Time a 40-minute session (72,000 frames) and the per-frame pipeline on its first frames.
+    """Time a training session of the paper's length and the per-frame pipeline on its start.
 
     Ours is everything :func:`babbling.babble` does: strategy, all random
     draws, arm kinematics, head tracking, camera gating and noise, and the
@@ -26,10 +28,10 @@ def run(quick: bool = False) -> list[BenchRow]:
     ``pinocchio.forwardKinematics`` + ``updateFramePlacement``; its output is
     checked against ours.
     """
-    minutes, n_loop = (2.0, 300) if quick else (40.0, 3_000)
-    model = default_model()
+    minutes, n_loop = (2.0, 300) if quick else (paper.TRAIN_MINUTES, 3_000)
+    model = NaoModel.load()
     config = BabblingConfig()
-    strategy = get_strategy("random_targets")
+    strategy = get_strategy(paper.STRATEGY)
     babble(0.1, seed=0)  # load the numba cache outside the timing
     t_ours = best_time_s(lambda: babble(minutes, seed=0), repeat=3 if quick else 7)
     dataset = babble(minutes, seed=0)

@@ -107,9 +107,11 @@ def _qe(model, X_test: np.ndarray, Y_test: np.ndarray) -> tuple[float, float]:
 
 def run(quick: bool) -> list[BenchRow]:
     """Time the paper's configuration against MiniSom, and batch against online."""
+    from som import PAPER_TRAINING
     from som.init import initial_weights
 
-    n_train, n_test, n_it, size = (3000, 1000, 1000, 5) if quick else (74143, 20000, 20000, 15)
+    n_train, n_test, n_it, size = ((3000, 1000, 1000, 5) if quick else
+                                   (74143, 20000, PAPER_TRAINING.n_iterations, 15))
     repeat = 1 if quick else 5
     rng = np.random.default_rng(2012)
     X, Y = arm_data(n_train, rng)

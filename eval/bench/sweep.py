@@ -1,7 +1,7 @@
 """A 100-cell sweep on Dask LocalClusters: 2 workers against 1, on the same cells.
 
 The grid is a learning-curve study at the paper's settings: map sizes 5x5 to
-30x30, 1 to 40 babbling minutes, 5 seeds, 20,000 iterations, 10-minute test
+30x30, 1 to 40 babbling minutes, 5 seeds, the paper's iterations, 10-minute test
 sessions (100 cells). Both clusters are started and warmed up (model built,
 compiled kernels loaded) before any timing; then their sweeps alternate
 (1 worker, 2 workers, 1, 2, ...) so that both see the same background load,

@@ -7,6 +7,8 @@ import time
 
 import numpy as np
 
+from eval.cli._options import default_help
+from eval.experiments import paper
 from eval.progress import Progress
 
 
@@ -22,11 +24,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "frames, detections, detection rate and the workspace covered; writes every frame "
         "(and the config and seed) to a Parquet file.",
     )
-    p.add_argument("--minutes", type=float, default=40.0,
-                   help="session length in minutes (default 40; the paper's test set: 30)")
+    p.add_argument("--minutes", type=float, default=paper.TRAIN_MINUTES,
+                   help=default_help("session length in minutes", paper.TRAIN_MINUTES,
+                                     f"the paper's training set; its test set: "
+                                     f"{paper.TEST_MINUTES:g}"))
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--strategy", default="random_targets", choices=strategy_names(),
-                   help="babbling strategy (default random_targets, the paper's)")
+    p.add_argument("--strategy", default=paper.STRATEGY, choices=strategy_names(),
+                   help=default_help("babbling strategy", paper.STRATEGY, "the paper's"))
     p.add_argument("--out", default=None, help="Parquet file to write (default: do not save)")
     p.add_argument("--robot", default="nao", choices=["nao", "romeo"],
                    help="body (default nao); romeo: Romeo's left arm from example-robot-data "

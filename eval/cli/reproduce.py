@@ -4,34 +4,49 @@ from __future__ import annotations
 
 import argparse
 
+from eval.cli._options import add_map_option, default_help
+from eval.experiments.reproduce import ReproduceConfig
+
+_DEFAULT = ReproduceConfig()
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``reproduce`` sub-command."""
     p = sub.add_parser(
         "reproduce",
         help="rebuild the paper's Table 1 and pointing experiment, with the IK beside them",
-        description="Babbles a 40-minute training and a 30-minute test session, trains 5x5 "
-        "and 15x15 models on 1%%, 10%% and 100%% of the data, writes Table 1, runs the "
-        "pointing experiment, draws the figures and writes a report page.",
+        description=f"Babbles a {_DEFAULT.train_minutes:g}-minute training and a "
+        f"{_DEFAULT.test_minutes:g}-minute test session, trains a model per map size on "
+        + ", ".join(f"{f:.0%}" for f in _DEFAULT.fractions).replace("%", "%%")
+        + " of the data, writes Table 1, runs the pointing experiment (the largest map "
+        "drives the arm, the smallest is logged beside it), draws the figures and writes "
+        "a report page. The defaults are the paper's.",
     )
     p.add_argument("--out", default="report", help="output folder (default: report/)")
-    p.add_argument("--seed", type=int, default=0, help="the one seed (default 0)")
-    p.add_argument("--train-minutes", type=float, default=40.0,
-                   help="training session length (default 40, the paper's)")
-    p.add_argument("--test-minutes", type=float, default=30.0,
-                   help="test session length (default 30, the paper's)")
-    p.add_argument("--iterations", type=int, default=20000,
-                   help="online training iterations per model (default 20000, the paper's)")
+    p.add_argument("--seed", type=int, default=_DEFAULT.seed,
+                   help=default_help("the one seed", _DEFAULT.seed))
+    add_map_option(p, _DEFAULT.maps, many=True, what=", at least two different ones")
+    p.add_argument("--train-minutes", type=float, default=_DEFAULT.train_minutes,
+                   help=default_help("training session length", _DEFAULT.train_minutes,
+                                     "the paper's"))
+    p.add_argument("--test-minutes", type=float, default=_DEFAULT.test_minutes,
+                   help=default_help("test session length", _DEFAULT.test_minutes,
+                                     "the paper's"))
+    p.add_argument("--iterations", type=int, default=_DEFAULT.n_iterations,
+                   help=default_help("online training iterations per model",
+                                     _DEFAULT.n_iterations, "the paper's"))
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the reproduction, print Table 1 and the pointing summary."""
-    from eval.experiments.reproduce import ReproduceConfig, reproduce, stdout_text
+    from eval.experiments.reproduce import reproduce, stdout_text
+    from eval.experiments.training import map_sizes
 
     config = ReproduceConfig(seed=args.seed, train_minutes=args.train_minutes,
-                             test_minutes=args.test_minutes, n_iterations=args.iterations)
+                             test_minutes=args.test_minutes, n_iterations=args.iterations,
+                             maps=map_sizes(args.map, "--map"))
     result = reproduce(config, args.out, progress=not args.quiet)
     print(stdout_text(result), end="")
     return 0

@@ -4,33 +4,44 @@ from __future__ import annotations
 
 import argparse
 
+from eval.cli._options import add_map_option, default_help
+from eval.experiments.study import GROWTH_FROM, StudyConfig
+
+_DEFAULT = StudyConfig()
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``study`` sub-command."""
     p = sub.add_parser(
         "study",
         help="compare readouts, map growth, goal vs random babbling, and Romeo's arm",
-        description="Runs the comparisons beyond the paper (docs/beyond.md): every readout of "
-        "one trained pair, a 5x5 pair grown to the large size against one trained from "
-        "scratch, goal vs random babbling at equal numbers of samples, and Romeo's left arm "
-        "against a numerical IK. Writes tables, figures, results.json and README.md.",
+        description="Runs the comparisons beyond the paper (docs/beyond.md) for each map "
+        f"size: every readout of one trained pair, a {GROWTH_FROM.label} pair grown to the "
+        "size against one trained from scratch, goal vs random babbling at equal numbers of "
+        "samples, and Romeo's left arm against a numerical IK. Writes tables, figures, "
+        "results.json and README.md.",
     )
     p.add_argument("--out", default="study", help="output folder (default: study/)")
-    p.add_argument("--seed", type=int, default=0, help="the one seed (default 0)")
-    p.add_argument("--minutes", type=float, default=40.0,
-                   help="training session length, Nao and Romeo (default 40)")
-    p.add_argument("--size", type=int, default=15, help="large map size (default 15: 15x15)")
-    p.add_argument("--iterations", type=int, default=20000,
-                   help="online iterations per model (default 20000)")
+    p.add_argument("--seed", type=int, default=_DEFAULT.seed,
+                   help=default_help("the one seed", _DEFAULT.seed))
+    p.add_argument("--minutes", type=float, default=_DEFAULT.train_minutes,
+                   help=default_help("training session length, Nao and Romeo",
+                                     _DEFAULT.train_minutes, "the paper's"))
+    add_map_option(p, _DEFAULT.maps, many=True, aliases=("--size",),
+                   what=f", each at least {GROWTH_FROM.label}")
+    p.add_argument("--iterations", type=int, default=_DEFAULT.n_iterations,
+                   help=default_help("online iterations per model", _DEFAULT.n_iterations,
+                                     "the paper's"))
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the study and print its findings."""
-    from eval.experiments.study import StudyConfig, run_study, stdout_text
+    from eval.experiments.study import run_study, stdout_text
+    from eval.experiments.training import map_sizes
 
     cfg = StudyConfig(seed=args.seed, train_minutes=args.minutes,
-                      size=args.size, n_iterations=args.iterations)
+                      maps=map_sizes(args.map, "--map"), n_iterations=args.iterations)
     print(stdout_text(run_study(cfg, args.out, progress=not args.quiet)), end="")
     return 0

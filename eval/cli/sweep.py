@@ -4,18 +4,25 @@ from __future__ import annotations
 
 import argparse
 
-#: Command-line flag -> SweepGrid field, for the axes given as comma lists.
+from eval.cli._options import add_map_option
+from eval.sweep.grid import SweepGrid
+
+_DEFAULT = SweepGrid()
+#: Command-line flag -> (SweepGrid field, help text), for the axes given as comma lists
+#: besides ``--map``.
 AXIS_FLAGS = {
-    "maps": "map sizes ROWSxCOLS (default 5x5,15x15)",
-    "minutes": "training babbling minutes (default 40)",
-    "fractions": "shares of each session's detections trained on, in (0, 1] (default 1)",
-    "strategies": "babbling strategies (default random_targets)",
-    "readouts": "Hebbian readouts: winner, weighted (default winner)",
-    "noise": "marker-corner pixel noise levels, px (default 0.3)",
-    "seeds": "seeds, e.g. 0,1,2 or 0-9 (default 0)",
-    "iterations": "online training iterations (default 20000, the paper's)",
+    "minutes": ("minutes", "training babbling minutes"),
+    "fractions": ("fractions", "shares of each session's detections trained on, in (0, 1]"),
+    "strategies": ("strategies", "babbling strategies"),
+    "readouts": ("readouts", "Hebbian readouts"),
+    "noise": ("noise_px", "marker-corner pixel noise levels, px"),
+    "seeds": ("seeds", "seeds, e.g. 0,1,2 or 0-9"),
+    "iterations": ("iterations", "online training iterations"),
 }
-_FIELD = {"noise": "noise_px"}
+
+
+def _listed(values: tuple) -> str:
+    return ",".join(f"{v:g}" if isinstance(v, float) else str(v) for v in values)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,10 +37,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "TOML file, and the axes given on the command line replace the file's.",
     )
     p.add_argument("--grid", default=None, help="TOML file with the grid (see docs/sweep.md)")
-    for flag, text in AXIS_FLAGS.items():
-        p.add_argument(f"--{flag}", default=None, help=text)
+    add_map_option(p, _DEFAULT.maps, many=True, aliases=("--maps",), what=" of both maps",
+                   unset=True)
+    for flag, (field, text) in AXIS_FLAGS.items():
+        p.add_argument(f"--{flag}", default=None,
+                       help=f"{text} (default {_listed(getattr(_DEFAULT, field))})")
     p.add_argument("--test-minutes", type=float, default=None,
-                   help="length of each test session (default 10)")
+                   help=f"length of each test session (default {_DEFAULT.test_minutes:g})")
     p.add_argument("--test-strategy", default=None,
                    help="strategy of the test sessions (default: each cell's own)")
     p.add_argument("--store", default="results", help="results folder (default results/)")
@@ -56,13 +66,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def grid_from_args(args: argparse.Namespace):
+def grid_from_args(args: argparse.Namespace) -> SweepGrid:
     """The :class:`~eval.sweep.grid.SweepGrid` of ``--grid`` and the axis flags."""
-    from eval.sweep.grid import SweepGrid
-
     grid = SweepGrid() if args.grid is None else SweepGrid.from_toml(args.grid)
-    changes = {_FIELD.get(flag, flag): getattr(args, flag) for flag in AXIS_FLAGS
+    changes = {field: getattr(args, flag) for flag, (field, _) in AXIS_FLAGS.items()
                if getattr(args, flag) is not None}
+    if args.map is not None:
+        changes["maps"] = args.map
     for name in ("test_minutes", "test_strategy"):
         if getattr(args, name) is not None:
             changes[name] = getattr(args, name)

@@ -5,9 +5,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from eval.cli._options import add_map_option, default_help
+from eval.experiments import paper
+from som import PAPER_TRAINING
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``train`` sub-command."""
+    from som.readout import READOUTS
+
     p = sub.add_parser(
         "train",
         help="train a pair of maps with Hebbian links on a dataset and save the model",
@@ -17,12 +23,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--dataset", required=True, help="Parquet dataset (nao-pointing babble)")
     p.add_argument("--out", required=True, help="model file to write (.npz)")
-    p.add_argument("--map", default="15x15", help="map size ROWSxCOLS (default 15x15)")
+    add_map_option(p, paper.MAP_SIZES[-1], many=False, what=" of both maps")
     p.add_argument("--fraction", type=float, default=1.0,
-                   help="train on the first fraction of the detections (default 1.0)")
-    p.add_argument("--iterations", type=int, default=20000,
-                   help="online iterations (default 20000, the paper's)")
-    p.add_argument("--readout", default="winner", help="readout: winner (paper) or weighted")
+                   help=default_help("train on the first fraction of the detections", 1.0))
+    p.add_argument("--iterations", type=int, default=PAPER_TRAINING.n_iterations,
+                   help=default_help("online iterations", PAPER_TRAINING.n_iterations,
+                                     "the paper's"))
+    p.add_argument("--readout", default="winner", choices=sorted(READOUTS),
+                   help="readout (default winner, the paper's)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.set_defaults(func=run)
 
@@ -30,15 +38,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Load, train, save, print a one-line summary."""
     from babbling import BabblingDataset
-    from eval.experiments.training import parse_map_size, train_pair
+    from eval.experiments.training import map_size, train_pair
+    from som import TrainingConfig
 
-    rows, cols = parse_map_size(args.map)
+    size = map_size(args.map, "--map")
     data = BabblingDataset.load(args.dataset).first_fraction(args.fraction)
-    model = train_pair(data.X, data.Y, rows, cols, seed=args.seed,
-                       n_iterations=args.iterations,
+    model = train_pair(data.X, data.Y, size, seed=args.seed,
+                       training=TrainingConfig(n_iterations=args.iterations),
                        association_options={"readout": args.readout})
     path = model.save(Path(args.out))
     qe_mm = 1000.0 * float(model.input_distance(data.X).mean())
-    print(f"trained {args.map} on {data.n_detections:,} samples; "
+    print(f"trained {size.label} on {data.n_detections:,} samples; "
           f"training quantization error {qe_mm:.2f} mm; wrote {path}")
     return 0

@@ -15,13 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from babbling.bodies import babble_body
+from eval.experiments import paper
 from eval.experiments.stats import Summary
-from eval.experiments.training import child_seeds, train_pair
+from eval.experiments.training import child_seeds, map_size, train_pair
 from eval.readouts import LocalLinearReadout, readout_postures
 from nao_kin.bodies import ArmBody
+from som import PAPER_TRAINING, TrainingConfig
 
 BODY_READOUTS = ("winner", "body", "local_linear")
-IK_LABEL = "numerical IK"
+NUMERICAL_IK = "numerical IK"
 
 
 @dataclass(frozen=True)
@@ -37,7 +39,7 @@ class BodyResult:
     n_voxels : int
         Occupied 1 cm voxels of the training detections.
     reach_mm : dict
-        Readout name (and :data:`IK_LABEL`) -> per-target errors (mm). The IK
+        Readout name (and :data:`NUMERICAL_IK`) -> per-target errors (mm). The IK
         runs on the first ``n_ik`` test targets.
     """
 
@@ -54,9 +56,9 @@ class BodyResult:
 
 
 def body_comparison(
-    body: ArmBody, *, train_minutes: float = 40.0, test_minutes: float = 10.0,
-    size: int = 15, n_iterations: int = 20000, seed: int = 0, n_test: int = 5000,
-    n_ik: int = 200,
+    body: ArmBody, *, train_minutes: float = paper.TRAIN_MINUTES, test_minutes: float = 10.0,
+    size: object = paper.MAP_SIZES[-1], training: TrainingConfig = PAPER_TRAINING,
+    seed: int = 0, n_test: int = 5000, n_ik: int = 200,
 ) -> BodyResult:
     """Babble, train and measure each readout and the numerical IK on ``body``.
 
@@ -64,9 +66,11 @@ def body_comparison(
     ----------
     body : ArmBody
     train_minutes, test_minutes : float
-    size : int
-        Both maps are ``size x size``.
-    n_iterations : int
+        Default training length: the paper's.
+    size : som.MapSize (or any spelling of one)
+        Both maps' size (default: the paper's large map, 15x15).
+    training : som.TrainingConfig
+        Default: the paper's.
     seed : int
         One seed for the sessions and the maps.
     n_test : int
@@ -78,10 +82,11 @@ def body_comparison(
     -------
     BodyResult
     """
+    size = map_size(size)
     s_train, s_test, s_map = child_seeds(seed, 3)
     train = babble_body(body, train_minutes, s_train)
     X_test = babble_body(body, test_minutes, s_test).X[:n_test]
-    model = train_pair(train.X, train.Y, size, size, seed=s_map, n_iterations=n_iterations)
+    model = train_pair(train.X, train.Y, size, seed=s_map, training=training)
 
     def forward(q):
         return body.positions(q, clip=True)
@@ -92,9 +97,9 @@ def body_comparison(
         q = readout_postures(model, X_test, name, forward=forward, local_linear=llm)
         reach[name] = 1000.0 * np.linalg.norm(forward(q) - X_test, axis=1)
     q_ik, _ = body.solve_ik(X_test[:n_ik], seed=seed)
-    reach[IK_LABEL] = 1000.0 * np.linalg.norm(forward(q_ik) - X_test[:n_ik], axis=1)
-    return BodyResult(body.name, f"{size}x{size}", int(train.X.shape[0]), int(X_test.shape[0]),
+    reach[NUMERICAL_IK] = 1000.0 * np.linalg.norm(forward(q_ik) - X_test[:n_ik], axis=1)
+    return BodyResult(body.name, size.label, int(train.X.shape[0]), int(X_test.shape[0]),
                       train.n_voxels(), reach)
 
 
-__all__ = ["BODY_READOUTS", "IK_LABEL", "BodyResult", "body_comparison"]
+__all__ = ["BODY_READOUTS", "NUMERICAL_IK", "BodyResult", "body_comparison"]

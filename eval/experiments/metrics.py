@@ -29,6 +29,8 @@ from nao_kin import NaoModel, pointing_angle_deg, solve_ik
 #: The frame whose position the models learn and are judged on.
 REACH_FRAME = "LMarker"
 METRICS = ("quantization_mm", "reach_mm", "pointing_deg")
+#: The analytic IK baseline's name in tables, files and figures.
+IK_LABEL = "ik"
 
 
 @dataclass(frozen=True)

@@ -6,10 +6,12 @@ same bottom camera, noise and dropout model as the babbling marker
 (``babbling.Observer``; the object's tag faces the camera, so no
 viewing-angle gate); the experiment logs ``PersonConfig.n_frames`` of those
 frames, evenly spaced (about 1,400, as the paper's t(1400)). On every logged
-frame the object is detected, the 15x15 model sets the arm; the 5x5 model's and the
-analytic IK's postures are computed on the same observation and logged (the
-IK tracks: its preferred posture is its previous answer). Between detections
-every model holds its last posture.
+frame the object is detected, the larger model (the paper's 15x15) sets the
+arm; the smaller model's (the paper's 5x5) and the analytic IK's postures are
+computed on the same observation and logged (the IK tracks: its preferred
+posture is its previous answer). Between detections every model holds its
+last posture. Each model is tagged by its map size's label (``"15x15"``) and
+the IK by :data:`~eval.experiments.metrics.IK_LABEL`.
 
 Errors compare the reached marker with the observed object, as the paper
 did; ``reach_true_mm`` compares it with where the object really was.
@@ -24,18 +26,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from babbling import Observer
+from babbling import BabblingConfig, Observer
 from babbling.person import PersonConfig, PersonTrajectory, person_trajectory
-from eval.experiments.metrics import REACH_FRAME, reach_errors
+from eval.errors import EvalInputError
+from eval.experiments.metrics import IK_LABEL, REACH_FRAME, reach_errors
 from eval.experiments.stats import PairedTTest, Summary
+from eval.experiments.training import model_size
 from eval.io import write_text
 from nao_kin import NaoModel, solve_ik
 from nao_kin.ik import REST_POSTURE
 
-#: Model tags in pointing.csv, in column order.
-TAGS = ("som15", "som5", "ik")
-#: Rate at which the head tracks the object (the camera's frame rate), Hz.
-CAMERA_RATE_HZ = 30.0
+#: Rate at which the head tracks the object (the camera's frame rate, babbling's), Hz.
+CAMERA_RATE_HZ = BabblingConfig().frame_rate_hz
 
 
 @dataclass(frozen=True)
@@ -65,7 +67,10 @@ class PointingResult:
         Whether the analytic IK reaches the observed (or, undetected, the
         true) object position exactly.
     tracks : dict of str -> ModelTrack
-        By tag: ``som15``, ``som5``, ``ik``.
+        By tag, in column order: the larger map's label (it drives the arm),
+        the smaller map's, then :data:`IK_LABEL`.
+    maps : tuple of str
+        The two maps' tags, ``(larger, smaller)``.
     """
 
     t_s: np.ndarray
@@ -74,6 +79,7 @@ class PointingResult:
     detected: np.ndarray
     reachable: np.ndarray
     tracks: dict
+    maps: tuple[str, str]
 
     @property
     def n_frames(self) -> int:
@@ -83,8 +89,9 @@ class PointingResult:
     def summary(self) -> dict:
         """Mean and SD per model over detected frames (all, within reach, beyond), and the t-test.
 
-        The paired t-test (``scipy.stats.ttest_rel``) compares the 5x5 and
-        15x15 errors frame by frame, as the paper's t(1400).
+        The paired t-test (``scipy.stats.ttest_rel``) compares the smaller
+        map's errors (``a``) with the larger's (``b``) frame by frame, as the
+        paper's t(1400) compared 5x5 with 15x15. ``baseline`` names the IK's tag.
         """
         d = self.detected
         groups = {"all": d, "within_reach": d & self.reachable, "beyond_reach": d & ~self.reachable}
@@ -98,14 +105,16 @@ class PointingResult:
                 }
                 for g, m in groups.items()
             }
-        ttest = PairedTTest.of(self.tracks["som5"].error_mm[d], self.tracks["som15"].error_mm[d])
+        large, small = self.maps
+        ttest = PairedTTest.of(self.tracks[small].error_mm[d], self.tracks[large].error_mm[d])
         return {
             "n_frames": self.n_frames,
             "n_detected": int(d.sum()),
             "n_within_reach": int((d & self.reachable).sum()),
             "duration_s": float(self.t_s[-1] - self.t_s[0]) if self.n_frames else 0.0,
             "models": models,
-            "ttest": ttest.to_dict(),
+            "baseline": IK_LABEL,
+            "ttest": {"a": small, "b": large, **ttest.to_dict()},
         }
 
     def to_csv(self) -> str:
@@ -155,8 +164,8 @@ def _ik_tracking(nao: NaoModel, targets: np.ndarray) -> tuple[np.ndarray, np.nda
 
 def run_pointing(
     nao: NaoModel,
-    som15,
-    som5,
+    large,
+    small,
     *,
     person: PersonConfig | None = None,
     seed: int = 0,
@@ -167,8 +176,9 @@ def run_pointing(
     Parameters
     ----------
     nao : NaoModel
-    som15, som5 : som.HebbianAssociation
-        The models that drive (15x15) and are logged (5x5).
+    large, small : som.HebbianAssociation
+        The model that drives the arm (the paper's 15x15) and the one logged
+        beside it (the paper's 5x5); tagged by their maps' sizes, which must differ.
     person : babbling.person.PersonConfig, optional
     seed : int
         Seeds the trajectory and the camera noise (two child streams).
@@ -176,6 +186,9 @@ def run_pointing(
         Camera and head; by default the babbling defaults at the experiment's
         frame rate.
     """
+    maps = (model_size(large).label, model_size(small).label)
+    if maps[0] == maps[1]:
+        raise EvalInputError(f"the two models must differ in map size; both are {maps[0]}")
     cfg = PersonConfig() if person is None else person
     traj_rng, obs_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
     n_dense = max(cfg.n_frames, int(round(cfg.duration_s * CAMERA_RATE_HZ)))
@@ -195,11 +208,11 @@ def run_pointing(
     if (~detected).any():
         reachable[~detected] = solve_ik(nao, traj.p_torso_m[~detected],
                                         frame=REACH_FRAME).status == "reached"
-    postures = {"ik": q_ik_seen}
-    for tag, model in (("som15", som15), ("som5", som5)):
+    postures = {IK_LABEL: q_ik_seen}
+    for tag, model in zip(maps, (large, small), strict=True):
         postures[tag] = model.predict(seen) if len(seen) else np.empty((0, 4))
     tracks = {}
-    for tag in TAGS:
+    for tag in (*maps, IK_LABEL):
         q = np.empty((len(detected), 4))
         q[detected] = postures[tag]
         q = _hold(q, detected, REST_POSTURE)
@@ -208,4 +221,4 @@ def run_pointing(
         err_true = 1000.0 * np.linalg.norm(reached_m - traj.p_torso_m, axis=-1)
         angle = np.where(detected, angle, np.nan)
         tracks[tag] = ModelTrack(q, reached_m, err, angle, err_true)
-    return PointingResult(traj.t_s, traj.p_torso_m, p_obs, detected, reachable, tracks)
+    return PointingResult(traj.t_s, traj.p_torso_m, p_obs, detected, reachable, tracks, maps)

@@ -1,8 +1,10 @@
 """``nao-pointing reproduce``: the paper's results rebuilt from nothing, with the IK beside them.
 
-Two babbling sessions (training, 40 min; test, 30 min, independent seeds),
-six models (5x5 and 15x15 on the first 1%, 10% and 100%), Table 1, the
-pointing experiment, figures and a report page, all from one seed.
+Two babbling sessions (training and test, independent seeds), a model per
+map size and share of the training session, Table 1, the pointing
+experiment, figures and a report page, all from one seed. The defaults are
+the paper's (:mod:`eval.experiments.paper`): 40 and 30 minutes, six models
+(5x5 and 15x15 on the first 1%, 10% and 100%).
 """
 
 from __future__ import annotations
@@ -17,21 +19,24 @@ import numpy as np
 from babbling import babble
 from babbling.person import PersonConfig
 from eval.errors import EvalInputError
+from eval.experiments import paper
 from eval.experiments.pointing import run_pointing
 from eval.experiments.table1 import reach_by_model, run_table1
 from eval.experiments.table1 import write as write_table1
-from eval.experiments.training import child_seeds, map_label, parse_map_size
+from eval.experiments.training import child_seeds, map_sizes, size_labels
 from eval.io import write_json, write_text
 from eval.progress import Progress
 from eval.report import figures
 from eval.report.page import render
 from eval.report.tables import table1_markdown
 from nao_kin import NaoModel
+from nao_kin.files import package_version
+from som import PAPER_TRAINING, MapSize, TrainingConfig
 
 
 @dataclass(frozen=True)
 class ReproduceConfig:
-    """What the reproduction runs; defaults are the paper's.
+    """What the reproduction runs; defaults are the paper's (:mod:`eval.experiments.paper`).
 
     Attributes
     ----------
@@ -40,22 +45,27 @@ class ReproduceConfig:
         SeedSequence: training session, test session, models, experiment).
     train_minutes, test_minutes : float
         Babbling durations (the paper: about 40 and 30 minutes).
-    maps : tuple of str
-        Map sizes, smallest first (the paper: 5x5 and 15x15).
+    maps : tuple of som.MapSize
+        Map sizes, at least two different ones; any spelling of
+        :func:`~eval.experiments.training.map_sizes` (``"7x7,12x12"``) is
+        accepted and stored smallest first (the paper: 5x5 and 15x15). The
+        pointing experiment drives the arm with the largest and logs the smallest.
     fractions : tuple of float
         Shares of the training session, in time order (the paper: 1%, 10%, 100%).
     n_iterations : int
-        Online training iterations per model (the paper: 20,000).
+        Online training iterations per model (the paper's:
+        ``som.PAPER_TRAINING.n_iterations``); the other training settings are
+        the paper's.
     person : PersonConfig
         The pointing experiment's object motion (about 2.5 min, 1,400 frames).
     """
 
     seed: int = 0
-    train_minutes: float = 40.0
-    test_minutes: float = 30.0
-    maps: tuple[str, ...] = ("5x5", "15x15")
-    fractions: tuple[float, ...] = (0.01, 0.1, 1.0)
-    n_iterations: int = 20000
+    train_minutes: float = paper.TRAIN_MINUTES
+    test_minutes: float = paper.TEST_MINUTES
+    maps: tuple[MapSize, ...] = paper.MAP_SIZES
+    fractions: tuple[float, ...] = paper.FRACTIONS
+    n_iterations: int = PAPER_TRAINING.n_iterations
     person: PersonConfig = field(default_factory=PersonConfig)
 
     def __post_init__(self) -> None:
@@ -65,26 +75,48 @@ class ReproduceConfig:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
                 raise EvalInputError(f"{name} must be a positive number of minutes, got {v!r}")
-        if len(self.maps) < 2:
-            raise EvalInputError("maps needs at least two sizes (the small and the large model)")
-        for m in self.maps:
-            parse_map_size(m)
+        maps = tuple(sorted(map_sizes(self.maps, "maps"),
+                            key=lambda m: (m.n_units, m.rows, m.cols)))
+        if len(maps) < 2:
+            raise EvalInputError("maps needs at least two different sizes (the small and the "
+                                 f"large model), got {size_labels(maps)}")
+        object.__setattr__(self, "maps", maps)
         if not self.fractions or any(not (0 < f <= 1) for f in self.fractions):
             raise EvalInputError(f"fractions must lie in (0, 1], got {self.fractions!r}")
         if not isinstance(self.n_iterations, int) or self.n_iterations < 1:
             raise EvalInputError(f"n_iterations must be an integer >= 1, got {self.n_iterations!r}")
 
+    @property
+    def training(self) -> TrainingConfig:
+        """The paper's training settings with :attr:`n_iterations`."""
+        return TrainingConfig(n_iterations=self.n_iterations)
+
+    def command(self) -> str:
+        """The ``nao-pointing reproduce`` command line of this config (flags that differ only).
+
+        Fractions and the person's motion have no flag; they are in summary.json.
+        """
+        default = ReproduceConfig()
+        flags = [f"--seed {self.seed}"]
+        for flag, name in (("--map", "maps"), ("--train-minutes", "train_minutes"),
+                           ("--test-minutes", "test_minutes"), ("--iterations", "n_iterations")):
+            value = getattr(self, name)
+            if value != getattr(default, name):
+                flags.append(f"{flag} {size_labels(value) if name == 'maps' else f'{value:g}'}")
+        return "nao-pointing reproduce " + " ".join(flags)
+
     def to_dict(self) -> dict:
-        """Plain dict (for summary.json)."""
+        """Plain dict (for summary.json); map sizes as labels."""
         d = asdict(self)
+        d["maps"] = [m.label for m in self.maps]
         d["person"] = self.person.to_dict()
         return d
 
 
 def versions() -> dict[str, str]:
     """Versions of the packages that made the numbers."""
-    out = {"python": platform.python_version()}
-    for dist in ("nao-pointing", "numpy", "scipy", "numba", "pin", "matplotlib", "pyarrow"):
+    out = {"python": platform.python_version(), "nao-pointing": package_version()}
+    for dist in ("numpy", "scipy", "numba", "pin", "matplotlib", "pyarrow"):
         try:
             out[dist] = importlib.metadata.version(dist)
         except importlib.metadata.PackageNotFoundError:
@@ -122,25 +154,18 @@ def reproduce(
         train = babble(cfg.train_minutes, seed=s_train, model=nao)
         test = babble(cfg.test_minutes, seed=s_test, model=nao)
         bar.update(2)
-        maps = tuple(parse_map_size(m) for m in cfg.maps)
-        rows, models = run_table1(nao, train, test, maps=maps, fractions=cfg.fractions,
-                                  seed=s_models, n_iterations=cfg.n_iterations,
+        rows, models = run_table1(nao, train, test, maps=cfg.maps, fractions=cfg.fractions,
+                                  seed=s_models, training=cfg.training,
                                   on_step=lambda _: bar.update())
-        small, large = map_label(*maps[0]), map_label(*maps[-1])
         full = max(cfg.fractions)
-        pointing = run_pointing(nao, models[(large, full)], models[(small, full)],
+        pointing = run_pointing(nao, models[(cfg.maps[-1], full)], models[(cfg.maps[0], full)],
                                 person=cfg.person, seed=s_point)
         bar.update()
-        figs = {
-            "lattice_5x5": f"fig_lattice_{small}.png",
-            "lattice_15x15": f"fig_lattice_{large}.png",
-            "trajectory": "fig_pointing_trajectory.png",
-            "errors": "fig_errors.png",
-        }
-        X_train = train.X
-        for key, label in (("lattice_5x5", small), ("lattice_15x15", large)):
-            figures.lattice_figure(models[(label, full)], X_train, out / figs[key],
-                                   f"{label} input map over the training marker positions")
+        figs = {**{f"lattice_{m.label}": f"fig_lattice_{m.label}.png" for m in cfg.maps},
+                "trajectory": "fig_pointing_trajectory.png", "errors": "fig_errors.png"}
+        for m in cfg.maps:
+            figures.lattice_figure(models[(m, full)], train.X, out / figs[f"lattice_{m.label}"],
+                                   f"{m.label} input map over the training marker positions")
         figures.trajectory_figure(pointing, out / figs["trajectory"])
         figures.errors_figure(reach_by_model(rows), out / figs["errors"])
         bar.update()
@@ -166,9 +191,15 @@ def reproduce(
         write_table1(rows, out)
         pointing.write_csv(out / "pointing.csv")
         write_json(out / "summary.json", summary)
-        write_text(out / "README.md", render(rows, point_summary, figs, meta))
+        write_text(out / "README.md", render(rows, point_summary, figs, meta,
+                                                    paper_pointing(), cfg.command()))
         bar.update()
     return ReproduceResult(rows, pointing, summary, out)
+
+
+def paper_pointing() -> dict:
+    """The paper's pointing results as the report page takes them (labels, not sizes)."""
+    return {"models": {m.label: v for m, v in paper.POINTING.items()}, **paper.POINTING_TTEST}
 
 
 def pointing_text(summary: dict) -> str:
@@ -184,7 +215,8 @@ def pointing_text(summary: dict) -> str:
             cells.append(f"{e['mean']:8.2f} ± {e['sd']:6.2f}")
         lines.append(f"  {tag:<6} " + " ".join(f"{c:>18}" for c in cells))
     t = summary["ttest"]
-    lines.append(f"  paired t-test 5x5 vs 15x15: t({t['df']}) = {t['t']:.2f}, p = {t['p']:.3g}")
+    lines.append(f"  paired t-test {t['a']} vs {t['b']}: t({t['df']}) = {t['t']:.2f}, "
+                 f"p = {t['p']:.3g}")
     return "\n".join(lines)
 
 

@@ -1,9 +1,11 @@
-"""The paper's Table 1: pointing precision of 5x5 and 15x15 models trained on 1%, 10%, 100%.
+"""The paper's Table 1: pointing precision of each map size trained on shares of a session.
 
 Models are trained on the first fraction (in time order) of one babbling
 session and tested on an independent session; the analytic IK is added as a
-row of its own. Each cell reports the metrics of :mod:`eval.experiments.metrics` as
-mean and SD, beside the paper's figure.
+row of its own. Each cell reports the metrics of
+:mod:`eval.experiments.metrics` as mean and SD, beside the paper's figure.
+The defaults are the paper's sizes and shares (5x5 and 15x15 on 1%, 10% and
+100%, :mod:`eval.experiments.paper`).
 """
 
 from __future__ import annotations
@@ -15,22 +17,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from eval.experiments.metrics import METRICS, Errors, ik_errors, model_errors
+from eval.experiments import paper
+from eval.experiments.metrics import IK_LABEL, METRICS, Errors, ik_errors, model_errors
 from eval.experiments.stats import Summary
-from eval.experiments.training import child_seeds, map_label, train_pair
+from eval.experiments.training import child_seeds, map_size, train_pair
 from eval.io import write_text
 from eval.report.tables import table1_markdown
+from som import PAPER_TRAINING, TrainingConfig
 
-#: Table 1 of the paper (mm, mean and SD), by map and training fraction.
-PAPER_TABLE1 = {
-    ("5x5", 0.01): (46.00, 37.75),
-    ("5x5", 0.1): (29.82, 18.15),
-    ("5x5", 1.0): (29.11, 14.99),
-    ("15x15", 0.01): (39.45, 38.23),
-    ("15x15", 0.1): (17.82, 15.78),
-    ("15x15", 1.0): (14.18, 8.30),
-}
-IK_LABEL = "ik"
 CSV_COLUMNS = (
     ["map", "fraction", "n_train", "n_test"]
     + [f"{m}_{s}" for m in METRICS for s in ("mean", "sd")]
@@ -77,10 +71,10 @@ def run_table1(
     train,
     test,
     *,
-    maps: tuple[tuple[int, int], ...] = ((5, 5), (15, 15)),
-    fractions: tuple[float, ...] = (0.01, 0.1, 1.0),
+    maps: tuple = paper.MAP_SIZES,
+    fractions: tuple[float, ...] = paper.FRACTIONS,
     seed: int = 0,
-    n_iterations: int = 20000,
+    training: TrainingConfig = PAPER_TRAINING,
     on_step=None,
 ) -> tuple[list[Table1Row], dict]:
     """Train every map size on every fraction, test all on ``test``, add the IK.
@@ -89,10 +83,14 @@ def run_table1(
     ----------
     nao : NaoModel
     train, test : babbling.BabblingDataset
-    maps, fractions : tuples
+    maps : tuple of som.MapSize (or any spelling of one)
+        Default: the paper's, 5x5 and 15x15.
+    fractions : tuple of float
+        Shares of ``train``, in time order (default: the paper's, 1%, 10%, 100%).
     seed : int
         Seeds each model (one child seed per map and fraction).
-    n_iterations : int
+    training : som.TrainingConfig
+        Default: the paper's (:data:`som.PAPER_TRAINING`).
     on_step : callable, optional
         Called with a short label after each model (progress).
 
@@ -101,23 +99,21 @@ def run_table1(
     rows : list of Table1Row
         Maps by size then fraction, then the IK row.
     models : dict
-        ``(label, fraction) -> fitted HebbianAssociation``.
+        ``(som.MapSize, fraction) -> fitted HebbianAssociation``.
     """
     X_test = test.X
     seeds = iter(child_seeds(seed, len(maps) * len(fractions)))
     rows, models = [], {}
-    for rows_, cols in maps:
-        label = map_label(rows_, cols)
+    for size in (map_size(m) for m in maps):
         for fraction in fractions:
             part = train.first_fraction(fraction)
-            model = train_pair(part.X, part.Y, rows_, cols, seed=next(seeds),
-                               n_iterations=n_iterations)
+            model = train_pair(part.X, part.Y, size, seed=next(seeds), training=training)
             errors = model_errors(nao, model, X_test)
-            models[(label, fraction)] = model
-            rows.append(Table1Row(label, fraction, part.n_detections, len(X_test),
-                                  errors.summaries(), PAPER_TABLE1.get((label, fraction)), errors))
+            models[(size, fraction)] = model
+            rows.append(Table1Row(size.label, fraction, part.n_detections, len(X_test),
+                                  errors.summaries(), paper.TABLE1.get((size, fraction)), errors))
             if on_step is not None:
-                on_step(f"{label} on {fraction:.0%}")
+                on_step(f"{size.label} on {fraction:.0%}")
     errors, _ = ik_errors(nao, X_test)
     rows.append(Table1Row(IK_LABEL, 1.0, 0, len(X_test), errors.summaries(), None, errors))
     if on_step is not None:

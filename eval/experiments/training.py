@@ -1,33 +1,61 @@
-"""Training the paper's model: a pair of maps with Hebbian links, seeded reproducibly."""
+"""Training the paper's model: a pair of maps with Hebbian links, seeded reproducibly.
+
+Map sizes are :class:`som.MapSize` values, parsed once from any spelling
+(``"15x15"``, ``"15"``, ``15``, ``(15, 15)``) by :func:`map_size` or, for
+comma lists, :func:`map_sizes`; every label is :attr:`som.MapSize.label`.
+The training settings default to :data:`som.PAPER_TRAINING`.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
 from eval.errors import EvalInputError
-from som import HebbianAssociation, SelfOrganizingMap
+from som import PAPER_TRAINING, HebbianAssociation, MapSize, SelfOrganizingMap, TrainingConfig
+from som.errors import SomParameterError
 
 
-def parse_map_size(text: str) -> tuple[int, int]:
-    """``"15x15"`` -> ``(15, 15)``.
+def map_size(value: object, name: str = "map") -> MapSize:
+    """One map size from any spelling :meth:`som.MapSize.parse` takes.
 
     Raises
     ------
     EvalInputError
-        If the text is not ``ROWSxCOLS`` with positive integers.
+        If ``value`` is not a map size; the message names ``name`` and the
+        accepted forms.
     """
     try:
-        rows, cols = (int(v) for v in str(text).lower().split("x"))
-    except ValueError:
-        raise EvalInputError(f"map size {text!r} is not ROWSxCOLS, e.g. 15x15") from None
-    if rows < 1 or cols < 1:
-        raise EvalInputError(f"map size {text!r} needs rows and cols >= 1")
-    return rows, cols
+        return MapSize.parse(value)
+    except SomParameterError as exc:
+        raise EvalInputError(f"{name}: {exc}") from None
 
 
-def map_label(rows: int, cols: int) -> str:
-    """``(15, 15)`` -> ``"15x15"``."""
-    return f"{rows}x{cols}"
+def map_sizes(value: object, name: str = "map") -> tuple[MapSize, ...]:
+    """Map sizes from a comma list (``"5x5,15x15"``), a sequence of sizes or one size.
+
+    A sequence is a list of sizes: ``(5, 15)`` is 5x5 and 15x15 (write
+    ``"5x15"`` or ``MapSize(5, 15)`` for one rectangular size). Duplicates
+    are dropped (first occurrence kept); the order is kept.
+
+    Raises
+    ------
+    EvalInputError
+        If the list is empty or an item is not a map size.
+    """
+    if isinstance(value, str):
+        items: list = [s.strip() for s in value.split(",") if s.strip()]
+    elif isinstance(value, (list, tuple)):
+        items = list(value)
+    else:
+        items = [value]
+    if not items:
+        raise EvalInputError(f"{name}: give at least one map size, e.g. 15x15")
+    return tuple(dict.fromkeys(map_size(item, name) for item in items))
+
+
+def size_labels(sizes) -> str:
+    """``"5x5,15x15"``: sizes as the command line writes them."""
+    return ",".join(map_size(s).label for s in sizes)
 
 
 def child_seeds(seed: int, n: int) -> list[int]:
@@ -38,28 +66,29 @@ def child_seeds(seed: int, n: int) -> list[int]:
 def train_pair(
     X: np.ndarray,
     Y: np.ndarray,
-    rows: int,
-    cols: int,
+    size: object,
     *,
     seed: int = 0,
-    n_iterations: int = 20000,
+    training: TrainingConfig = PAPER_TRAINING,
     map_options: dict | None = None,
     association_options: dict | None = None,
 ) -> HebbianAssociation:
-    """Train the paper's model: two ``rows x cols`` maps on (X, Y), linked by Hebbian weights.
+    """Train the paper's model: two maps of ``size`` on (X, Y), linked by Hebbian weights.
 
     Parameters
     ----------
     X : ndarray, shape (n, 3), m
         Marker positions (the input map's data).
-    Y : ndarray, shape (n, 4), rad
+    Y : ndarray, shape (n, n_joints), rad
         Arm postures (the output map's data).
-    rows, cols : int
+    size : MapSize, str, int or (int, int)
+        Both maps' size, any spelling of :func:`map_size`.
     seed : int
         Seeds the two maps' initializations and the sample draws; same seed,
         same data: identical models.
-    n_iterations : int
-        Online iterations (the paper: 20,000).
+    training : som.TrainingConfig
+        Iterations, learning rates, spreads and the Hebbian rate (default
+        :data:`som.PAPER_TRAINING`, the paper's).
     map_options, association_options : dict, optional
         Further keyword arguments of :class:`som.SelfOrganizingMap` and
         :class:`som.HebbianAssociation` (e.g. ``readout="weighted"``).
@@ -69,13 +98,21 @@ def train_pair(
     som.HebbianAssociation
         Fitted.
     """
+    shape = map_size(size)
     s_in, s_out, s_assoc = child_seeds(seed, 3)
-    opts = dict(map_options or {})
-    input_map = SelfOrganizingMap(rows, cols, n_iterations=n_iterations, random_state=s_in, **opts)
-    output_map = SelfOrganizingMap(
-        rows, cols, n_iterations=n_iterations, random_state=s_out, **opts
-    )
+    opts = {**training.map_kwargs(), **dict(map_options or {})}
+    input_map = SelfOrganizingMap(shape.rows, shape.cols, random_state=s_in, **opts)
+    output_map = SelfOrganizingMap(shape.rows, shape.cols, random_state=s_out, **opts)
     model = HebbianAssociation(
-        input_map, output_map, random_state=s_assoc, **dict(association_options or {})
+        input_map, output_map, random_state=s_assoc,
+        **{**training.association_kwargs(), **dict(association_options or {})},
     )
     return model.fit(X, Y)
+
+
+def model_size(model: HebbianAssociation) -> MapSize:
+    """The size of a trained pair's input map."""
+    return MapSize(model.input_map.rows, model.input_map.cols)
+
+
+__all__ = ["child_seeds", "map_size", "map_sizes", "model_size", "size_labels", "train_pair"]

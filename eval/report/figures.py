@@ -9,9 +9,11 @@ import numpy as np
 from eval.io import atomic_write
 from nao_kin.viewer_scene import lattice_edges
 
-#: Colours per model, the same in every figure.
-COLORS = {"target": "black", "som15": "tab:blue", "som5": "tab:orange", "ik": "tab:green"}
-LABELS = {"som15": "15x15 SOM", "som5": "5x5 SOM", "ik": "analytic IK"}
+#: Colours of the maps' models, largest first, the same in every figure; then the target's
+#: and the IK baseline's.
+MAP_COLORS = ("tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:olive")
+TARGET_COLOR = "black"
+BASELINE_COLOR = "tab:green"
 
 
 def pyplot():
@@ -64,15 +66,27 @@ def lattice_figure(model, X_train: np.ndarray, path: Path, title: str, seed: int
 
 
 def trajectory_figure(result, path: Path) -> Path:
-    """Target and reached marker along the horizontal (y) axis over time (the paper's Fig. 6)."""
+    """Target and reached marker along the horizontal (y) axis over time (the paper's Fig. 6).
+
+    Parameters
+    ----------
+    result : eval.experiments.pointing.PointingResult
+        Its ``maps`` (the maps' tags, largest first) are drawn in
+        :data:`MAP_COLORS` and labelled ``"<tag> SOM"``; the remaining track
+        is the analytic IK.
+    path : Path
+    """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 4))
     t = result.t_s
-    ax.plot(t, 1000 * result.target_true_m[:, 1], color=COLORS["target"], lw=1.6,
+    ax.plot(t, 1000 * result.target_true_m[:, 1], color=TARGET_COLOR, lw=1.6,
             label="object (true)")
-    for tag in ("som5", "som15", "ik"):
-        ax.plot(t, 1000 * result.tracks[tag].reached_m[:, 1], color=COLORS[tag], lw=1.0,
-                label=LABELS[tag])
+    style = {tag: (MAP_COLORS[k % len(MAP_COLORS)], f"{tag} SOM")
+             for k, tag in enumerate(result.maps)}
+    lines = [*reversed(result.maps), *(tag for tag in result.tracks if tag not in style)]
+    for tag in lines:
+        color, label = style.get(tag, (BASELINE_COLOR, "analytic IK"))
+        ax.plot(t, 1000 * result.tracks[tag].reached_m[:, 1], color=color, lw=1.0, label=label)
     missed = ~result.detected
     if missed.any():
         ax.scatter(t[missed], np.full(missed.sum(), ax.get_ylim()[0]), marker="|", s=20,

@@ -2,13 +2,14 @@
 
 Every sentence that states a finding is built from the results it states,
 including whether the finding holds; nothing is copied from an earlier run.
+Models are named by their map sizes' labels as the results carry them; the
+paper's figures come with the rows (Table 1) or as an argument (the pointing
+experiment), and a size the paper did not use is said to be "not in the paper".
 """
 
 from __future__ import annotations
 
 from eval.report.tables import table1_markdown
-
-PAPER_POINTING = {"som5": (99.93, 32.10), "som15": (80.32, 33.41), "t": 76.47, "df": 1400}
 
 
 def _find(rows: list, label: str, fraction: float) -> object:
@@ -56,19 +57,7 @@ def table1_findings(rows: list) -> list[str]:
             f"{_m(small, 'reach_mm'):.1f} mm for {labels[0]}"
             + (" (better, as in the paper)." if better else " (not better, unlike the paper).")
         )
-        paper = large.paper
-        if paper is not None:
-            out.append(
-                f"**Against the paper.** The paper's measure, the quantization error, is "
-                f"{_m(large, 'quantization_mm'):.1f} mm here for {labels[-1]} on {hi:.0%} "
-                f"against the paper's {paper[0]:.2f} mm, and "
-                f"{_m(small, 'quantization_mm'):.1f} mm for {labels[0]} against "
-                f"{small.paper[0]:.2f} mm. The numbers differ because the experience differs: "
-                "our babbling is synthetic (its joint ranges, speeds, camera noise and dropout "
-                "are modelled, not measured on the authors' robot), so its workspace, and "
-                "therefore the spacing of the units over it, is not the paper's. The noise "
-                "was not tuned to match the paper."
-            )
+        out.append(_against_the_paper(large, small, hi))
     ik = next((r for r in rows if r.is_ik), None)
     if ik is not None and len(labels):
         best = _find(rows, labels[-1], hi)
@@ -90,10 +79,56 @@ def table1_findings(rows: list) -> list[str]:
     return out
 
 
-def pointing_findings(summary: dict) -> list[str]:
-    """Paragraphs on the pointing experiment."""
+def _against_the_paper(large, small, fraction: float) -> str:
+    """The paragraph comparing the quantization errors with the paper's, where it has them."""
+    known = [r for r in (large, small) if r.paper is not None]
+    unknown = [r.map for r in (large, small) if r.paper is None]
+    if not known:
+        return (f"**Against the paper.** {large.map} and {small.map} on {fraction:.0%} of the "
+                "session are not in the paper, so there is no figure to compare with.")
+    first, *rest = known
+    text = (f"**Against the paper.** The paper's measure, the quantization error, is "
+            f"{_m(first, 'quantization_mm'):.1f} mm here for {first.map} on {fraction:.0%} "
+            f"against the paper's {first.paper[0]:.2f} mm")
+    for r in rest:
+        text += f", and {_m(r, 'quantization_mm'):.1f} mm for {r.map} against {r.paper[0]:.2f} mm"
+    if unknown:
+        text += f" ({' and '.join(unknown)}: not in the paper)"
+    return text + (
+        ". The numbers differ because the experience differs: "
+        "our babbling is synthetic (its joint ranges, speeds, camera noise and dropout "
+        "are modelled, not measured on the authors' robot), so its workspace, and "
+        "therefore the spacing of the units over it, is not the paper's. The noise "
+        "was not tuned to match the paper."
+    )
+
+
+def _paper_errors(paper: dict, small: str, large: str) -> str:
+    """``(the paper: 99.93 ± 32.1 and 80.32 ± 33.41 mm)``, or which sizes it lacks."""
+    given = {tag: paper["models"].get(tag) for tag in (small, large)}
+    if all(v is not None for v in given.values()):
+        return "(the paper: " + " and ".join(f"{v[0]} ± {v[1]}" for v in given.values()) + " mm)"
+    parts = [f"{v[0]} ± {v[1]} mm for {tag}" for tag, v in given.items() if v is not None]
+    missing = " and ".join(tag for tag, v in given.items() if v is None)
+    return "(" + "".join(f"the paper: {p}; " for p in parts) + f"{missing}: not in the paper)"
+
+
+def pointing_findings(summary: dict, paper: dict) -> list[str]:
+    """Paragraphs on the pointing experiment.
+
+    Parameters
+    ----------
+    summary : dict
+        :meth:`eval.experiments.pointing.PointingResult.summary`: the models
+        by tag, the IK's tag (``baseline``) and the t-test between the
+        smaller map (``a``) and the larger (``b``).
+    paper : dict
+        The paper's figures: ``models`` (label -> (mean, SD) mm), ``t``, ``df``.
+    """
     m = summary["models"]
     t = summary["ttest"]
+    small, large, ik = t["a"], t["b"], summary["baseline"]
+    in_paper = small in paper["models"] and large in paper["models"]
 
     def mean(tag: str, group: str = "all") -> float:
         return m[tag][group]["error_mm"]["mean"]
@@ -101,37 +136,56 @@ def pointing_findings(summary: dict) -> list[str]:
     def sd(tag: str, group: str = "all") -> float:
         return m[tag][group]["error_mm"]["sd"]
 
-    better = mean("som15") < mean("som5")
+    better = mean(large) < mean(small)
     return [
         f"**Pointing at a moving object.** Over {summary['n_detected']} detected frames "
         f"({summary['n_within_reach']} within reach), the mean precision error is "
-        f"{mean('som5'):.1f} ± {sd('som5'):.1f} mm for 5x5 and {mean('som15'):.1f} ± "
-        f"{sd('som15'):.1f} mm for 15x15 (the paper: {PAPER_POINTING['som5'][0]} ± "
-        f"{PAPER_POINTING['som5'][1]} and {PAPER_POINTING['som15'][0]} ± "
-        f"{PAPER_POINTING['som15'][1]} mm); the analytic IK: {mean('ik'):.1f} ± "
-        f"{sd('ik'):.1f} mm. The paired t-test gives t({t['df']}) = {t['t']:.2f}, "
-        f"p = {t['p']:.3g} (the paper: t({PAPER_POINTING['df']}) = {PAPER_POINTING['t']})"
-        + (", the 15x15 model being the more precise." if better else
-           ", the 15x15 model not being the more precise."),
+        f"{mean(small):.1f} ± {sd(small):.1f} mm for {small} and {mean(large):.1f} ± "
+        f"{sd(large):.1f} mm for {large} {_paper_errors(paper, small, large)}; the analytic "
+        f"IK: {mean(ik):.1f} ± {sd(ik):.1f} mm. The paired t-test gives t({t['df']}) = "
+        f"{t['t']:.2f}, p = {t['p']:.3g} "
+        + (f"(the paper: t({paper['df']}) = {paper['t']})" if in_paper else
+           f"(the paper's t-test compared other sizes than {small} and {large})")
+        + (f", the {large} model being the more precise." if better else
+           f", the {large} model not being the more precise."),
         "**Within reach and beyond.** Within reach the errors are "
-        f"{mean('som5', 'within_reach'):.1f} (5x5), "
-        f"{mean('som15', 'within_reach'):.1f} (15x15) and "
-        f"{mean('ik', 'within_reach'):.1f} mm (IK); beyond reach "
-        f"{mean('som5', 'beyond_reach'):.1f}, {mean('som15', 'beyond_reach'):.1f} and "
-        f"{mean('ik', 'beyond_reach'):.1f} mm, where no posture can close the gap and the "
+        f"{mean(small, 'within_reach'):.1f} ({small}), "
+        f"{mean(large, 'within_reach'):.1f} ({large}) and "
+        f"{mean(ik, 'within_reach'):.1f} mm (IK); beyond reach "
+        f"{mean(small, 'beyond_reach'):.1f}, {mean(large, 'beyond_reach'):.1f} and "
+        f"{mean(ik, 'beyond_reach'):.1f} mm, where no posture can close the gap and the "
         f"pointing angle is the fairer measure "
-        f"({m['som15']['beyond_reach']['pointing_deg']['mean']:.1f} deg for 15x15, "
-        f"{m['ik']['beyond_reach']['pointing_deg']['mean']:.1f} deg for the IK). As in the "
+        f"({m[large]['beyond_reach']['pointing_deg']['mean']:.1f} deg for {large}, "
+        f"{m[ik]['beyond_reach']['pointing_deg']['mean']:.1f} deg for the IK). As in the "
         "paper, objects beyond the arm's reach dominate the error.",
     ]
 
 
-def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict) -> str:
-    """The whole report page as Markdown."""
+def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict, paper: dict,
+           command: str) -> str:
+    """The whole report page as Markdown.
+
+    Parameters
+    ----------
+    rows : list of eval.experiments.table1.Table1Row
+    pointing : dict
+        The pointing summary (see :func:`pointing_findings`).
+    figures : dict
+        Figure key -> file name: ``lattice_<label>`` per map size,
+        ``errors``, ``trajectory``.
+    meta : dict
+        ``seed``, ``versions``, ``train`` and ``test`` (minutes, detections).
+    paper : dict
+        The paper's pointing figures (see :func:`pointing_findings`).
+    command : str
+        The command line that made the run.
+    """
+    lattices = " ".join(f"![lattice {key.removeprefix('lattice_')}]({name})"
+                        for key, name in figures.items() if key.startswith("lattice_"))
     lines = [
         "# nao-pointing: the paper, reproduced",
         "",
-        f"Generated by `nao-pointing reproduce --seed {meta['seed']}` "
+        f"Generated by `{command}` "
         f"(nao-pointing {meta['versions']['nao-pointing']}). Training session: "
         f"{meta['train']['minutes']:g} min, {meta['train']['n_detections']:,} detections; "
         f"test session: {meta['test']['minutes']:g} min, "
@@ -149,13 +203,13 @@ def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict) -> s
     ]
     lines += [p + "\n" for p in table1_findings(rows)]
     lines += [
-        f"![lattice 5x5]({figures['lattice_5x5']}) ![lattice 15x15]({figures['lattice_15x15']})",
+        lattices,
         "",
         f"![errors]({figures['errors']})",
         "",
         "## The pointing experiment",
         "",
     ]
-    lines += [p + "\n" for p in pointing_findings(pointing)]
+    lines += [p + "\n" for p in pointing_findings(pointing, paper)]
     lines += [f"![trajectory]({figures['trajectory']})", ""]
     return "\n".join(lines)

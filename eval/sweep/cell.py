@@ -1,8 +1,7 @@
 """Running one cell of a sweep, in whatever process the engine chose: babble, train, evaluate.
 
-The worker builds what it needs itself (the Pinocchio model through
-:func:`babbling.config.default_model`, the sessions) and keeps it between
-cells: nothing but the :class:`~eval.sweep.grid.Cell` (plain values) goes
+The worker builds what it needs itself (the Nao's model, the sessions) and
+keeps it between cells: nothing but the :class:`~eval.sweep.grid.Cell` (plain values) goes
 in and nothing but a dict of plain values comes out. The sessions are cached
 per process (a few training sessions, every test session seen); the cache
 changes the timings, never the numbers.
@@ -17,18 +16,20 @@ session (another stream) never saw.
 from __future__ import annotations
 
 import functools
-import importlib.metadata
 import os
 import socket
 import time
 from datetime import datetime, timezone
 
 from babbling import BabblingConfig, BabblingDataset, ObservationConfig, babble
-from babbling.config import default_model
 from eval.errors import EvalError
+from eval.experiments import paper
 from eval.experiments.metrics import METRICS, model_errors
 from eval.experiments.training import child_seeds, train_pair
 from eval.sweep.grid import Cell
+from nao_kin import NaoModel
+from nao_kin.files import package_version
+from som import TrainingConfig
 from som.readout import READOUTS
 
 
@@ -36,17 +37,15 @@ class CellError(EvalError):
     """A cell failed; the message names the cell and the original error."""
 
 
-def package_version() -> str:
-    """The installed nao-pointing version (``"unknown"`` when run from a bare checkout)."""
-    try:
-        return importlib.metadata.version("nao-pointing")
-    except importlib.metadata.PackageNotFoundError:
-        return "unknown"
+@functools.lru_cache(maxsize=1)
+def worker_model() -> NaoModel:
+    """The Nao's model, loaded once per worker process (the forward kinematics of the measures)."""
+    return NaoModel.load()
 
 
 def _babble(minutes: float, seed: int, strategy: str, noise_px: float) -> BabblingDataset:
     config = BabblingConfig(observation=ObservationConfig(corner_noise_px=noise_px))
-    return babble(minutes, seed=seed, strategy=strategy, config=config, model=default_model())
+    return babble(minutes, seed=seed, strategy=strategy, config=config)
 
 
 #: Training sessions: neighbouring cells (other maps, readouts, fractions) share one.
@@ -104,13 +103,14 @@ def _run(cell: Cell) -> dict:
     test = _test_session(cell.test_minutes, s_test, cell.test_strategy, cell.noise_px)
     X, Y, X_test = train.X, train.Y, test.X
     t1 = time.perf_counter()
-    rows, cols = cell.shape
-    model = train_pair(X, Y, rows, cols, seed=s_model, n_iterations=cell.iterations,
+    size = cell.size
+    model = train_pair(X, Y, size, seed=s_model,
+                       training=TrainingConfig(n_iterations=cell.iterations),
                        association_options={"readout": cell.readout})
     t2 = time.perf_counter()
-    summaries = model_errors(default_model(), model, X_test).summaries()
+    summaries = model_errors(worker_model(), model, X_test).summaries()
     t3 = time.perf_counter()
-    row = {"key": cell.key, **cell.to_dict(), "rows": rows, "cols": cols,
+    row = {"key": cell.key, **cell.to_dict(), "rows": size.rows, "cols": size.cols,
            "n_train": int(X.shape[0]), "n_test": int(X_test.shape[0])}
     for name in METRICS:
         s = summaries[name]
@@ -147,8 +147,9 @@ def warm_up() -> dict:
     dict
         ``{"pid": ..., "version": ...}`` of this process.
     """
+    noise_px = ObservationConfig().corner_noise_px
     for readout in READOUTS:
-        run_cell(Cell(map="3x3", minutes=0.1, fraction=1.0, strategy="random_targets",
-                      readout=readout, noise_px=0.3, seed=0, iterations=200, test_minutes=0.1,
-                      test_strategy="random_targets"))
+        run_cell(Cell(map="3x3", minutes=0.1, fraction=1.0, strategy=paper.STRATEGY,
+                      readout=readout, noise_px=noise_px, seed=0, iterations=200,
+                      test_minutes=0.1, test_strategy=paper.STRATEGY))
     return {"pid": os.getpid(), "version": package_version()}

@@ -17,7 +17,8 @@ import warnings
 from collections.abc import Callable, Iterable, Iterator
 
 from eval.errors import EvalError, EvalInputError
-from eval.sweep.cell import package_version, warm_up
+from eval.sweep.cell import warm_up
+from nao_kin.files import package_version
 
 
 class JoblibEngine:

@@ -21,14 +21,15 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from babbling import ObservationConfig
 from eval.errors import EvalInputError
-from eval.experiments.training import map_label, parse_map_size
+from eval.experiments import paper
+from eval.experiments.training import map_size
+from som import PAPER_TRAINING, MapSize
 
 #: Bumped when the meaning of a cell changes (what it babbles, trains or measures),
 #: so that old rows are not mistaken for new ones: it is part of every key.
 SWEEP_VERSION = 1
-#: The paper's number of online training iterations.
-PAPER_ITERATIONS = 20000
 #: Default length of each seed's test session (minutes): 10 min gives ~17,000 targets.
 DEFAULT_TEST_MINUTES = 10.0
 
@@ -77,7 +78,7 @@ def _readout_names() -> list[str]:
 
 
 def _map(value: object, name: str) -> str:
-    return map_label(*parse_map_size(value))
+    return map_size(value, name).label
 
 
 def _seeds(value: object, name: str) -> list[int]:
@@ -143,7 +144,7 @@ class Cell:
     Attributes
     ----------
     map : str
-        Map size ``"ROWSxCOLS"`` (both maps).
+        Map size (both maps), its :attr:`som.MapSize.label` ``"ROWSxCOLS"``.
     minutes : float
         Length of the training babbling session.
     fraction : float
@@ -192,9 +193,9 @@ class Cell:
         return hashlib.sha256(self.canonical_json().encode("ascii")).hexdigest()
 
     @property
-    def shape(self) -> tuple[int, int]:
-        """``(rows, cols)`` of the maps."""
-        return parse_map_size(self.map)
+    def size(self) -> MapSize:
+        """The maps' size."""
+        return MapSize.parse(self.map)
 
     def label(self) -> str:
         """A short description for messages."""
@@ -214,9 +215,10 @@ class SweepGrid:
     Attributes
     ----------
     maps : tuple of str
-        Map sizes, ``"ROWSxCOLS"`` (default 5x5 and 15x15, the paper's).
+        Map sizes, any spelling of :meth:`som.MapSize.parse`, kept as their
+        labels ``"ROWSxCOLS"`` (default the paper's, 5x5 and 15x15).
     minutes : tuple of float
-        Training session lengths, in (0, 1440] (default 40, the paper's).
+        Training session lengths, in (0, 1440] (default the paper's, 40).
     fractions : tuple of float
         Shares of each training session's detections, in (0, 1] (default 1).
     strategies : tuple of str
@@ -224,28 +226,31 @@ class SweepGrid:
     readouts : tuple of str
         Hebbian readouts (default ``"winner"``, the paper's).
     noise_px : tuple of float
-        Marker-corner pixel noise levels, in [0, 100] (default 0.3, the camera's).
+        Marker-corner pixel noise levels, in [0, 100] (default the camera's,
+        :attr:`babbling.ObservationConfig.corner_noise_px`).
     seeds : tuple of int
         Seeds (default 0).
     iterations : tuple of int
-        Online training iterations (default 20000, the paper's).
+        Online training iterations (default the paper's,
+        ``som.PAPER_TRAINING.n_iterations``).
     test_minutes : float
-        Length of each test session (default 10 min, about 17,000 targets; the
-        paper's 30 min triples the evaluation cost for little gain in precision).
+        Length of each test session (default :data:`DEFAULT_TEST_MINUTES`, about
+        17,000 targets; the paper's 30 min triples the evaluation cost for little
+        gain in precision).
     test_strategy : str or None
         Strategy of the test sessions; None (default) tests each cell on a
         session of its own strategy. Give a name to test all strategies on
         the same targets.
     """
 
-    maps: tuple = ("5x5", "15x15")
-    minutes: tuple = (40.0,)
+    maps: tuple = tuple(m.label for m in paper.MAP_SIZES)
+    minutes: tuple = (paper.TRAIN_MINUTES,)
     fractions: tuple = (1.0,)
-    strategies: tuple = ("random_targets",)
+    strategies: tuple = (paper.STRATEGY,)
     readouts: tuple = ("winner",)
-    noise_px: tuple = (0.3,)
+    noise_px: tuple = (ObservationConfig().corner_noise_px,)
     seeds: tuple = (0,)
-    iterations: tuple = (PAPER_ITERATIONS,)
+    iterations: tuple = (PAPER_TRAINING.n_iterations,)
     test_minutes: float = DEFAULT_TEST_MINUTES
     test_strategy: str | None = None
 

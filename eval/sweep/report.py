@@ -23,6 +23,7 @@ import pyarrow as pa
 from eval.experiments.metrics import METRICS
 from eval.io import write_text
 from eval.sweep.grid import Cell
+from som import MapSize
 
 #: Config fields that make a point (all but the seed).
 POINT_FIELDS = tuple(f.name for f in fields(Cell) if f.name != "seed")
@@ -78,8 +79,7 @@ def mean_ci95(values: np.ndarray) -> tuple[float, float, float]:
 
 
 def _map_area(label: str) -> tuple[int, str]:
-    rows, cols = (int(v) for v in label.split("x"))
-    return rows * cols, label
+    return MapSize.parse(label).n_units, label
 
 
 def learning_curves(table: pa.Table) -> list[CurvePoint]:

@@ -7,9 +7,10 @@ import pinocchio as pin
 import pytest
 
 from babbling.bodies import babble_body
-from eval.experiments.bodies import BODY_READOUTS, IK_LABEL, body_comparison
+from eval.experiments.bodies import BODY_READOUTS, NUMERICAL_IK, body_comparison
 from nao_kin import URDFError
 from nao_kin.bodies import load_body, romeo_left_arm
+from som import TrainingConfig
 
 
 @pytest.fixture(scope="module")
@@ -49,13 +50,13 @@ def test_babbling_is_seeded_and_mostly_seen(romeo):
 
 
 def test_comparison_runs_every_readout_and_the_ik(romeo):
-    res = body_comparison(romeo, train_minutes=2, test_minutes=0.5, size=6,
-                          n_iterations=2000, n_test=300, n_ik=5)
-    assert set(res.reach_mm) == set(BODY_READOUTS) | {IK_LABEL}
+    res = body_comparison(romeo, train_minutes=2, test_minutes=0.5, size="6x6",
+                          training=TrainingConfig(n_iterations=2000), n_test=300, n_ik=5)
+    assert set(res.reach_mm) == set(BODY_READOUTS) | {NUMERICAL_IK}
     s = res.summaries()
     assert s["body"].mean <= s["winner"].mean
-    assert s[IK_LABEL].mean < 1.0
-    assert res.reach_mm[IK_LABEL].shape == (5,)
+    assert s[NUMERICAL_IK].mean < 1.0
+    assert res.reach_mm[NUMERICAL_IK].shape == (5,)
 
 
 def test_unknown_robot():

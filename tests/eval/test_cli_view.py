@@ -19,7 +19,10 @@ from eval.cli import main  # noqa: E402
 from nao_kin import NaoModel  # noqa: E402
 from nao_kin.static_html import scene_commands  # noqa: E402
 
-TAGS = ("som15", "som5", "ik")
+#: Model tags of pointing.csv: as the first release wrote them, and as reproduce writes
+#: them now (map labels, the driving model first).
+OLD_TAGS = ("som15", "som5", "ik")
+TAGS = ("12x12", "7x7", "ik")
 
 
 def objects(html_path: Path) -> dict[str, dict]:
@@ -38,15 +41,16 @@ def animation(html_path: Path) -> dict[str, dict]:
     return {a["path"]: a["clip"] for a in anims[-1]["animations"]} if anims else {}
 
 
-def write_pointing_csv(directory: Path, n: int = 20) -> np.ndarray:
-    """A pointing.csv as issue 6 writes it; returns the som15 postures."""
+def write_pointing_csv(directory: Path, n: int = 20, tags: tuple = TAGS) -> np.ndarray:
+    """A pointing.csv as reproduce writes it; returns the postures of the first model."""
     nao = NaoModel.load()
     rng = np.random.default_rng(3)
-    q = rng.uniform(nao.arm_lower, nao.arm_upper, (n, 4))
+    postures = {tag: rng.uniform(nao.arm_lower, nao.arm_upper, (n, 4)) for tag in tags}
+    q = postures[tags[0]]  # each model its own postures: the view must pick the first's
     hand = nao.hand_position(q)
     target = hand + rng.normal(0.0, 0.01, (n, 3))
     header = ["t_s", "target_x_m", "target_y_m", "target_z_m", "reachable"]
-    for tag in TAGS:
+    for tag in tags:
         header += [f"{tag}_q{k}" for k in range(4)]
         header += [f"{tag}_hand_x_m", f"{tag}_hand_y_m", f"{tag}_hand_z_m",
                    f"{tag}_error_mm", f"{tag}_pointing_deg"]
@@ -55,11 +59,11 @@ def write_pointing_csv(directory: Path, n: int = 20) -> np.ndarray:
         w.writerow(header)
         for i in range(n):
             row = [i / 10.0, *target[i], int(i % 5 != 0)]
-            for tag in TAGS:
+            for tag in tags:
                 if tag == "ik" and i % 5 == 0:  # no IK answer for an unreachable target
                     row += ["nan"] * 9
                 else:
-                    row += [*q[i], *hand[i], 12.5, 3.0]
+                    row += [*postures[tag][i], *hand[i], 12.5, 3.0]
             w.writerow(row)
     return q
 
@@ -73,8 +77,9 @@ def test_static_writes_the_page_and_prints_its_path(tmp_path, capsys):
     assert "/meshcat/overlays/frustum/lines" in objs
 
 
-def test_pointing_run_is_animated_with_target_and_ray(tmp_path):
-    q = write_pointing_csv(tmp_path)
+@pytest.mark.parametrize("tags", [TAGS, OLD_TAGS], ids=["labels", "old-tags"])
+def test_pointing_run_is_animated_with_target_and_ray(tmp_path, tags):
+    q = write_pointing_csv(tmp_path, tags=tags)
     out = tmp_path / "pointing.html"
     assert main(["view", "--pointing", str(tmp_path), "--static", str(out)]) == 0
     objs = objects(out)

@@ -80,14 +80,14 @@ def test_pointing_summary(run):
     t = s["pointing"]["ttest"]
     assert math.isfinite(t["t"]) and math.isfinite(t["p"])
     assert t["df"] == s["pointing"]["n_detected"] - 1
-    for tag in ("som15", "som5", "ik"):
+    for tag in ("15x15", "5x5", "ik"):
         assert math.isfinite(s["pointing"]["models"][tag]["all"]["error_mm"]["mean"])
     assert s["pointing"]["n_frames"] == 400
     assert s["seed"] == 0 and "nao-pointing" in s["versions"]
     with open(run.out_dir / "pointing.csv") as f:
         frames = list(csv.DictReader(f))
     assert len(frames) == 400
-    assert {"t_s", "target_x_m", "reachable", "som15_q0", "ik_error_mm"} <= set(frames[0])
+    assert {"t_s", "target_x_m", "reachable", "15x15_q0", "ik_error_mm"} <= set(frames[0])
 
 
 def test_report_states_the_numbers(run):
@@ -105,7 +105,7 @@ def test_same_seed_same_numbers(run, tmp_path):
 
 
 @pytest.mark.parametrize(
-    "kwargs", [dict(seed=-1), dict(train_minutes=0), dict(maps=("5x5",)),
+    "kwargs", [dict(seed=-1), dict(train_minutes=0), dict(maps=("5x5",)), dict(maps="5x"),
                dict(fractions=(0.0,)), dict(maps=("5x5", "axb")), dict(n_iterations=0)]
 )
 def test_bad_config(kwargs):
@@ -116,3 +116,61 @@ def test_bad_config(kwargs):
 def test_cli_bad_input_exit_2(tmp_path, capsys):
     assert main(["reproduce", "--out", str(tmp_path), "--train-minutes", "-1"]) == 2
     assert "train_minutes" in capsys.readouterr().err
+
+
+def test_other_map_sizes_are_labelled_from_their_size(tmp_path, capsys):
+    """``reproduce --map 7x7,12x12``: every label, column and figure names the sizes run."""
+    out = tmp_path / "report"
+    assert main(["reproduce", "--map", "12x12,7", "--train-minutes", "2", "--test-minutes",
+                 "1", "--iterations", "800", "--out", str(out), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    assert "paired t-test 7x7 vs 12x12" in printed
+    with open(out / "table1.csv") as f:
+        records = list(csv.DictReader(f))
+    assert [r["map"] for r in records] == ["7x7"] * 3 + ["12x12"] * 3 + ["ik"]
+    assert all(r["paper_mm_mean"] == "" for r in records)  # not in the paper
+    with open(out / "pointing.csv") as f:
+        header = next(csv.reader(f))
+    assert [c[:-3] for c in header if c.endswith("_q0")] == ["12x12", "7x7", "ik"]
+    s = json.loads((out / "summary.json").read_text())
+    assert s["config"]["maps"] == ["7x7", "12x12"]
+    assert list(s["pointing"]["models"]) == ["12x12", "7x7", "ik"]
+    assert (s["pointing"]["ttest"]["a"], s["pointing"]["ttest"]["b"]) == ("7x7", "12x12")
+    assert s["figures"]["lattice_7x7"] == "fig_lattice_7x7.png"
+    assert s["figures"]["lattice_12x12"] == "fig_lattice_12x12.png"
+    for name in s["figures"].values():
+        assert (out / name).stat().st_size > 0, name
+    text = (out / "README.md").read_text() + (out / "table1.md").read_text() + printed
+    for paper_label in ("5x5", "15x15", "som"):
+        assert paper_label not in text
+    readme = (out / "README.md").read_text()
+    assert "reproduce --seed 0 --map 7x7,12x12" in readme
+    assert "7x7 and 12x12: not in the paper" in readme
+    assert "![lattice 7x7](fig_lattice_7x7.png) ![lattice 12x12](fig_lattice_12x12.png)" in readme
+
+
+def test_pointing_findings_say_which_sizes_the_paper_lacks():
+    from eval.experiments.reproduce import paper_pointing
+    from eval.report.page import pointing_findings
+
+    def model(mean):
+        group = {"error_mm": {"mean": mean, "sd": 1.0}, "pointing_deg": {"mean": 2.0}}
+        return {"all": group, "within_reach": group, "beyond_reach": group}
+
+    def summary(small, large):
+        return {"n_detected": 10, "n_within_reach": 4, "baseline": "ik",
+                "models": {large: model(20.0), small: model(30.0), "ik": model(5.0)},
+                "ttest": {"a": small, "b": large, "t": 3.0, "df": 9, "p": 0.01}}
+
+    both = pointing_findings(summary("5x5", "15x15"), paper_pointing())[0]
+    assert "(the paper: 99.93 ± 32.1 and 80.32 ± 33.41 mm)" in both
+    assert "(the paper: t(1400) = 76.47)" in both and "the 15x15 model being the more" in both
+    mixed = pointing_findings(summary("5x5", "12x12"), paper_pointing())[0]
+    assert "(the paper: 99.93 ± 32.1 mm for 5x5; 12x12: not in the paper)" in mixed
+    assert "t(1400)" not in mixed and "the 12x12 model being the more precise" in mixed
+
+
+def test_map_sizes_must_differ():
+    with pytest.raises(EvalInputError, match="two different sizes"):
+        ReproduceConfig(maps=("15x15", "15"))
+    assert ReproduceConfig(maps="15x15,5").maps == ReproduceConfig().maps

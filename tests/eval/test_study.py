@@ -7,30 +7,37 @@ import json
 import pytest
 
 from eval.errors import EvalInputError
-from eval.experiments.study import StudyConfig, findings, run_study
+from eval.experiments.study import StudyConfig, run_study
+from eval.report.study_page import findings
+from som import MapSize
 
 
 def test_study_writes_its_files(tmp_path):
-    cfg = StudyConfig(train_minutes=1.0, test_minutes=0.3, size=6, n_iterations=600,
+    cfg = StudyConfig(train_minutes=1.0, test_minutes=0.3, maps="6x6", n_iterations=600,
                       sample_counts=(200, 600), n_test=200, n_ik=3)
     results = run_study(cfg, tmp_path, progress=False)
-    for name in ("README.md", "tables.md", "results.json", "readouts.png", "goal_vs_random.png"):
+    for name in ("README.md", "tables.md", "results.json", "readouts_6x6.png",
+                 "goal_vs_random_6x6.png"):
         assert (tmp_path / name).stat().st_size > 0, name
     stored = json.loads((tmp_path / "results.json").read_text())
-    assert stored["goal"]["n_samples"] == [200, 600]
+    assert list(stored["maps"]) == ["6x6"]
+    assert stored["maps"]["6x6"]["goal"]["n_samples"] == [200, 600]
     readme = (tmp_path / "README.md").read_text()
-    winner = results["readouts"]["winner"]["mean"]
+    winner = results["maps"]["6x6"]["readouts"]["reach_mm"]["winner"]["mean"]
     assert f"{winner:.1f} mm with the paper's winner readout" in readme
+    assert "One 6x6 pair" in readme and "15x15" not in readme
     # a finding states whether it holds, from the numbers
     flipped = json.loads(json.dumps(results))
-    flipped["readouts"]["local_linear"]["mean"] = 99.0
+    reach = flipped["maps"]["6x6"]["readouts"]["reach_mm"]
+    reach["local_linear"]["mean"] = 99.0
     assert "goal is not met" in findings(flipped)[0]
-    flipped["readouts"]["local_linear"]["mean"] = 1.0
+    reach["local_linear"]["mean"] = 1.0
     assert "goal is met" in findings(flipped)[0]
 
 
-def test_command_line(tmp_path, capsys, monkeypatch):
-    from eval.cli import main
+@pytest.fixture
+def seen_config(monkeypatch):
+    """Runs the command line up to the study, and keeps the config it was given."""
     from eval.experiments import study
 
     seen = {}
@@ -40,13 +47,32 @@ def test_command_line(tmp_path, capsys, monkeypatch):
         raise EvalInputError("stop here")
 
     monkeypatch.setattr(study, "run_study", fake)
+    return seen
+
+
+def test_command_line_map_list(tmp_path, capsys, seen_config):
+    from eval.cli import main
+
+    assert main(["study", "--out", str(tmp_path), "--map", "6,8x8", "--quiet"]) == 2
+    assert seen_config["cfg"].maps == (MapSize(6, 6), MapSize(8, 8))
+    err = capsys.readouterr().err
+    assert "stop here" in err and "deprecated" not in err
+
+
+def test_old_size_flag_is_an_alias(tmp_path, capsys, seen_config):
+    from eval.cli import main
+
     assert main(["study", "--out", str(tmp_path), "--size", "7", "--quiet"]) == 2
-    assert seen["cfg"].size == 7
-    assert "stop here" in capsys.readouterr().err
+    assert seen_config["cfg"].maps == (MapSize(7, 7),)
+    err = capsys.readouterr().err
+    assert "--size is deprecated" in err and "use --map" in err and "stop here" in err
 
 
 def test_config_checks():
     with pytest.raises(EvalInputError, match="sample_counts"):
         StudyConfig(sample_counts=(100, 50))
-    with pytest.raises(EvalInputError, match="size"):
-        StudyConfig(size=3)
+    with pytest.raises(EvalInputError, match="at least 5x5"):
+        StudyConfig(maps="3x3")
+    with pytest.raises(EvalInputError, match="map size"):
+        StudyConfig(maps="axb")
+    assert StudyConfig().maps == (MapSize(15, 15),)

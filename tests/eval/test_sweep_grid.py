@@ -40,8 +40,8 @@ def test_duplicates_collapse_after_canonicalization():
 
 
 @pytest.mark.parametrize(("axis", "value", "match"), [
-    ("maps", "5", "ROWSxCOLS"),
-    ("maps", "0x5", ">= 1"),
+    ("maps", "5by5", "ROWSxCOLS"),
+    ("maps", "0x5", r"1\.\.200"),
     ("minutes", "0", r"\(0, 1440\]"),
     ("minutes", "ten", "not a number"),
     ("fractions", "1.5", r"\(0, 1\]"),
@@ -124,7 +124,7 @@ def test_keys_differ_for_every_axis():
 
 
 @pytest.mark.parametrize(("argv", "match"), [
-    (["--maps", "5"], "ROWSxCOLS"),
+    (["--map", "5by5"], "ROWSxCOLS"),
     (["--seeds", "a"], "seeds"),
     (["--jobs", "2", "--dask-local", "2"], "choose one engine"),
     (["--jobs", "0"], "jobs must be"),
@@ -136,6 +136,23 @@ def test_cli_input_errors_exit_2(tmp_path, capsys, argv, match):
     err = capsys.readouterr().err
     assert err.startswith("nao-pointing: error:") and len(err.strip().splitlines()) == 1
     assert re.search(match, err)
+
+
+def test_map_sizes_in_any_spelling_are_one_label():
+    g = SweepGrid(maps=["5", 15, (7, 9), "5x5"])
+    assert g.maps == ("5x5", "15x15", "7x9")
+    assert [c.size.label for c in g.cells()] == ["5x5", "15x15", "7x9"]
+
+
+def test_old_maps_flag_is_an_alias_with_a_warning(tmp_path, capsys):
+    argv = ["sweep", "--store", str(tmp_path / "s"), "--dry-run", "--seeds", "0-1"]
+    assert main([*argv, "--maps", "5x5,7"]) == 0
+    old = capsys.readouterr()
+    assert main([*argv, "--map", "5x5,7"]) == 0
+    new = capsys.readouterr()
+    assert old.out == new.out and old.out.startswith("4 cells")
+    assert "--maps is deprecated" in old.err and "use --map" in old.err
+    assert "deprecated" not in new.err
 
 
 def test_cli_flags_override_the_toml_file(tmp_path, capsys):

@@ -117,7 +117,7 @@ def test_a_failing_cell_names_itself_and_keeps_the_finished_ones(tmp_path, monke
 
 def test_killed_sweep_process_loses_and_repeats_nothing(tmp_path):
     store_dir = tmp_path / "store"
-    argv = [sys.executable, "-m", "eval.cli", "sweep", "--maps", "3x3", "--minutes", "0.5",
+    argv = [sys.executable, "-m", "eval.cli", "sweep", "--map", "3x3", "--minutes", "0.5",
             "--seeds", "0-79", "--iterations", "300", "--test-minutes", "0.5",
             "--store", str(store_dir), "--quiet"]
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -189,7 +189,7 @@ def test_report_files_and_curves(tmp_path):
 
 def test_cli_sweep_plot_then_skip(tmp_path, capsys):
     store = tmp_path / "results"
-    argv = ["sweep", "--maps", "3x3", "--minutes", "0.5", "--seeds", "0,1", "--iterations",
+    argv = ["sweep", "--map", "3x3", "--minutes", "0.5", "--seeds", "0,1", "--iterations",
             "300", "--test-minutes", "0.5", "--noise", "0.3,1", "--store", str(store), "--quiet"]
     assert main([*argv, "--plot"]) == 0
     out = capsys.readouterr().out

@@ -1,0 +1,68 @@
+"""Flags shared by several commands: the map size(s), and old spellings kept for one release."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from som import MapSize
+
+
+class DeprecatedAlias(argparse.Action):
+    """An old spelling of a flag: stores into the new flag's ``dest`` and says so on stderr.
+
+    The message names the new spelling; the alias goes in the next release.
+    """
+
+    def __init__(self, option_strings, dest, *, new: str, **kwargs) -> None:
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        print(f"nao-pointing: warning: {option_string} is deprecated and goes in the next "
+              f"release; use {self.new}", file=sys.stderr)
+        setattr(namespace, self.dest, values)
+
+
+def add_map_option(parser: argparse.ArgumentParser, default, *, many: bool,
+                   aliases: tuple[str, ...] = (), what: str = "", unset: bool = False) -> None:
+    """Add ``--map SIZE`` (or ``--map SIZE[,SIZE...]`` with ``many``) and its old spellings.
+
+    The value stays text (``args.map``); the command parses it with
+    :func:`eval.experiments.training.map_size` or ``map_sizes``, so a bad size
+    is the package's error (one line, exit status 2) like any other input.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+    default : som.MapSize or sequence of som.MapSize
+        Printed in the help text from the value.
+    many : bool
+        Whether the flag takes a comma list.
+    aliases : tuple of str
+        Old spellings (e.g. ``"--maps"``), each printing a deprecation line when used.
+    what : str
+        What the size is for, for the help text.
+    unset : bool
+        Leave ``args.map`` None when the flag is not given (the default is
+        then the library's, e.g. a grid file's), still printing ``default``.
+    """
+    sizes = (default,) if isinstance(default, MapSize) else tuple(default)
+    text = ",".join(MapSize.parse(s).label for s in sizes)
+    metavar = "SIZE[,SIZE...]" if many else "SIZE"
+    kind = "map sizes" if many else "map size"
+    parser.add_argument("--map", default=None if unset else text, metavar=metavar,
+                        help=f"{kind}{what}: ROWSxCOLS or a side, e.g. 15x15 or 15 "
+                        f"(default {text})")
+    for alias in aliases:
+        parser.add_argument(alias, dest="map", metavar=metavar, action=DeprecatedAlias,
+                            new="--map", help="deprecated spelling of --map")
+
+
+def default_help(text: str, value: object, note: str = "") -> str:
+    """``"TEXT (default VALUE, NOTE)"``: a help text whose default is printed from the value."""
+    shown = f"{value:g}" if isinstance(value, float) else str(value)
+    return f"{text} (default {shown}{', ' + note if note else ''})"
+
+
+__all__ = ["DeprecatedAlias", "add_map_option", "default_help"]
