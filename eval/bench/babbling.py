@@ -50,24 +50,11 @@ def run(quick: bool = False) -> list[BenchRow]:
     det = ref.detected
     max_diff = float(np.abs(ref.marker_est_m[det] - frames_loop.marker_est_m[det]).max())
     ours, base = n / t_ours, n_loop / t_loop
-    return [
-        BenchRow.with_rate_goal(
-            name="babbling session",
-            unit="frames",
-            ours="vectorized FK + numba head-tracking loop",
-            ours_per_s=ours,
-            baseline="per-frame Pinocchio pipeline",
-            baseline_per_s=base,
-            min_rate=GOAL_RATE,
-            min_ratio=GOAL_RATIO,
-            extra={
-                "n_frames": n,
-                "session_s": t_ours,
-                "n_detections": dataset.n_detections,
-                "detection_rate": dataset.detection_rate,
-                "n_frames_baseline": n_loop,
-                "same_status": same_status,
-                "max_abs_diff_m": max_diff,
-            },
-        )
-    ]
+    return [BenchRow.with_rate_goal(
+        name="babbling session", unit="frames", min_rate=GOAL_RATE, min_ratio=GOAL_RATIO,
+        ours="vectorized FK + numba head-tracking loop", ours_per_s=ours,
+        baseline="per-frame Pinocchio pipeline", baseline_per_s=base,
+        extra={"n_frames": n, "session_s": t_ours, "n_detections": dataset.n_detections,
+               "detection_rate": dataset.detection_rate, "n_frames_baseline": n_loop,
+               "same_status": same_status, "max_abs_diff_m": max_diff},
+    )]

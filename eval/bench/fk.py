@@ -36,16 +36,9 @@ def run(quick: bool = False) -> list[BenchRow]:
     t_loop = best_time_s(lambda: pinocchio_loop(nao, q_full), repeat=2)
     max_diff = float(np.abs(nao.hand_position(q[:n_loop]) - pinocchio_loop(nao, q_full)).max())
     ours, base = n / t_ours, n_loop / t_loop
-    return [
-        BenchRow.with_rate_goal(
-            name="hand FK",
-            unit="samples",
-            ours="batched closed form from the Pinocchio model (numba, 1 core)",
-            ours_per_s=ours,
-            baseline="per-sample Pinocchio forwardKinematics loop",
-            baseline_per_s=base,
-            min_rate=GOAL_RATE,
-            min_ratio=GOAL_RATIO,
-            extra={"n_batched": n, "n_loop": n_loop, "max_abs_diff_m": max_diff},
-        )
-    ]
+    return [BenchRow.with_rate_goal(
+        name="hand FK", unit="samples", min_rate=GOAL_RATE, min_ratio=GOAL_RATIO,
+        ours="batched closed form from the Pinocchio model (numba, 1 core)", ours_per_s=ours,
+        baseline="per-sample Pinocchio forwardKinematics loop", baseline_per_s=base,
+        extra={"n_batched": n, "n_loop": n_loop, "max_abs_diff_m": max_diff},
+    )]

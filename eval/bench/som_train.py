@@ -107,7 +107,7 @@ def _qe(model, X_test: np.ndarray, Y_test: np.ndarray) -> tuple[float, float]:
 
 def run(quick: bool) -> list[BenchRow]:
     """Time the paper's configuration against MiniSom, and batch against online."""
-    from som import PAPER_TRAINING
+    from som import PAPER_TRAINING, MapSize
     from som.init import initial_weights
 
     n_train, n_test, n_it, size = ((3000, 1000, 1000, 5) if quick else
@@ -133,15 +133,12 @@ def run(quick: bool) -> list[BenchRow]:
                     for ms, D in zip(mini, (X_test, Y_test), strict=True))
     qe_ok = all(o <= 1.02 * m for o, m in zip(qe_ours, qe_mini, strict=True))
     ratio = t_mini / t_ours
+    label = MapSize(size, size).label
     rows = [BenchRow(
-        name=f"SOM pair {size}x{size} + Hebbian, {n_it:,} it",
-        unit="iterations",
-        ours="som.HebbianAssociation.fit (numba, 2 maps + links)",
-        ours_per_s=n_it / t_ours,
-        baseline="MiniSom train_random, 2 maps, no links",
-        baseline_per_s=n_it / t_mini,
-        goal=">= 20x, QE <= 1.02 x MiniSom's",
-        goal_met=bool(ratio >= 20.0 and qe_ok),
+        name=f"SOM pair {label} + Hebbian, {n_it:,} it", unit="iterations",
+        ours="som.HebbianAssociation.fit (numba, 2 maps + links)", ours_per_s=n_it / t_ours,
+        baseline="MiniSom train_random, 2 maps, no links", baseline_per_s=n_it / t_mini,
+        goal=">= 20x, QE <= 1.02 x MiniSom's", goal_met=bool(ratio >= 20.0 and qe_ok),
         extra={"ours_s": t_ours, "minisom_s": t_mini,
                "qe_input_ours_m": qe_ours[0], "qe_input_minisom_m": qe_mini[0],
                "qe_output_ours_rad": qe_ours[1], "qe_output_minisom_rad": qe_mini[1],
@@ -156,14 +153,12 @@ def run(quick: bool) -> list[BenchRow]:
     presentations = n_epochs * n_train
     qe_b, qe_o = _qe(batch, X_test, Y_test), _qe(online, X_test, Y_test)
     rows.append(BenchRow(
-        name=f"SOM pair {size}x{size}, batch vs online, {presentations:,} presentations",
+        name=f"SOM pair {label}, batch vs online, {presentations:,} presentations",
         unit="presentations",
-        ours=f"training='batch', {n_epochs} epochs",
-        ours_per_s=presentations / t_batch,
+        ours=f"training='batch', {n_epochs} epochs", ours_per_s=presentations / t_batch,
         baseline=f"training='online', {presentations:,} it",
         baseline_per_s=presentations / t_online,
-        goal="faster at equal presentations",
-        goal_met=bool(t_batch < t_online),
+        goal="faster at equal presentations", goal_met=bool(t_batch < t_online),
         extra={"batch_s": t_batch, "online_s": t_online,
                "qe_input_batch_m": qe_b[0], "qe_input_online_m": qe_o[0],
                "qe_output_batch_rad": qe_b[1], "qe_output_online_rad": qe_o[1]},

@@ -63,24 +63,14 @@ def run(quick: bool = False) -> list[BenchRow]:
     cold_2 = startup_s + times[2][0]
     n = len(grid)
     ratio = t_1 / t_2
-    return [
-        BenchRow(
-            name=f"sweep, {n} cells",
-            unit="cells",
-            ours="Dask LocalCluster, 2 workers",
-            ours_per_s=n / t_2,
-            baseline="1 worker, same cells",
-            baseline_per_s=n / t_1,
-            goal=f">= {GOAL_RATIO}x, cold run <= {GOAL_COLD_S:.0f} s",
-            goal_met=bool(ratio >= GOAL_RATIO and cold_2 <= GOAL_COLD_S),
-            extra={
-                "n_cells": n,
-                "seconds_1_worker": times[1],
-                "seconds_2_workers": times[2],
-                "cluster_start_and_warm_up_s": startup_s,
-                "cold_s_2_workers": cold_2,
-                "same_results": bool(numbers[1].equals(numbers[2])),
-                "grid": {k: v for k, v in grid.to_dict().items() if v != [1.0]},
-            },
-        )
-    ]
+    return [BenchRow(
+        name=f"sweep, {n} cells", unit="cells",
+        ours="Dask LocalCluster, 2 workers", ours_per_s=n / t_2,
+        baseline="1 worker, same cells", baseline_per_s=n / t_1,
+        goal=f">= {GOAL_RATIO}x, cold run <= {GOAL_COLD_S:.0f} s",
+        goal_met=bool(ratio >= GOAL_RATIO and cold_2 <= GOAL_COLD_S),
+        extra={"n_cells": n, "seconds_1_worker": times[1], "seconds_2_workers": times[2],
+               "cluster_start_and_warm_up_s": startup_s, "cold_s_2_workers": cold_2,
+               "same_results": bool(numbers[1].equals(numbers[2])),
+               "grid": {k: v for k, v in grid.to_dict().items() if v != [1.0]}},
+    )]

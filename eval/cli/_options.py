@@ -59,10 +59,16 @@ def add_map_option(parser: argparse.ArgumentParser, default, *, many: bool,
                             new="--map", help="deprecated spelling of --map")
 
 
+def add_dataset_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--dataset F``: a babbling dataset written by ``nao-pointing babble``."""
+    parser.add_argument("--dataset", required=True, metavar="F",
+                        help="Parquet dataset (nao-pointing babble)")
+
+
 def default_help(text: str, value: object, note: str = "") -> str:
     """``"TEXT (default VALUE, NOTE)"``: a help text whose default is printed from the value."""
     shown = f"{value:g}" if isinstance(value, float) else str(value)
     return f"{text} (default {shown}{', ' + note if note else ''})"
 
 
-__all__ = ["DeprecatedAlias", "add_map_option", "default_help"]
+__all__ = ["DeprecatedAlias", "add_dataset_option", "add_map_option", "default_help"]

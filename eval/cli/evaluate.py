@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from eval.cli._options import add_dataset_option
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``evaluate`` sub-command."""
@@ -15,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "analytic IK with --ik) and prints mean, SD and n of the quantization error (mm), "
         "the reach error (mm, marker at the predicted posture) and the pointing angle (deg).",
     )
-    p.add_argument("--dataset", required=True, help="Parquet dataset (nao-pointing babble)")
+    add_dataset_option(p)
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--model", help="model file (nao-pointing train)")
     g.add_argument("--ik", action="store_true", help="evaluate the analytic IK instead")

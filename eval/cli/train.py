@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from eval.cli._options import add_map_option, default_help
+from eval.cli._options import add_dataset_option, add_map_option, default_help
 from eval.experiments import paper
 from som import PAPER_TRAINING
 
@@ -21,7 +21,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "arm postures, Hebbian links) on a dataset written by `nao-pointing babble` and "
         "saves it as .npz with JSON metadata.",
     )
-    p.add_argument("--dataset", required=True, help="Parquet dataset (nao-pointing babble)")
+    add_dataset_option(p)
     p.add_argument("--out", required=True, help="model file to write (.npz)")
     add_map_option(p, paper.MAP_SIZES[-1], many=False, what=" of both maps")
     p.add_argument("--fraction", type=float, default=1.0,

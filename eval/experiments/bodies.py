@@ -56,9 +56,10 @@ class BodyResult:
 
 
 def body_comparison(
-    body: ArmBody, *, train_minutes: float = paper.TRAIN_MINUTES, test_minutes: float = 10.0,
-    size: object = paper.MAP_SIZES[-1], training: TrainingConfig = PAPER_TRAINING,
-    seed: int = 0, n_test: int = 5000, n_ik: int = 200,
+    body: ArmBody, *, train_minutes: float = paper.TRAIN_MINUTES,
+    test_minutes: float = paper.SHORT_TEST_MINUTES, size: object = paper.MAP_SIZES[-1],
+    training: TrainingConfig = PAPER_TRAINING, seed: int = 0, n_test: int = 5000,
+    n_ik: int = 200,
 ) -> BodyResult:
     """Babble, train and measure each readout and the numerical IK on ``body``.
 

@@ -1,6 +1,6 @@
-"""The paper's protocol and results, written down once.
+"""The paper's protocol and results, written down once, and the one session length beside them.
 
-Everything here comes from the paper: the
+Everything here but :data:`SHORT_TEST_MINUTES` comes from the paper: the
 lengths of its two babbling sessions, its map sizes and training fractions,
 its Table 1 and its pointing experiment. The training settings (iterations,
 learning rates, spreads, the Hebbian rate) are :data:`som.PAPER_TRAINING`;
@@ -16,6 +16,10 @@ from som import MapSize
 #: Babbling for training and for the test, minutes (the paper: about 40 and 30).
 TRAIN_MINUTES = 40.0
 TEST_MINUTES = 30.0
+#: Not the paper's: the test session of the comparisons beyond it (sweeps, the study, other
+#: bodies), minutes; 10 min gives about 17,000 targets, and the paper's 30 triples the
+#: evaluation cost for little gain in precision.
+SHORT_TEST_MINUTES = 10.0
 #: The paper's babbling: random targets in joint space (:class:`babbling.strategies.RandomTargets`).
 STRATEGY = RandomTargets.name
 
@@ -42,5 +46,5 @@ POINTING: dict[MapSize, tuple[float, float]] = {
 POINTING_TTEST = {"t": 76.47, "df": 1400}
 
 
-__all__ = ["FRACTIONS", "MAP_SIZES", "POINTING", "POINTING_TTEST", "STRATEGY", "TABLE1",
-           "TEST_MINUTES", "TRAIN_MINUTES"]
+__all__ = ["FRACTIONS", "MAP_SIZES", "POINTING", "POINTING_TTEST", "SHORT_TEST_MINUTES",
+           "STRATEGY", "TABLE1", "TEST_MINUTES", "TRAIN_MINUTES"]

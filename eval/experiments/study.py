@@ -75,7 +75,7 @@ class StudyConfig:
 
     seed: int = 0
     train_minutes: float = paper.TRAIN_MINUTES
-    test_minutes: float = 10.0
+    test_minutes: float = paper.SHORT_TEST_MINUTES
     maps: tuple[MapSize, ...] = paper.MAP_SIZES[-1:]
     n_iterations: int = PAPER_TRAINING.n_iterations
     sample_counts: tuple[int, ...] = (1000, 3000, 10000, 30000)

@@ -30,6 +30,25 @@ def map_size(value: object, name: str = "map") -> MapSize:
         raise EvalInputError(f"{name}: {exc}") from None
 
 
+def comma_list(value: object, name: str) -> list:
+    """The items of a comma list (``"a, b"``), a list or tuple, or one value.
+
+    Raises
+    ------
+    EvalInputError
+        If there is no item; the message names ``name``.
+    """
+    if isinstance(value, str):
+        items: list = [s.strip() for s in value.split(",") if s.strip()]
+    elif isinstance(value, (list, tuple)):
+        items = list(value)
+    else:
+        items = [value]
+    if not items:
+        raise EvalInputError(f"{name}: give at least one value")
+    return items
+
+
 def map_sizes(value: object, name: str = "map") -> tuple[MapSize, ...]:
     """Map sizes from a comma list (``"5x5,15x15"``), a sequence of sizes or one size.
 
@@ -42,15 +61,7 @@ def map_sizes(value: object, name: str = "map") -> tuple[MapSize, ...]:
     EvalInputError
         If the list is empty or an item is not a map size.
     """
-    if isinstance(value, str):
-        items: list = [s.strip() for s in value.split(",") if s.strip()]
-    elif isinstance(value, (list, tuple)):
-        items = list(value)
-    else:
-        items = [value]
-    if not items:
-        raise EvalInputError(f"{name}: give at least one map size, e.g. 15x15")
-    return tuple(dict.fromkeys(map_size(item, name) for item in items))
+    return tuple(dict.fromkeys(map_size(item, name) for item in comma_list(value, name)))
 
 
 def size_labels(sizes) -> str:
@@ -115,4 +126,5 @@ def model_size(model: HebbianAssociation) -> MapSize:
     return MapSize(model.input_map.rows, model.input_map.cols)
 
 
-__all__ = ["child_seeds", "map_size", "map_sizes", "model_size", "size_labels", "train_pair"]
+__all__ = ["child_seeds", "comma_list", "map_size", "map_sizes", "model_size", "size_labels",
+           "train_pair"]

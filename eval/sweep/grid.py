@@ -24,14 +24,12 @@ from pathlib import Path
 from babbling import ObservationConfig
 from eval.errors import EvalInputError
 from eval.experiments import paper
-from eval.experiments.training import map_size
+from eval.experiments.training import comma_list, map_size
 from som import PAPER_TRAINING, MapSize
 
 #: Bumped when the meaning of a cell changes (what it babbles, trains or measures),
 #: so that old rows are not mistaken for new ones: it is part of every key.
 SWEEP_VERSION = 1
-#: Default length of each seed's test session (minutes): 10 min gives ~17,000 targets.
-DEFAULT_TEST_MINUTES = 10.0
 
 
 def _number(value: object, name: str, low: float, high: float, low_open: bool = True) -> float:
@@ -120,16 +118,8 @@ def parse_axis(name: str, value: object) -> tuple:
     if name not in AXES:
         raise EvalInputError(f"unknown sweep axis {name!r}; valid: {sorted(AXES)}")
     parse = AXES[name][1]
-    if isinstance(value, str):
-        items = [s.strip() for s in value.split(",") if s.strip()]
-    elif isinstance(value, (list, tuple)):
-        items = list(value)
-    else:
-        items = [value]
-    if not items:
-        raise EvalInputError(f"{name}: give at least one value")
     out: list = []
-    for item in items:
+    for item in comma_list(value, name):
         parsed = parse(item, name)
         for v in parsed if isinstance(parsed, list) else [parsed]:
             if v not in out:
@@ -234,9 +224,9 @@ class SweepGrid:
         Online training iterations (default the paper's,
         ``som.PAPER_TRAINING.n_iterations``).
     test_minutes : float
-        Length of each test session (default :data:`DEFAULT_TEST_MINUTES`, about
-        17,000 targets; the paper's 30 min triples the evaluation cost for little
-        gain in precision).
+        Length of each test session (default
+        :data:`eval.experiments.paper.SHORT_TEST_MINUTES`, 10 min, about 17,000
+        targets).
     test_strategy : str or None
         Strategy of the test sessions; None (default) tests each cell on a
         session of its own strategy. Give a name to test all strategies on
@@ -251,7 +241,7 @@ class SweepGrid:
     noise_px: tuple = (ObservationConfig().corner_noise_px,)
     seeds: tuple = (0,)
     iterations: tuple = (PAPER_TRAINING.n_iterations,)
-    test_minutes: float = DEFAULT_TEST_MINUTES
+    test_minutes: float = paper.SHORT_TEST_MINUTES
     test_strategy: str | None = None
 
     def __post_init__(self) -> None:
