@@ -15,10 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from babbling.bodies import babble_body
-from eval.readouts import LocalLinearReadout, readout_postures
 from eval.stats import Summary
 from eval.training import child_seeds, train_pair
 from nao_kin.bodies import ArmBody
+from som.readouts import LocalLinearReadout, readout_postures
 
 BODY_READOUTS = ("winner", "body", "local_linear")
 IK_LABEL = "numerical IK"

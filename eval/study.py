@@ -31,12 +31,13 @@ from eval.bodies import IK_LABEL, body_comparison
 from eval.errors import EvalInputError
 from eval.io import write_json, write_text
 from eval.progress import Progress
-from eval.readouts import READOUTS, readout_errors
+from eval.readouts import readout_errors
 from eval.stats import Summary
 from eval.training import child_seeds, train_pair
 from nao_kin import NaoModel
 from nao_kin.bodies import romeo_left_arm
 from som.growth import grow_association
+from som.readouts import READOUTS
 
 #: The 5 mm goal of the readout comparison (issue 9).
 GOAL_MM = 5.0

@@ -29,7 +29,7 @@ from eval.errors import EvalError
 from eval.metrics import METRICS, model_errors
 from eval.sweep_grid import Cell
 from eval.training import child_seeds, train_pair
-from som.readout import READOUTS
+from som.readouts import MODEL_READOUTS as READOUTS
 
 
 class CellError(EvalError):

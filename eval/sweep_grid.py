@@ -71,7 +71,7 @@ def _strategy_names() -> list[str]:
 
 
 def _readout_names() -> list[str]:
-    from som.readout import READOUTS
+    from som.readouts import MODEL_READOUTS as READOUTS
 
     return sorted(READOUTS)
 

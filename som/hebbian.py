@@ -21,7 +21,10 @@ from som._validation import (
 )
 from som.errors import SomDataError, SomParameterError
 from som.map import SelfOrganizingMap
-from som.readout import READOUTS, UNLINKED, linked_outputs, weighted_readout, winner_readout
+from som.readouts.links import UNLINKED, linked_outputs
+from som.readouts.registry import MODEL_READOUTS
+from som.readouts.weighted import weighted_readout
+from som.readouts.winner import winner_readout
 from som.scaling import Standardizer
 from som.training import PAPER_TRAINING
 
@@ -58,7 +61,8 @@ class HebbianAssociation(ParamsMixin):
         ``eta_h``, the paper's scaling factor (default read from
         :data:`som.training.PAPER_TRAINING`).
     readout : {"winner", "weighted"}, default "winner"
-        See :mod:`som.readout`.
+        The model's own readouts (:data:`som.readouts.MODEL_READOUTS`); see
+        :mod:`som.readouts` for those that build on a fitted model.
     random_state : None, int, SeedSequence or Generator
         Seeds the sample draws and the initialization of any map whose own
         ``random_state`` is None. Same int, same data: identical maps and links.
@@ -81,7 +85,7 @@ class HebbianAssociation(ParamsMixin):
     top_k : int >= 1, default 4
         Links that vote in the ``"weighted"`` readout.
     unlinked : {"nearest", "raise"}, default "nearest"
-        What an input unit that never won reads out (:func:`som.readout.linked_outputs`).
+        What an input unit that never won reads out (:func:`som.readouts.linked_outputs`).
     standardize : bool, default False
         Standardize ``X`` and ``Y`` per dimension on the training data
         (:mod:`som.scaling`); the paper did not.
@@ -145,7 +149,7 @@ class HebbianAssociation(ParamsMixin):
                     f"{getattr(b, attr)!r}; both maps see the same sample each iteration"
                 )
         check_float(self.hebbian_rate, "hebbian_rate")
-        check_option(self.readout, "readout", READOUTS)
+        check_option(self.readout, "readout", MODEL_READOUTS)
         check_option(self.activation, "activation", list(ACTIVATIONS))
         check_option(self.link_scope, "link_scope", LINK_SCOPES)
         check_option(self.link_normalization, "link_normalization", LINK_NORMALIZATIONS)
@@ -363,7 +367,8 @@ class HebbianAssociation(ParamsMixin):
             In ``Y``'s original units. With ``"winner"`` each row is exactly a row
             of :attr:`output_weights_`.
         """
-        mode = check_option(self.readout if readout is None else readout, "readout", READOUTS)
+        mode = check_option(self.readout if readout is None else readout, "readout",
+                            MODEL_READOUTS)
         Xm = self._model_x(X)
         winners = self.input_map.predict(Xm)
         out_w = self.output_map.weights_

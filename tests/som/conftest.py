@@ -28,6 +28,12 @@ def pairs() -> tuple[np.ndarray, np.ndarray]:
 
 
 @pytest.fixture(scope="session")
+def forward():
+    """The forward function of :func:`pairs` (postures (n, 4) -> points (n, 3))."""
+    return arm_forward
+
+
+@pytest.fixture(scope="session")
 def invertible() -> tuple[np.ndarray, np.ndarray]:
     """3,000 pairs of a one-to-one relation: Y uniform in [-1, 1]^2, X a 3-D embedding of it."""
     Y = np.random.default_rng(4).uniform(-1.0, 1.0, size=(3000, 2))
