@@ -36,6 +36,8 @@ KINDS = (ASSOCIATION_KIND, MAP_KIND)
 _META = "__meta__"
 
 
+# som's own package_version and atomic writer: nao_kin.files has THE ones of the other
+# packages, but som must not import nao_kin (som is robot-independent).
 def package_version() -> str:
     """Installed version of ``nao-pointing``, or ``"unknown"`` when it is not installed.
 

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -80,6 +83,36 @@ def test_save_is_atomic_and_overwrites(model, tmp_path):
     model.save(path)
     assert [p.name for p in tmp_path.iterdir()] == ["m.npz"]  # no temporary file left
     assert HebbianAssociation.load(path).n_iter_ == model.n_iter_
+
+
+def test_an_interrupted_save_leaves_the_old_file_and_no_temporary(model, tmp_path, monkeypatch):
+    path = tmp_path / "m.npz"
+    path.write_bytes(b"old")
+
+    def fail(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(np, "savez", fail)
+    with pytest.raises(KeyboardInterrupt):
+        model.save(path)
+    assert [p.name for p in tmp_path.iterdir()] == ["m.npz"]
+    assert path.read_bytes() == b"old"
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o027, 0o077, 0o002])
+def test_saved_files_get_the_umask_mode_and_the_umask_stays(tmp_path, umask):
+    # In a child process: setting a umask here would change the test process's.
+    code = (
+        "import os, sys, numpy as np; from som import SelfOrganizingMap; "
+        f"os.umask({umask}); "
+        "m = SelfOrganizingMap(2, 2, n_iterations=5).fit(np.zeros((3, 2))); "
+        "p = m.save(sys.argv[1]); "
+        "print(oct(os.stat(p).st_mode & 0o777), oct(os.umask(0)))"
+    )
+    out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "map.npz")],
+                         cwd=Path(__file__).resolve().parents[2], capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.split() == [oct(0o666 & ~umask), oct(umask)]
 
 
 def _rewrite(src, dst, change):
