@@ -2,7 +2,9 @@
 
 Also the values every caller shares: :class:`MapSize` (a map size parsed once,
 with its one label) and :data:`PAPER_TRAINING` (:class:`TrainingConfig`, the
-paper's training settings that every default reads).
+paper's training settings that every default reads). The readouts of a
+trained pair (winner, weighted, body-aware, local linear) and their registry
+are the sub-package :mod:`som.readouts`; files are :mod:`som.io`.
 
 Robot-independent: numpy and numba only; nothing here imports ``nao_kin``,
 ``babbling`` or ``eval``.

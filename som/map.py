@@ -106,12 +106,10 @@ class SelfOrganizingMap(ParamsMixin):
 
     Notes
     -----
-    Besides the estimator methods, a small public API lets other trainers
-    (:class:`~som.hebbian.HebbianAssociation`, :mod:`som.growth`,
-    :mod:`som.io`) drive the map without touching its private state:
-    :meth:`initialize`, :meth:`online_plan` with :meth:`set_trained_weights`
-    (one run of a compiled online kernel), :meth:`train_batch`, and
-    :meth:`set_fitted_state`.
+    Other trainers (:class:`~som.hebbian.HebbianAssociation`, :mod:`som.growth`,
+    the file format) drive the map through :meth:`initialize`,
+    :meth:`online_plan` + :meth:`set_trained_weights`, :meth:`train_batch` and
+    :meth:`set_fitted_state`, never through its private state.
     """
 
     _fitted_attribute = "weights_"
@@ -226,19 +224,10 @@ class SelfOrganizingMap(ParamsMixin):
         return self
 
     def initialize(self, X: object, rng: np.random.Generator) -> SelfOrganizingMap:
-        """Set the initial weights from ``X`` (``init`` method) and reset ``n_iter_`` to 0.
+        """Set the initial weights from ``X`` (by ``init``) and ``n_iter_ = 0``; returns self.
 
-        Parameters
-        ----------
-        X : array-like, shape (n_samples, n_features)
-            Data the map will be trained on (in the units it is trained in).
-        rng : numpy.random.Generator
-            Drawn from by ``init="random"`` and ``"sample"``.
-
-        Returns
-        -------
-        self
-            Fitted, untrained.
+        ``X`` (n_samples, n_features) is the data the map will be trained on;
+        ``rng`` (a numpy Generator) is drawn from by ``init="random"`` and ``"sample"``.
         """
         X = check_data(X)
         self.weights_ = np.ascontiguousarray(
@@ -248,16 +237,7 @@ class SelfOrganizingMap(ParamsMixin):
         return self
 
     def train_batch(self, X: object) -> SelfOrganizingMap:
-        """Run ``n_epochs`` epochs of the batch SOM on ``X`` from the current weights.
-
-        Parameters
-        ----------
-        X : array-like, shape (n_samples, n_features_in_)
-
-        Returns
-        -------
-        self
-        """
+        """Run ``n_epochs`` of the batch SOM on ``X`` (n_samples, n_features_in_); returns self."""
         self.check_fitted()
         X = check_data(X, n_features=self.n_features_in_)
         d2 = self.grid.sq_distances()
@@ -274,19 +254,10 @@ class SelfOrganizingMap(ParamsMixin):
         return self
 
     def online_plan(self, n_steps: int) -> OnlinePlan:
-        """The arguments of a compiled online kernel for the next ``n_steps`` iterations.
+        """The arguments of a compiled online kernel for the next ``n_steps`` (>= 1) iterations.
 
         The iterations continue the schedule at ``n_iter_``. Run the kernel on
-        ``plan.weights`` (trained in place) and hand them back with
-        :meth:`set_trained_weights`.
-
-        Parameters
-        ----------
-        n_steps : int >= 1
-
-        Returns
-        -------
-        OnlinePlan
+        ``plan.weights`` (trained in place), then hand them to :meth:`set_trained_weights`.
         """
         self.check_fitted()
         steps = np.arange(self.n_iter_, self.n_iter_ + check_int(n_steps, "n_steps"))
@@ -302,19 +273,10 @@ class SelfOrganizingMap(ParamsMixin):
                           K.workspace(self.n_units, self.rows, self.cols))
 
     def set_trained_weights(self, weights_feature_major: np.ndarray, n_steps: int) -> None:
-        """Store weights trained by a kernel and count ``n_steps`` more iterations.
+        """Store ``OnlinePlan.weights`` (n_features_in_, n_units) after a kernel ran ``n_steps``.
 
-        Parameters
-        ----------
-        weights_feature_major : ndarray, shape (n_features_in_, n_units)
-            ``OnlinePlan.weights`` after the kernel ran.
-        n_steps : int
-            Iterations (or epochs) the kernel ran.
-
-        Raises
-        ------
-        SomTrainingError
-            If the weights are not finite (the printed forms diverge).
+        Raises :class:`~som.errors.SomTrainingError` if the weights are not
+        finite (the printed forms diverge).
         """
         self.check_fitted()
         shape = (self.n_features_in_, self.n_units)

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from som._validation import check_data
-from som.errors import SomDataError
+from som.errors import SomDataError, UnlinkedUnitError
 
 #: Forward kinematics as the body-aware readout takes it: postures (m, n_joints) -> points.
 Forward = Callable[[np.ndarray], np.ndarray]
@@ -46,6 +46,8 @@ def body_readout(model: Any, X: object, forward: Forward) -> np.ndarray:
     SomDataError
         If ``X`` is not finite of the model's input dimension, or ``forward``
         returns points of the wrong shape.
+    UnlinkedUnitError
+        If a target wins an unlinked input unit and the model has ``unlinked="raise"``.
     """
     model.check_fitted()
     X = check_data(X, "X", model.input_map.n_features_in_)
@@ -67,6 +69,11 @@ def body_readout(model: Any, X: object, forward: Forward) -> np.ndarray:
         d2[~mask] = np.inf
         best = d2.argmin(axis=1)
         best = np.where(mask.any(axis=1), best, fallback[w])
+        if (best < 0).any():
+            raise UnlinkedUnitError(
+                f"{int(np.count_nonzero(best < 0))} target(s) won an input unit with no Hebbian "
+                "link; pass unlinked='nearest' to borrow the nearest linked unit's link"
+            )
         out[lo:lo + _CHUNK] = W[best]
     return out
 

@@ -12,6 +12,7 @@ from som import (
     SelfOrganizingMap,
     SomDataError,
     SomParameterError,
+    UnlinkedUnitError,
 )
 from som.readouts import (
     MODEL_READOUTS,
@@ -186,3 +187,17 @@ def test_input_checks(arm, forward):
     with pytest.raises(NotFittedError):
         body_readout(HebbianAssociation(SelfOrganizingMap(2, 2), SelfOrganizingMap(2, 2)),
                      X[:2], forward)
+
+
+def test_body_readout_raises_like_winner_on_unlinked_units(pairs, forward):
+    X, Y = pairs
+    model = HebbianAssociation(SelfOrganizingMap(6, 6, n_iterations=5),
+                               SelfOrganizingMap(6, 6, n_iterations=5), random_state=0,
+                               unlinked="raise").fit(X, Y)  # most input units never won
+    with pytest.raises(UnlinkedUnitError, match="unlinked='nearest'"):
+        body_readout(model, X, forward)
+    model.set_params(unlinked="nearest")
+    q = body_readout(model, X, forward)
+    e_body = np.linalg.norm(forward(q) - X, axis=1)
+    e_win = np.linalg.norm(forward(model.predict(X)) - X, axis=1)
+    assert (e_body <= e_win + 1e-12).all()
