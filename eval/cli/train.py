@@ -12,7 +12,7 @@ from som import PAPER_TRAINING
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``train`` sub-command."""
-    from som.readout import READOUTS
+    from som.readouts import MODEL_READOUTS
 
     p = sub.add_parser(
         "train",
@@ -29,7 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--iterations", type=int, default=PAPER_TRAINING.n_iterations,
                    help=default_help("online iterations", PAPER_TRAINING.n_iterations,
                                      "the paper's"))
-    p.add_argument("--readout", default="winner", choices=sorted(READOUTS),
+    p.add_argument("--readout", default="winner", choices=sorted(MODEL_READOUTS),
                    help="readout (default winner, the paper's)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.set_defaults(func=run)

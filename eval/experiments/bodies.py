@@ -3,7 +3,7 @@
 :func:`body_comparison` babbles a training and a test session on an
 :class:`nao_kin.bodies.ArmBody` (:func:`babbling.bodies.babble_body`), trains
 a pair, and measures the reach error (distance from the target to the end
-frame at the predicted posture) of the readouts of :mod:`eval.readouts` and of
+frame at the predicted posture) of the readouts of :mod:`som.readouts` and of
 the numerical IK baseline (:meth:`~nao_kin.bodies.ArmBody.solve_ik`; the
 Nao's analytic IK does not carry over to other arms).
 """
@@ -18,9 +18,9 @@ from babbling.bodies import babble_body
 from eval.experiments import paper
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_size, train_pair
-from eval.readouts import LocalLinearReadout, readout_postures
 from nao_kin.bodies import ArmBody
 from som import PAPER_TRAINING, TrainingConfig
+from som.readouts import LocalLinearReadout, readout_postures
 
 BODY_READOUTS = ("winner", "body", "local_linear")
 NUMERICAL_IK = "numerical IK"

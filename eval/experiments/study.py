@@ -4,7 +4,8 @@ Four comparisons per map size, each from the one seed (child seeds by numpy's
 SeedSequence):
 
 - **readouts**: one pair trained on a random-targets session, every readout
-  of :mod:`eval.readouts` on the same test targets (a separate session);
+  of :mod:`som.readouts` scored by :mod:`eval.experiments.readouts` on the
+  same test targets (a separate session);
 - **growth**: a :data:`GROWTH_FROM` pair trained for half the iterations,
   grown to the size (:mod:`som.growth`) and trained for the other half,
   against the pair from scratch with all iterations, same training samples;
@@ -33,11 +34,11 @@ from babbling import babble, occupied_voxels
 from eval.errors import EvalInputError
 from eval.experiments import paper
 from eval.experiments.bodies import NUMERICAL_IK, body_comparison
+from eval.experiments.readouts import readout_errors
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_sizes, train_pair
 from eval.io import write_json, write_text
 from eval.progress import Progress
-from eval.readouts import readout_errors
 from eval.report.study_page import findings, render, tables_markdown, write_figures
 from nao_kin import NaoModel
 from nao_kin.bodies import romeo_left_arm

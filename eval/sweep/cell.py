@@ -30,7 +30,7 @@ from eval.sweep.grid import Cell
 from nao_kin import NaoModel
 from nao_kin.files import package_version
 from som import TrainingConfig
-from som.readout import READOUTS
+from som.readouts import MODEL_READOUTS
 
 
 class CellError(EvalError):
@@ -148,7 +148,7 @@ def warm_up() -> dict:
         ``{"pid": ..., "version": ...}`` of this process.
     """
     noise_px = ObservationConfig().corner_noise_px
-    for readout in READOUTS:
+    for readout in MODEL_READOUTS:
         run_cell(Cell(map="3x3", minutes=0.1, fraction=1.0, strategy=paper.STRATEGY,
                       readout=readout, noise_px=noise_px, seed=0, iterations=200,
                       test_minutes=0.1, test_strategy=paper.STRATEGY))

@@ -70,7 +70,7 @@ def _strategy_names() -> list[str]:
 
 
 def _readout_names() -> list[str]:
-    from som.readout import READOUTS
+    from som.readouts import MODEL_READOUTS as READOUTS
 
     return sorted(READOUTS)
 
@@ -142,7 +142,7 @@ class Cell:
     strategy : str
         Babbling strategy of the training session.
     readout : str
-        Hebbian readout (:data:`som.readout.READOUTS`).
+        Hebbian readout run by the model (:data:`som.readouts.MODEL_READOUTS`).
     noise_px : float
         Marker-corner pixel noise of the camera
         (:attr:`babbling.ObservationConfig.corner_noise_px`), training and test.
