@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
+import eval.experiments.paper as paper
 from babbling.config import BabblingConfig
 from babbling.observation import Observer
 from babbling.reference import babble_frames_per_frame
 from babbling.session import babble, draw_session, n_frames_for
 from babbling.strategies import get_strategy
 from eval.bench._core import BenchRow, best_time_s
-from eval.experiments import paper
 from nao_kin import NaoModel
 
 NAME = "babbling"

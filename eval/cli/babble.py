@@ -7,8 +7,8 @@ import time
 
 import numpy as np
 
+import eval.experiments.paper as paper
 from eval.cli._options import default_help
-from eval.experiments import paper
 from eval.progress import Progress
 
 

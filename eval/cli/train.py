@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+import eval.experiments.paper as paper
 from eval.cli._options import add_dataset_option, add_map_option, default_help
-from eval.experiments import paper
 from som import PAPER_TRAINING
 
 

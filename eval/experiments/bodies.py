@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import eval.experiments.paper as paper
 from babbling.bodies import babble_body
-from eval.experiments import paper
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_size, train_pair
 from nao_kin.bodies import ArmBody

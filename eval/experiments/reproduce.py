@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
+import eval.experiments.paper as paper
 from babbling import babble
 from babbling.person import PersonConfig
 from eval.errors import EvalInputError
-from eval.experiments import paper
 from eval.experiments.pointing import run_pointing
 from eval.experiments.table1 import reach_by_model, run_table1
 from eval.experiments.table1 import write as write_table1

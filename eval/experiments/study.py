@@ -30,9 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
+import eval.experiments.paper as paper
 from babbling import babble, occupied_voxels
 from eval.errors import EvalInputError
-from eval.experiments import paper
 from eval.experiments.bodies import NUMERICAL_IK, body_comparison
 from eval.experiments.readouts import readout_errors
 from eval.experiments.stats import Summary

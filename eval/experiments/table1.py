@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from eval.experiments import paper
+import eval.experiments.paper as paper
 from eval.experiments.metrics import IK_LABEL, METRICS, Errors, ik_errors, model_errors
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_size, train_pair

@@ -21,9 +21,9 @@ import socket
 import time
 from datetime import datetime, timezone
 
+import eval.experiments.paper as paper
 from babbling import BabblingConfig, BabblingDataset, ObservationConfig, babble
 from eval.errors import EvalError
-from eval.experiments import paper
 from eval.experiments.metrics import METRICS, model_errors
 from eval.experiments.training import child_seeds, train_pair
 from eval.sweep.grid import Cell

@@ -21,9 +21,9 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+import eval.experiments.paper as paper
 from babbling import ObservationConfig
 from eval.errors import EvalInputError
-from eval.experiments import paper
 from eval.experiments.training import comma_list, map_size
 from som import PAPER_TRAINING, MapSize
 
