@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="rebuild the paper's Table 1 and pointing experiment, with the IK beside them",
         description=f"Babbles a {_DEFAULT.train_minutes:g}-minute training and a "
         f"{_DEFAULT.test_minutes:g}-minute test session, trains a model per map size on "
-        + ", ".join(f"{f:.0%}" for f in _DEFAULT.fractions).replace("%", "%%")
+        + ", ".join(f"{f:.0%}" for f in _DEFAULT.fractions)
         + " of the data, writes Table 1, runs the pointing experiment (the largest map "
         "drives the arm, the smallest is logged beside it), draws the figures and writes "
         "a report page. The defaults are the paper's.",
