@@ -1,18 +1,21 @@
 """The experiments: the measures, the paper's Table 1 and pointing experiment, and beyond.
 
+- :mod:`~eval.experiments.paper`: the paper's protocol and figures, written
+  once (session lengths, map sizes, fractions, Table 1, the pointing results);
 - :mod:`~eval.experiments.metrics`: quantization, reach and pointing errors
   of a model or the IK (:func:`model_errors`, :func:`ik_errors`);
 - :mod:`~eval.experiments.stats`: mean, SD and n (:class:`Summary`), the
   paired t-test (:class:`PairedTTest`);
-- :mod:`~eval.experiments.training`: the paper's pair of maps with Hebbian
-  links, seeded (:func:`train_pair`, :func:`child_seeds`);
+- :mod:`~eval.experiments.training`: map sizes parsed once
+  (:func:`map_size`, :func:`map_sizes`) and the paper's pair of maps with
+  Hebbian links, seeded (:func:`train_pair`, :func:`child_seeds`);
 - :mod:`~eval.experiments.table1`: Table 1 (:func:`run_table1`);
 - :mod:`~eval.experiments.pointing`: the pointing experiment (:func:`run_pointing`);
 - :mod:`~eval.experiments.reproduce`: both, the figures and the report page
   from one seed (:func:`reproduce`, ``nao-pointing reproduce``);
-- :mod:`eval.experiments.study` and :mod:`eval.experiments.bodies`: the
-  comparisons beyond the paper (``nao-pointing study``; import them from their
-  modules).
+- :mod:`~eval.experiments.readouts`, :mod:`~eval.experiments.bodies` and
+  :mod:`~eval.experiments.study`: the comparisons beyond the paper
+  (``nao-pointing study``; import them from their modules).
 """
 
 from eval.experiments.metrics import METRICS, REACH_FRAME, Errors, ik_errors, model_errors
@@ -20,7 +23,7 @@ from eval.experiments.pointing import PointingResult, run_pointing
 from eval.experiments.reproduce import ReproduceConfig, ReproduceResult, reproduce
 from eval.experiments.stats import PairedTTest, Summary
 from eval.experiments.table1 import Table1Row, run_table1
-from eval.experiments.training import child_seeds, train_pair
+from eval.experiments.training import child_seeds, map_size, map_sizes, train_pair
 
 __all__ = [
     "METRICS",
@@ -34,6 +37,8 @@ __all__ = [
     "Table1Row",
     "child_seeds",
     "ik_errors",
+    "map_size",
+    "map_sizes",
     "model_errors",
     "reproduce",
     "run_pointing",
