@@ -1,0 +1,19 @@
+"""What the experiments show: figures, the report page, Table 1 in Markdown, 3-D scenes.
+
+- :mod:`~eval.report.figures`: matplotlib figures (PNG), written atomically;
+- :mod:`~eval.report.tables`: Table 1 as Markdown (:func:`table1_markdown`);
+- :mod:`~eval.report.page`: the ``README.md`` of a reproduce run, every
+  finding built from the numbers it states (:func:`render`);
+- :mod:`~eval.report.scene`: a dataset, a model and a pointing run drawn into
+  the meshcat viewer (:func:`build_scene`, ``nao-pointing view``).
+
+This package takes results as plain values (rows, dicts, arrays) and imports
+nothing of :mod:`eval.experiments`, which calls it.
+"""
+
+from eval.report.figures import pyplot, save_figure
+from eval.report.page import render
+from eval.report.scene import build_scene
+from eval.report.tables import table1_markdown
+
+__all__ = ["build_scene", "pyplot", "render", "save_figure", "table1_markdown"]
