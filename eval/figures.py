@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from eval.io import atomic_write
-from nao_kin.viewer_scene import lattice_edges
+from nao_kin.viewer import lattice_edges
 
 #: Colours per model, the same in every figure.
 COLORS = {"target": "black", "som15": "tab:blue", "som5": "tab:orange", "ik": "tab:green"}

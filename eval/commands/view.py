@@ -132,7 +132,7 @@ def _load_dataset(path: Path):
 
 def draw_dataset(viewer, ds, animate: bool = True) -> None:
     """``X`` by time, missed frames in grey, and the session's first seconds animated."""
-    from nao_kin.viewer_scene import time_colors
+    from nao_kin.viewer import time_colors
 
     X = np.asarray(ds.X, dtype=float)
     if len(X):

@@ -17,9 +17,8 @@ import pytest
 pytest.importorskip("meshcat", reason="the viewer needs meshcat: pip install 'meshcat>=0.3.2'")
 
 from nao_kin import ArmViewer, InputError, JointLimitError, PinholeCamera, ViewerError  # noqa: E402
-from nao_kin import viewer_scene as vs  # noqa: E402
-from nao_kin.static_html import save_html, scene_commands  # noqa: E402
-from nao_kin.viewer_server import MeshcatServer  # noqa: E402
+from nao_kin.viewer import MeshcatServer, save_html, scene_commands  # noqa: E402
+from nao_kin.viewer import scene as vs  # noqa: E402
 
 ORANGE = 0xFF7200  # the URDF's arm_orange, rgba(1.0, 0.45, 0.0) as three.js takes it
 

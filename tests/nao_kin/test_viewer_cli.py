@@ -17,7 +17,7 @@ pytest.importorskip("meshcat", reason="the viewer needs meshcat: pip install 'me
 
 from eval.cli import main  # noqa: E402
 from nao_kin import NaoModel  # noqa: E402
-from nao_kin.static_html import scene_commands  # noqa: E402
+from nao_kin.viewer import scene_commands  # noqa: E402
 
 TAGS = ("som15", "som5", "ik")
 

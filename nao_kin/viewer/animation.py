@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 
-from nao_kin import viewer_scene as vs
 from nao_kin.errors import InputError
 from nao_kin.model import NaoModel
+from nao_kin.viewer import scene as vs
 
 
 def check_sequences(
@@ -89,7 +89,7 @@ def build_animation(
     Parameters
     ----------
     vis : meshcat.Visualizer
-    viz : the visualizer of :func:`nao_kin.viewer_robot.robot_visualizer`
+    viz : the visualizer of :func:`nao_kin.viewer.robot.robot_visualizer`
     nao : NaoModel
     q_arm : ndarray, shape (n_frames, 4)
     q_head : ndarray, shape (n_frames, 2)

@@ -8,9 +8,9 @@ camera's view frustum. It serves the scene live (open :attr:`ArmViewer.url`
 in a browser) and exports it as one self-contained HTML file.
 
 Scene tree (below meshcat's ``/meshcat``): the robot under ``nao``
-(:mod:`nao_kin.viewer_robot`), overlays under ``overlays/<name>``. Every drawn
+(:mod:`nao_kin.viewer.robot`), overlays under ``overlays/<name>``. Every drawn
 thing is a group node that carries its pose, its geometry in child nodes, so
-that animations play in static files too (see :mod:`nao_kin.viewer_robot`).
+that animations play in static files too (see :mod:`nao_kin.viewer.robot`).
 
 meshcat is imported when a viewer is made, not with :mod:`nao_kin`.
 """
@@ -24,19 +24,19 @@ from pathlib import Path
 
 import numpy as np
 
-from nao_kin import viewer_scene as vs
 from nao_kin.camera import PinholeCamera
 from nao_kin.errors import InputError, ViewerError
 from nao_kin.model import NaoModel
-from nao_kin.static_html import save_html
-from nao_kin.viewer_animation import (
+from nao_kin.viewer import scene as vs
+from nao_kin.viewer.animation import (
     build_animation,
     check_playback,
     check_sequences,
     empty_animation,
 )
-from nao_kin.viewer_robot import robot_visualizer
-from nao_kin.viewer_server import MeshcatServer, probe, set_timeouts
+from nao_kin.viewer.robot import robot_visualizer
+from nao_kin.viewer.server import MeshcatServer, probe, set_timeouts
+from nao_kin.viewer.static_html import save_html
 
 #: Default view: the orbit target and the camera position, torso frame, m.
 CAMERA_TARGET = (0.06, 0.10, 0.06)
@@ -236,7 +236,7 @@ class ArmViewer:
         ----------
         p : array-like, shape (n, 3) or (..., 3), m
         colors : array-like, shape (n, 3) or (3,), optional
-            RGB in [0, 1] (:func:`nao_kin.viewer_scene.time_colors` colours by
+            RGB in [0, 1] (:func:`nao_kin.viewer.scene.time_colors` colours by
             time); one green by default.
         name : str
             Overlay name; drawing under the same name replaces the cloud.
