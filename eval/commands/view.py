@@ -172,9 +172,9 @@ def draw_model(viewer, model) -> None:
     w_out = getattr(model, "output_weights_", None)
     w_out = model.output_map.weights_ if w_out is None else w_out
     viewer.lattice(w_in, model.input_map.rows, model.input_map.cols, name="input_map")
-    hands = viewer.nao.hand_position(np.asarray(w_out, dtype=float), clip=True)
+    hands = viewer.body.hand_position(np.asarray(w_out, dtype=float), clip=True)
     viewer.lattice(hands, model.output_map.rows, model.output_map.cols, name="output_map",
-                   color=OUTPUT_LATTICE_COLOR, size=0.008)
+                   color=OUTPUT_LATTICE_COLOR)
 
 
 # ----------------------------------------------------------------- pointing

@@ -1,4 +1,4 @@
-"""Posture sequences as a meshcat animation: the arm, the head's frustum, a target and its ray.
+"""Posture sequences as a meshcat animation: the body, the camera's frustum, a target and its ray.
 
 meshcat animations are keyframe tracks per scene node (position and
 quaternion, here also the ray's scale), played by the browser at ``fps``
@@ -11,13 +11,14 @@ import math
 
 import numpy as np
 
+from nao_kin.body import Body
 from nao_kin.errors import InputError
-from nao_kin.model import NaoModel
 from nao_kin.viewer import scene as vs
+from nao_kin.viewer.robot import RobotDrawing
 
 
 def check_sequences(
-    nao: NaoModel,
+    body: Body,
     q_arm_seq: object,
     q_head_seq: object | None,
     target_seq: object | None,
@@ -28,35 +29,34 @@ def check_sequences(
 
     Parameters
     ----------
-    nao : NaoModel
-    q_arm_seq : array-like, shape (n_frames, 4), rad
-    q_head_seq : array-like, shape (n_frames, 2) or (2,), rad, or None
+    body : Body
+    q_arm_seq : array-like, shape (n_frames, n_arm), rad
+    q_head_seq : array-like, shape (n_frames, n_head) or (n_head,), rad, or None
         None holds the head at ``q_head_now``.
     target_seq : array-like, shape (n_frames, 3), m, or None
-    q_head_now : ndarray, shape (2,)
+    q_head_now : ndarray, shape (n_head,)
     clip : bool
         Clamp joint angles to the limits instead of raising.
 
     Returns
     -------
-    q_arm : ndarray, shape (n_frames, 4)
-    q_head : ndarray, shape (n_frames, 2)
+    q_arm : ndarray, shape (n_frames, n_arm)
+    q_head : ndarray, shape (n_frames, n_head)
     targets : ndarray, shape (n_frames, 3), float32, or None
 
     Raises
     ------
     InputError, JointLimitError
     """
-    q_arm = nao.check_arm(q_arm_seq, clip)
+    q_arm = body.check_arm(q_arm_seq, clip)
     if q_arm.ndim != 2 or len(q_arm) == 0:
-        raise InputError(
-            f"q_arm_seq must have shape (n_frames, 4), n_frames >= 1; got {q_arm.shape}"
-        )
-    n = len(q_arm)
-    q_head = q_head_now if q_head_seq is None else nao.check_head(q_head_seq, clip)
-    if q_head.shape not in ((2,), (n, 2)):
-        raise InputError(f"q_head_seq must have shape (2,) or ({n}, 2), got {q_head.shape}")
-    q_head = np.broadcast_to(q_head, (n, 2)).copy()
+        raise InputError(f"q_arm_seq must have shape (n_frames, {body.n_arm}), n_frames >= 1; "
+                         f"got {q_arm.shape}")
+    n, k = len(q_arm), body.n_head
+    q_head = q_head_now if q_head_seq is None else body.check_head(q_head_seq, clip)
+    if q_head.shape not in ((k,), (n, k)):
+        raise InputError(f"q_head_seq must have shape ({k},) or ({n}, {k}), got {q_head.shape}")
+    q_head = np.broadcast_to(q_head, (n, k)).copy()
     targets = None if target_seq is None else vs.check_points(target_seq, "target_seq")
     if targets is not None and len(targets) != n:
         raise InputError(f"target_seq must have shape ({n}, 3), got {np.shape(target_seq)}")
@@ -76,8 +76,7 @@ def check_playback(fps: object, repetitions: object) -> tuple[float, int]:
 
 def build_animation(
     vis,
-    viz,
-    nao: NaoModel,
+    robot: RobotDrawing,
     q_arm: np.ndarray,
     q_head: np.ndarray,
     targets: np.ndarray | None,
@@ -89,10 +88,10 @@ def build_animation(
     Parameters
     ----------
     vis : meshcat.Visualizer
-    viz : the visualizer of :func:`nao_kin.viewer.robot.robot_visualizer`
-    nao : NaoModel
-    q_arm : ndarray, shape (n_frames, 4)
-    q_head : ndarray, shape (n_frames, 2)
+    robot : RobotDrawing
+        The drawn body (its :attr:`~RobotDrawing.body` gives the kinematics).
+    q_arm : ndarray, shape (n_frames, n_arm)
+    q_head : ndarray, shape (n_frames, n_head)
     targets : ndarray, shape (n_frames, 3), or None
         When given, the ``target`` group follows them and the ``ray`` group
         runs from the shoulder to them (a unit x segment, scaled).
@@ -104,17 +103,18 @@ def build_animation(
     -------
     meshcat.animation.Animation
     """
+    body = robot.body
     anim = empty_animation(fps)
-    configs = nao.full_configuration(q_arm, q_head)
-    cams = nao.camera_pose(q_head)
+    configs = body.full_configuration(q_arm, q_head)
+    cams = body.camera_pose(q_head)
     for k in range(len(q_arm)):
         frame = anim.at_frame(vis, k)
-        for path, T in viz.placements(configs[k], moving_only=True):
+        for path, T in robot.placements(configs[k], moving_only=True):
             frame[path].set_transform(T)
         frame[paths["frustum"]].set_transform(cams[k])
         if targets is not None:
             frame[paths["target"]].set_transform(vs.translation(targets[k]))
-            T, length = vs.segment_frame(nao.shoulder_position, targets[k])
+            T, length = vs.segment_frame(body.shoulder_position, targets[k])
             ray = frame[paths["ray"]]
             ray.set_transform(T)
             ray.set_property("scale", "vector3", [length, 1.0, 1.0])

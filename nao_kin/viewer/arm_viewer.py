@@ -1,32 +1,32 @@
-"""Look at the Nao in 3-D: the arm, babbling clouds, map lattices and pointing, in meshcat.
+"""Look at a body in 3-D: its arm, babbling clouds, map lattices and pointing, in meshcat.
 
-:class:`ArmViewer` draws the Nao model (torso, head with its cameras, left
-arm) from the URDF's primitive geometry with Pinocchio's
-``MeshcatVisualizer``, and adds overlays from plain arrays: point clouds,
-lattices (a map's units and grid edges), a target, a ray and the bottom
-camera's view frustum. It serves the scene live (open :attr:`ArmViewer.url`
-in a browser) and exports it as one self-contained HTML file.
+:class:`ArmViewer` draws any :class:`~nao_kin.body.Body` (the Nao by
+default) from its URDF's visual geometry (:mod:`nao_kin.viewer.robot`), in
+the body's base frame, and adds overlays from plain arrays: point clouds,
+lattices (a map's units and grid edges), a target, a ray and the camera's
+view frustum. It opens on a view that frames the body and what is drawn
+(:mod:`nao_kin.viewer.framing`) and keeps a legend of what each colour is
+(:mod:`nao_kin.viewer.legend`). It serves the scene live (open
+:attr:`ArmViewer.url` in a browser) and exports it as one self-contained
+HTML file.
 
-Scene tree (below meshcat's ``/meshcat``): the robot under ``nao``
-(:mod:`nao_kin.viewer.robot`), overlays under ``overlays/<name>``. Every drawn
-thing is a group node that carries its pose, its geometry in child nodes, so
-that animations play in static files too (see :mod:`nao_kin.viewer.robot`).
+Scene tree (below meshcat's ``/meshcat``): the robot under its body's name
+(``nao``), overlays under ``overlays/<name>``. Every drawn thing is a group
+node that carries its pose, its geometry in child nodes, so that animations
+play in static files too (see :mod:`nao_kin.viewer.robot`).
 
 meshcat is imported when a viewer is made, not with :mod:`nao_kin`.
 """
 
 from __future__ import annotations
 
-import contextlib
-import os
-import sys
-from pathlib import Path
-
 import numpy as np
 
+from nao_kin.body import Body
 from nao_kin.camera import PinholeCamera
-from nao_kin.errors import InputError, ViewerError
+from nao_kin.errors import InputError
 from nao_kin.model import NaoModel
+from nao_kin.viewer import legend as lg
 from nao_kin.viewer import scene as vs
 from nao_kin.viewer.animation import (
     build_animation,
@@ -34,31 +34,29 @@ from nao_kin.viewer.animation import (
     check_sequences,
     empty_animation,
 )
-from nao_kin.viewer.robot import robot_visualizer
-from nao_kin.viewer.server import MeshcatServer, probe, set_timeouts
-from nao_kin.viewer.static_html import save_html
+from nao_kin.viewer.canvas import Canvas
+from nao_kin.viewer.overview import Overview
+from nao_kin.viewer.robot import RobotDrawing
 
-#: Default view: the orbit target and the camera position, torso frame, m.
-CAMERA_TARGET = (0.06, 0.10, 0.06)
-CAMERA_POSITION = (0.62, 0.52, 0.34)
-#: Height of the floor grid: the bottom of the torso box, m.
-GRID_HEIGHT_M = -0.05
-#: Scene-tree root of the overlays (below meshcat's ``/meshcat``).
-OVERLAY_NODE = "overlays"
-_INSTALL_HINT = "pip install 'meshcat>=0.3.2' (it comes with pip install nao-pointing)"
+#: Default sizes as fractions of the arm's workspace (the longest side of the box
+#: around it, :attr:`Overview.size_m`; 0.30 m for the Nao): points, lattice units
+#: and the target's radius.
+POINT_SIZE = 1.0 / 200.0
+UNIT_SIZE = 1.0 / 80.0
+TARGET_RADIUS = 1.0 / 20.0
 
 
-class ArmViewer:
-    """A meshcat scene of the Nao and of arrays in its torso frame (x forward, y left, z up).
+class ArmViewer(Canvas):
+    """A meshcat scene of a body and of arrays in its base frame (x forward, y left, z up).
 
     Parameters
     ----------
-    nao : NaoModel, optional
-        The model to draw (``NaoModel.load()`` by default).
+    body : Body, optional
+        The body to draw (``NaoModel.load()`` by default).
     zmq_url : str, optional
         Connect to a running ``meshcat-server`` (e.g. ``tcp://127.0.0.1:6000``)
         instead of starting an embedded one. :meth:`close` then leaves that
-        server running.
+        server running (and its live page shows no legend; static exports do).
     open : bool
         Open :attr:`url` in the default web browser.
     timeout_s : float
@@ -66,14 +64,18 @@ class ArmViewer:
 
     Attributes
     ----------
-    nao : NaoModel
-    q_arm : ndarray, shape (4,)
+    body : Body
+    q_arm : ndarray, shape (n_arm,)
         The posture shown (rad); starts at the rest posture (zeros, clipped).
-    q_head : ndarray, shape (2,)
+    q_head : ndarray, shape (n_head,)
         The head angles shown (rad).
 
     Raises
     ------
+    InputError
+        If ``body`` is not a :class:`~nao_kin.body.Body`.
+    URDFError
+        If the body's visual geometry cannot be read.
     ViewerError
         If meshcat is not installed, the server does not start, or no server
         answers at ``zmq_url``.
@@ -83,68 +85,36 @@ class ArmViewer:
 
     def __init__(
         self,
-        nao: NaoModel | None = None,
+        body: Body | None = None,
         zmq_url: str | None = None,
         open: bool = False,
         *,
         timeout_s: float = 30.0,
     ) -> None:
-        try:
-            import meshcat
-            from meshcat.visualizer import ViewerWindow
-        except ImportError as exc:
-            raise ViewerError(f"the viewer needs meshcat ({exc}); {_INSTALL_HINT}") from None
-        if nao is not None and not isinstance(nao, NaoModel):
-            raise InputError(f"nao must be a NaoModel, got {type(nao).__name__}")
-        self._timeout_s = vs.check_positive(timeout_s, "timeout_s")
-        self.nao = NaoModel.load() if nao is None else nao
-        self._server: MeshcatServer | None = None
-        self._window = None
-        self._closed = False
+        if body is not None and not isinstance(body, Body):
+            raise InputError(f"body must be a nao_kin Body (e.g. NaoModel.load()), "
+                             f"got {type(body).__name__}")
+        timeout_s = vs.check_positive(timeout_s, "timeout_s")
+        self.body = NaoModel.load() if body is None else body
+        self._robot = RobotDrawing(self.body)
+        self.q_arm = np.clip(np.zeros(self.body.n_arm), self.body.arm_lower, self.body.arm_upper)
+        self.q_head = np.clip(np.zeros(self.body.n_head), self.body.head_lower,
+                              self.body.head_upper)
         self._animated = False
-        self.q_arm = np.clip(np.zeros(4), self.nao.arm_lower, self.nao.arm_upper)
-        self.q_head = np.zeros(2)
+        self._robot.placements(self.body.full_configuration(self.q_arm, self.q_head))
+        super().__init__(Overview(self._robot), zmq_url, timeout_s)
         try:
-            if zmq_url is None:
-                self._server = MeshcatServer(self._timeout_s)
-                zmq_url = self._server.zmq_url
-            else:
-                probe(zmq_url, self._timeout_s)
-            with contextlib.redirect_stdout(sys.stderr):  # meshcat prints the URL
-                self._window = ViewerWindow(zmq_url, start_server=False, server_args=[])
-            set_timeouts(self._window.zmq_socket, self._timeout_s)
-            self._zmq_url = zmq_url
-            self._web_url = self._window.web_url
-            self._vis = meshcat.Visualizer(window=self._window)
-            with self._talk():
-                self._viz = robot_visualizer(self.nao, self._vis)
-                self._set_up_scene()
+            with self._link.talk() as vis:
+                self._robot.draw(vis)
+            self.frustum()
+            self.show(self.q_arm, self.q_head)
+            self._ready = True
+            self._update_view()
             if open:
-                self._vis.open()
+                self._link.open_browser()
         except BaseException:
             self.close()
             raise
-
-    # ----------------------------------------------------------------- access
-    @property
-    def url(self) -> str:
-        """The page to open in a browser."""
-        return self._web_url
-
-    @property
-    def zmq_url(self) -> str:
-        """Where scene commands go (another client can draw into the same scene)."""
-        return self._zmq_url
-
-    @property
-    def server_pid(self) -> int | None:
-        """Process id of the embedded server (None when connected to another one)."""
-        return None if self._server is None else self._server.pid
-
-    @property
-    def closed(self) -> bool:
-        """True after :meth:`close`."""
-        return self._closed
 
     # ------------------------------------------------------------------ robot
     def show(self, q_arm: object, q_head: object | None = None, clip: bool = False) -> None:
@@ -152,11 +122,12 @@ class ArmViewer:
 
         Parameters
         ----------
-        q_arm : array-like, shape (4,), rad
-            ``LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll``.
-        q_head : array-like, shape (2,), rad, optional
-            ``HeadYaw, HeadPitch``; the head and its frustum keep their angles
-            when None.
+        q_arm : array-like, shape (n_arm,), rad
+            In ``body.arm_joints`` order (the Nao: ``LShoulderPitch,
+            LShoulderRoll, LElbowYaw, LElbowRoll``).
+        q_head : array-like, shape (n_head,), rad, optional
+            In ``body.head_joints`` order; the head and its frustum keep their
+            angles when None.
         clip : bool
             Clamp angles to the joint limits instead of raising.
 
@@ -164,17 +135,17 @@ class ArmViewer:
         ------
         InputError, JointLimitError
         """
-        q_arm = self._one(self.nao.check_arm(q_arm, clip), "q_arm")
+        q_arm = self._one(self.body.check_arm(q_arm, clip), "q_arm")
         if q_head is None:
             q_head = self.q_head
         else:
-            q_head = self._one(self.nao.check_head(q_head, clip), "q_head")
-        with self._talk():
+            q_head = self._one(self.body.check_head(q_head, clip), "q_head")
+        with self._link.talk() as vis:
             if self._animated:
-                self._vis.set_animation(empty_animation(), play=False)
+                vis.set_animation(empty_animation(), play=False)
                 self._animated = False
-            self._viz.display(self.nao.full_configuration(q_arm, q_head))
-            self._group("frustum").set_transform(self.nao.camera_pose(q_head))
+            self._robot.display(vis, self.body.full_configuration(q_arm, q_head))
+            self._group("frustum").set_transform(self.body.camera_pose(q_head))
         self.q_arm, self.q_head = q_arm, q_head
 
     def animate(
@@ -192,8 +163,8 @@ class ArmViewer:
 
         Parameters
         ----------
-        q_arm_seq : array-like, shape (n_frames, 4), rad
-        q_head_seq : array-like, shape (n_frames, 2) or (2,), rad, optional
+        q_arm_seq : array-like, shape (n_frames, n_arm), rad
+        q_head_seq : array-like, shape (n_frames, n_head) or (n_head,), rad, optional
             The head held at :attr:`q_head` when None.
         fps : float > 0
             Frames per second.
@@ -212,23 +183,28 @@ class ArmViewer:
         InputError, JointLimitError
         """
         q_arm, q_head, targets = check_sequences(
-            self.nao, q_arm_seq, q_head_seq, target_seq, self.q_head, clip
+            self.body, q_arm_seq, q_head_seq, target_seq, self.q_head, clip
         )
         fps, repetitions = check_playback(fps, repetitions)
         paths = {name: self._path(name) for name in ("frustum", "target", "ray")}
-        anim = build_animation(self._vis, self._viz, self.nao, q_arm, q_head, targets, paths, fps)
+        with self._link.talk() as vis:
+            anim = build_animation(vis, self._robot, q_arm, q_head, targets, paths, fps)
         if targets is not None:
             self.target(targets[0])
-            self.ray(self.nao.shoulder_position, targets[0])
-        with self._talk():
-            self._viz.display(self.nao.full_configuration(q_arm[0], q_head[0]))
-            self._vis.set_animation(anim, play=play, repetitions=repetitions)
+            self.ray(self.body.shoulder_position, targets[0])
+            self._overview.widen("target", targets)
+            self._overview.widen("ray", targets)
+            self._update_view()
+        with self._link.talk() as vis:
+            self._robot.display(vis, self.body.full_configuration(q_arm[0], q_head[0]))
+            vis.set_animation(anim, play=play, repetitions=repetitions)
         self._animated = True
         self.q_arm, self.q_head = q_arm[-1].copy(), q_head[-1].copy()
 
     # --------------------------------------------------------------- overlays
     def points(
-        self, p: object, colors: object | None = None, *, name: str = "points", size: float = 0.004
+        self, p: object, colors: object | None = None, *, name: str = "points",
+        size: float | None = None, lines: bool = False, label: str | None = None,
     ) -> None:
         """A point cloud (babbling samples), sent as one float32 object.
 
@@ -236,26 +212,28 @@ class ArmViewer:
         ----------
         p : array-like, shape (n, 3) or (..., 3), m
         colors : array-like, shape (n, 3) or (3,), optional
-            RGB in [0, 1] (:func:`nao_kin.viewer.scene.time_colors` colours by
-            time); one green by default.
+            RGB in [0, 1] (:func:`nao_kin.viewer.time_colors` colours by
+            time; the legend then shows the ramp, start to end); one green
+            by default.
         name : str
             Overlay name; drawing under the same name replaces the cloud.
-        size : float
-            Point size, m.
+        size : float, optional
+            Point size, m (by default :data:`POINT_SIZE` of the arm's
+            workspace: 1.5 mm for the Nao).
+        lines : bool
+            Also join consecutive points by a line in their colours (a
+            trajectory).
+        label : str, optional
+            The legend's text (``name`` with spaces for underscores by default).
         """
         pts = vs.check_points(p)
         rgb = vs.check_colors(colors, len(pts), vs.POINT_COLOR)
-        self._draw(name, {"cloud": vs.point_cloud(pts, rgb, size)})
+        parts = vs.cloud_parts(pts, rgb, self._size(size, POINT_SIZE, "size"), lines)
+        self._draw(name, parts, pts, lg.colors_entry(lg.label(label, name), rgb))
 
     def lattice(
-        self,
-        weights: object,
-        rows: int,
-        cols: int,
-        *,
-        name: str = "lattice",
-        color: object = vs.LATTICE_COLOR,
-        size: float = 0.012,
+        self, weights: object, rows: int, cols: int, *, name: str = "lattice",
+        color: object = vs.LATTICE_COLOR, size: float | None = None, label: str | None = None,
     ) -> None:
         """A map in hand space: its units as points and its grid edges as line segments.
 
@@ -268,156 +246,88 @@ class ArmViewer:
             Overlay name (draw several maps under several names).
         color : RGB triple in [0, 1]
             Blue by default.
-        size : float
-            Unit marker size, m.
+        size : float, optional
+            Unit marker size, m (by default :data:`UNIT_SIZE` of the arm's
+            workspace: 3.8 mm for the Nao). The grid edges are half transparent.
+        label : str, optional
+            The legend's text (``name`` with spaces for underscores by default).
         """
         units, segments = vs.lattice_segments(weights, rows, cols)
         rgb = vs.check_rgb(color)
-        parts = {"units": vs.point_cloud(units, vs.check_colors(rgb, len(units), rgb), size)}
-        if len(segments):
-            parts["edges"] = vs.line_segments(segments, rgb)
-        self._draw(name, parts)
+        parts = vs.lattice_parts(units, segments, rgb, self._size(size, UNIT_SIZE, "size"))
+        self._draw(name, parts, units, lg.swatch_entry(lg.label(label, name), rgb))
 
     def target(
-        self, p: object, *, name: str = "target", radius: float = 0.015,
-        color: object = vs.TARGET_COLOR,
+        self, p: object, *, name: str = "target", radius: float | None = None,
+        color: object = vs.TARGET_COLOR, label: str | None = None,
     ) -> None:
-        """The object to point at: a sphere at ``p`` (array-like, shape (3,), m)."""
+        """The object to point at: a sphere at ``p`` (array-like, shape (3,), m).
+
+        ``radius`` (m) is :data:`TARGET_RADIUS` of the arm's workspace by
+        default (15 mm for the Nao).
+        """
         p = vs.check_points(p, "p")
         if p.shape != (1, 3):
             raise InputError(f"p must be one point of shape (3,), got {np.shape(p)}")
-        self._draw(name, {"sphere": vs.sphere(radius, color)})
-        with self._talk():
+        entry = lg.swatch_entry(lg.label(label, name), vs.check_rgb(color))
+        sphere = vs.sphere(self._size(radius, TARGET_RADIUS, "radius"), color)
+        self._draw(name, {"sphere": sphere}, p, entry)
+        with self._link.talk():
             self._group(name).set_transform(vs.translation(p[0]))
 
-    def ray(self, a: object, b: object, *, name: str = "ray", color: object = vs.RAY_COLOR) -> None:
+    def ray(self, a: object, b: object, *, name: str = "ray", color: object = vs.RAY_COLOR,
+            label: str | None = None) -> None:
         """A line from ``a`` to ``b`` (array-like, shape (3,), m): the pointing direction."""
         T, length = vs.segment_frame(a, b)
         unit = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]], np.float32)
-        self._draw(name, {"line": vs.line_segments(unit, color)})
-        with self._talk():
+        entry = lg.swatch_entry(lg.label(label, name), vs.check_rgb(color))
+        self._draw(name, {"line": vs.line_segments(unit, color)}, np.stack([a, b]), entry)
+        with self._link.talk():
             self._group(name).set_transform(T @ np.diag([length, 1.0, 1.0, 1.0]))
 
     def frustum(
-        self, depth_m: float = 0.25, camera: PinholeCamera | None = None,
+        self, depth_m: float | None = None, camera: PinholeCamera | None = None,
         *, color: object = vs.FRUSTUM_COLOR,
     ) -> None:
-        """The head camera's view frustum, to ``depth_m``; it moves with the head.
+        """The camera's view frustum, to ``depth_m``; it moves with the head.
 
         Parameters
         ----------
-        depth_m : float > 0
-            Distance of the far rectangle, m.
+        depth_m : float > 0, optional
+            Distance of the far rectangle, m; by default the camera's
+            distance to the centre of the arm's workspace at the rest
+            posture of the head (the frustum ends where the arm works).
         camera : PinholeCamera, optional
-            ``PinholeCamera.nao_bottom()`` by default.
+            The body's camera (``body.camera``) by default.
         """
-        camera = PinholeCamera.nao_bottom() if camera is None else camera
+        camera = self.body.camera if camera is None else camera
         if not isinstance(camera, PinholeCamera):
             raise InputError(f"camera must be a PinholeCamera, got {type(camera).__name__}")
+        if depth_m is None:
+            eye = self.body.camera_pose(self.q_head)[:3, 3]
+            depth_m = float(np.linalg.norm(self._overview.workspace_centre - eye))
         lines = vs.line_segments(vs.frustum_segments(camera, depth_m), color)
-        self._draw("frustum", {"lines": lines})
-        with self._talk():
-            self._group("frustum").set_transform(self.nao.camera_pose(self.q_head))
+        entry = lg.swatch_entry("camera's view", vs.check_rgb(color))
+        self._draw("frustum", {"lines": lines}, None, entry)
+        with self._link.talk():
+            self._group("frustum").set_transform(self.body.camera_pose(self.q_head))
 
-    def remove(self, name: str) -> None:
-        """Delete an overlay (``points``, ``lattice``, ``target``, ``ray``, ``frustum``, ...)."""
-        with self._talk():
-            self._group(vs.check_name(name)).delete()
-
-    def camera(
-        self, position: object = CAMERA_POSITION, target: object = CAMERA_TARGET
-    ) -> None:
-        """Look from ``position`` at ``target`` (array-like, shape (3,), m, torso frame).
-
-        Set through the scene tree: the orbit target is the origin of
-        ``/Cameras/default``, the camera object sits below it (meshcat 0.3.2
-        lacks the call Pinocchio's ``setCameraPosition`` uses).
-        """
-        offset = vs.meshcat_camera_offset(position, target)
-        with self._talk():
-            self._vis["/Cameras/default"].set_transform(vs.translation(target))
-            self._vis["/Cameras/default/rotated/<object>"].set_property("position", offset)
-
-    # ----------------------------------------------------------------- export
-    def static_html(self) -> str:
-        """The scene as meshcat's self-contained HTML (scripts inline; opens offline)."""
-        with self._talk():
-            return self._vis.static_html()
-
-    def save_static(self, path: str | os.PathLike) -> Path:
-        """Write :meth:`static_html` to ``path`` atomically (temporary file, then rename).
-
-        Raises
-        ------
-        ViewerError
-            If the folder does not exist or cannot be written.
-        """
-        return save_html(path, self.static_html())
-
-    # ---------------------------------------------------------------- closing
-    def close(self) -> None:
-        """Disconnect and stop the embedded server (reaped: no process is left). Idempotent."""
-        self._closed = True
-        if self._window is not None:
-            self._window.zmq_socket.close(linger=0)
-        if self._server is not None:
-            self._server.stop()
-
+    # --------------------------------------------------------------- the rest
     def __enter__(self) -> ArmViewer:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
     def __repr__(self) -> str:
-        state = "closed" if self._closed else self.url
-        return f"ArmViewer({state})"
+        state = "closed" if self.closed else self.url
+        return f"ArmViewer({self.body.name}, {state})"
 
-    # -------------------------------------------------------------- internals
-    def _set_up_scene(self) -> None:
-        self._viz.setBackgroundColor("gray")
-        self._vis["/Axes"].set_property("visible", False)
-        self._vis["/Grid"].set_property("position", [0.0, 0.0, GRID_HEIGHT_M])
-        self.camera()
-        self.frustum()
-        self.show(self.q_arm, self.q_head)
-
-    def _path(self, name: str) -> str:
-        return f"{OVERLAY_NODE}/{name}"
-
-    def _group(self, name: str):
-        return self._vis[self._path(name)]
-
-    def _draw(self, name: str, parts: dict) -> None:
-        """Replace overlay ``name`` by ``parts`` (child: object, or (geometry, material))."""
-        group = self._group(vs.check_name(name))
-        with self._talk():
-            group.delete()
-            for child, obj in parts.items():
-                node = group[child]
-                if isinstance(obj, tuple):
-                    node.set_object(*obj)
-                else:
-                    node.set_object(obj)
-
-    @contextlib.contextmanager
-    def _talk(self):
-        """Turn a closed viewer and the server's silence into ViewerError."""
-        if self._closed:
-            raise ViewerError("this viewer is closed; make a new ArmViewer")
-        import zmq
-
-        try:
-            yield
-        except zmq.ZMQError as exc:
-            raise ViewerError(
-                f"the meshcat server at {self._zmq_url} did not answer ({exc}); "
-                "it may have stopped: make a new ArmViewer"
-            ) from None
+    def _size(self, size: object, fraction: float, name: str) -> float:
+        """``size`` (m), checked, or ``fraction`` of the arm's workspace when None."""
+        if size is None:
+            return fraction * self._overview.size_m
+        return vs.check_positive(size, name)
 
     @staticmethod
     def _one(q: np.ndarray, name: str) -> np.ndarray:
         if q.ndim != 1:
             raise InputError(f"{name} must be one posture, got shape {q.shape}; use animate()")
         return q.copy()
-

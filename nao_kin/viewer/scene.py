@@ -1,4 +1,4 @@
-"""The viewer's overlays from plain arrays: point clouds, lattice edges, rays, the camera frustum.
+"""The viewer's overlays from plain arrays: point clouds, paths, lattice edges, rays, the frustum.
 
 The checks and geometry are numpy and run at the boundary; the last few
 functions wrap the arrays as meshcat objects (meshcat imported there, not
@@ -24,6 +24,8 @@ LATTICE_COLOR = (0.10, 0.30, 1.00)
 TARGET_COLOR = (0.85, 0.05, 0.10)
 RAY_COLOR = (0.75, 0.00, 0.75)
 FRUSTUM_COLOR = (0.20, 0.20, 0.20)
+#: Opacity of a lattice's grid edges (they recede behind the units).
+EDGE_OPACITY = 0.5
 #: Ends of the ramp of :func:`time_colors` (early samples teal, late ones yellow).
 TIME_RAMP = ((0.00, 0.55, 0.55), (1.00, 0.85, 0.00))
 
@@ -227,30 +229,6 @@ def frustum_segments(camera: PinholeCamera, depth_m: float) -> np.ndarray:
     return np.concatenate([ends, rim]).astype(np.float32)
 
 
-def meshcat_camera_offset(position: object, target: object) -> list[float]:
-    """Where to put meshcat's camera object, relative to the orbit target.
-
-    meshcat's default camera sits at ``/Cameras/default/rotated/<object>``; the
-    ``rotated`` node turns three.js's y-up into the scene's z-up, so a torso
-    offset ``(dx, dy, dz)`` is the camera position ``(dx, dz, -dy)`` there.
-
-    Parameters
-    ----------
-    position, target : array-like, shape (3,), m, torso frame
-
-    Returns
-    -------
-    list of 3 floats
-    """
-    p, t = as_array(position, (3,), "position"), as_array(target, (3,), "target")
-    if p.shape != (3,) or t.shape != (3,):
-        raise InputError("position and target must each have shape (3,)")
-    d = p - t
-    if np.linalg.norm(d) < 1e-6:
-        raise InputError("the camera position and its target coincide; move one")
-    return [float(d[0]), float(d[2]), float(-d[1])]
-
-
 def check_positive(x: object, name: str) -> float:
     """``x`` as a positive finite float (sizes, radii, depths)."""
     if isinstance(x, bool) or not isinstance(x, (int, float)) or not (math.isfinite(x) and x > 0):
@@ -277,12 +255,50 @@ def point_cloud(points: np.ndarray, colors: np.ndarray, size: float):
     return mg.PointCloud(points.T, colors.T, size=check_positive(size, "size"))
 
 
-def line_segments(segments: np.ndarray, color: object):
+def line_segments(segments: np.ndarray, color: object, opacity: float = 1.0):
     """A meshcat ``LineSegments`` object: ``segments`` (2 * n, 3) in pairs, one colour."""
     import meshcat.geometry as mg
 
     geometry = mg.PointsGeometry(np.asarray(segments, np.float32).T)
-    return mg.LineSegments(geometry, mg.LineBasicMaterial(color=rgb_int(color)))
+    if opacity < 1.0:
+        material = mg.LineBasicMaterial(color=rgb_int(color), transparent=True, opacity=opacity)
+    else:
+        material = mg.LineBasicMaterial(color=rgb_int(color))
+    return mg.LineSegments(geometry, material)
+
+
+def line_strip(points: np.ndarray, colors: np.ndarray):
+    """A meshcat ``Line`` through float32 ``points`` (n, 3) in order, coloured per point."""
+    import meshcat.geometry as mg
+
+    geometry = mg.PointsGeometry(points.T, colors.T)
+    return mg.Line(geometry, mg.LineBasicMaterial(vertexColors=True))
+
+
+def cloud_parts(points: np.ndarray, colors: np.ndarray, size: float, lines: bool) -> dict:
+    """A point cloud's scene parts: ``cloud``, and with ``lines`` its ``path`` through the points.
+
+    Parameters
+    ----------
+    points, colors : ndarray, shape (n, 3), float32 (see :func:`check_points`, :func:`check_colors`)
+    size : float
+        Point size, m.
+    lines : bool
+    """
+    if not isinstance(lines, bool):
+        raise InputError(f"lines must be True or False, got {lines!r}")
+    parts = {"cloud": point_cloud(points, colors, size)}
+    if lines and len(points) > 1:
+        parts["path"] = line_strip(points, colors)
+    return parts
+
+
+def lattice_parts(units: np.ndarray, segments: np.ndarray, rgb: np.ndarray, size: float) -> dict:
+    """A lattice's scene parts (:func:`lattice_segments`): its ``units`` and grid ``edges``."""
+    parts = {"units": point_cloud(units, check_colors(rgb, len(units), rgb), size)}
+    if len(segments):
+        parts["edges"] = line_segments(segments, rgb, EDGE_OPACITY)
+    return parts
 
 
 def sphere(radius: float, color: object):

@@ -10,6 +10,11 @@ also when this process is killed outright (SIGKILL), which no handler sees.
 The child's stdout and stderr go to a temporary log file (never an unread
 pipe, which would block a long-lived server once full); the two address
 lines meshcat prints at start-up are read from it.
+
+Given ``index_html``, the server answers the page address (``/static/``)
+with that page instead of meshcat's own ``index.html`` (the viewer serves
+meshcat's page with its legend script, :func:`meshcat_page`); every other
+file is meshcat's.
 """
 
 from __future__ import annotations
@@ -20,19 +25,38 @@ import sys
 import tempfile
 import time
 import weakref
+from pathlib import Path
 
 from nao_kin.errors import InputError, ViewerError
 
-#: Run in the child: the stdin watchdog, then meshcat's server main loop.
-_LAUNCHER = """\
+#: Run in the child: the stdin watchdog, (the page,) then meshcat's server main loop.
+_WATCHDOG = """\
 import os, sys, threading
 def _watch():
     sys.stdin.buffer.read()
     os._exit(0)
 threading.Thread(target=_watch, daemon=True).start()
-from meshcat.servers.zmqserver import main
-main()
+import tornado.web
+from meshcat.servers import zmqserver
 """
+_PAGE = """\
+PAGE = %r
+class _Page(zmqserver.StaticFileHandlerNoCache):
+    def get(self, path, include_body=True):
+        if path not in ("", zmqserver.VIEWER_HTML):
+            return super().get(path, include_body)
+        self.set_extra_headers(path)
+        self.set_header("Content-Type", "text/html; charset=UTF-8")
+        self.finish(PAGE if include_body else None)
+def _make_app(self):
+    return tornado.web.Application([
+        (r"/static/(.*)", _Page, {"path": zmqserver.VIEWER_ROOT,
+                                  "default_filename": zmqserver.VIEWER_HTML}),
+        (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
+    ])
+zmqserver.ZMQWebSocketBridge.make_app = _make_app
+"""
+_MAIN = "zmqserver.main()\n"
 _ZMQ_LINE = re.compile(r"^zmq_url=(\S+)$", re.MULTILINE)
 _WEB_LINE = re.compile(r"^web_url=(\S+)$", re.MULTILINE)
 
@@ -44,6 +68,8 @@ class MeshcatServer:
     ----------
     timeout_s : float
         How long to wait for the server to report its addresses.
+    index_html : str, optional
+        The page to serve at :attr:`web_url` (meshcat's ``index.html`` by default).
 
     Attributes
     ----------
@@ -61,10 +87,13 @@ class MeshcatServer:
         message carries the end of its log.
     """
 
-    def __init__(self, timeout_s: float = 30.0) -> None:
+    def __init__(self, timeout_s: float = 30.0, index_html: str | None = None) -> None:
+        if index_html is not None and not isinstance(index_html, str):
+            raise InputError(f"index_html must be a str (a page), got {type(index_html).__name__}")
+        launcher = _WATCHDOG + ("" if index_html is None else _PAGE % index_html) + _MAIN
         self._log = tempfile.TemporaryFile(prefix="meshcat-server-", suffix=".log")
         self._proc = subprocess.Popen(
-            [sys.executable, "-u", "-c", _LAUNCHER],
+            [sys.executable, "-u", "-c", launcher],
             stdin=subprocess.PIPE,
             stdout=self._log,
             stderr=subprocess.STDOUT,
@@ -131,6 +160,13 @@ def _stop_process(proc: subprocess.Popen, log, timeout_s: float) -> None:
         proc.stdin.close()
     if not log.closed:
         log.close()
+
+
+def meshcat_page() -> str:
+    """meshcat's own ``index.html``, the page its server shows at ``/static/``."""
+    from meshcat.servers import zmqserver
+
+    return (Path(zmqserver.VIEWER_ROOT) / zmqserver.VIEWER_HTML).read_text(encoding="utf-8")
 
 
 def probe(zmq_url: object, timeout_s: float) -> None:

@@ -20,7 +20,7 @@ from nao_kin import ArmViewer, InputError, JointLimitError, PinholeCamera, Viewe
 from nao_kin.viewer import MeshcatServer, save_html, scene_commands  # noqa: E402
 from nao_kin.viewer import scene as vs  # noqa: E402
 
-ORANGE = 0xFF7200  # the URDF's arm_orange, rgba(1.0, 0.45, 0.0) as three.js takes it
+ORANGE = 0xFF7300  # the URDF's arm_orange, rgba(1.0, 0.45, 0.0): 0.45 * 255 = 114.75 rounds to 0x73
 
 
 def pid_alive(pid: int) -> bool:
@@ -86,14 +86,14 @@ def test_show_places_the_hand_where_fk_puts_it(viewer):
     q = np.array([0.3, 0.6, -0.8, -1.0])
     viewer.show(q, [0.2, 0.1])
     T = matrix(last(commands(viewer), "set_transform", "/meshcat/nao/visuals/LHand_0"))
-    np.testing.assert_allclose(T[:3, 3], viewer.nao.hand_position(q), atol=1e-9)
+    np.testing.assert_allclose(T[:3, 3], viewer.body.hand_position(q), atol=1e-9)
     np.testing.assert_allclose(viewer.q_arm, q)
     cam = matrix(last(commands(viewer), "set_transform", "/meshcat/overlays/frustum"))
-    np.testing.assert_allclose(cam, viewer.nao.camera_pose([0.2, 0.1]), atol=1e-9)
+    np.testing.assert_allclose(cam, viewer.body.camera_pose([0.2, 0.1]), atol=1e-9)
 
 
 def test_animation_tracks_follow_fk(viewer):
-    nao = viewer.nao
+    nao = viewer.body
     q = np.linspace([1.2, 0.1, 0.0, -0.2], [-0.9, 1.0, -1.0, -1.2], 12)
     targets = np.linspace([0.25, 0.05, 0.0], [0.1, 0.3, 0.25], 12)
     viewer.animate(q, [0.0, 0.2], fps=24, target_seq=targets, repetitions=2)
@@ -355,8 +355,8 @@ def test_bad_input_raises_nao_kin_errors(viewer, method, args, kwargs, error, ma
 
 
 def test_bad_constructor_and_output_arguments(viewer, tmp_path):
-    with pytest.raises(InputError, match="NaoModel"):
-        ArmViewer(nao="nao")
+    with pytest.raises(InputError, match="Body"):
+        ArmViewer(body="nao")
     with pytest.raises(InputError, match="timeout_s"):
         ArmViewer(timeout_s=-1)
     with pytest.raises(ViewerError, match="does not exist"):
