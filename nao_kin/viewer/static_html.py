@@ -2,22 +2,22 @@
 
 meshcat's static export inlines its JavaScript and the scene's commands
 (msgpack, base64-encoded in ``data:`` URLs), so the file opens offline in any
-browser. :func:`save_html` writes it to a temporary file in the same folder
-and renames it into place: an interrupted write leaves the old file or none,
-never half a page. :func:`scene_commands` decodes the commands again, to
-check what a file holds without a browser.
+browser. :func:`save_html` writes it with :func:`nao_kin.files.atomic_write`
+(a temporary file beside it, renamed into place, with the umask's mode): an
+interrupted write leaves the old file or none, never half a page.
+:func:`scene_commands` decodes the commands again, to check what a file
+holds without a browser.
 """
 
 from __future__ import annotations
 
 import base64
-import contextlib
 import os
 import re
-import tempfile
 from pathlib import Path
 
 from nao_kin.errors import ViewerError
+from nao_kin.files import atomic_write
 
 _COMMAND = re.compile(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)')
 
@@ -33,22 +33,11 @@ def save_html(path: str | os.PathLike, html: str) -> Path:
     path = Path(path)
     if not path.parent.is_dir():
         raise ViewerError(f"folder {str(path.parent)!r} does not exist; create it first")
-    tmp = None
+    data = html.encode("utf-8")
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a page is for sharing
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(html)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
+        return atomic_write(path, lambda f: f.write(data))
     except OSError as exc:
-        _unlink_quietly(tmp)
         raise ViewerError(f"cannot write {str(path)!r}: {exc}") from None
-    except BaseException:
-        _unlink_quietly(tmp)
-        raise
-    return path
 
 
 def scene_commands(html: str) -> list[dict]:
@@ -69,15 +58,3 @@ def scene_commands(html: str) -> list[dict]:
     import umsgpack  # meshcat's own dependency
 
     return [umsgpack.unpackb(base64.b64decode(m)) for m in _COMMAND.findall(html)]
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def _unlink_quietly(path: str | None) -> None:
-    if path is not None:
-        with contextlib.suppress(OSError):
-            os.unlink(path)
