@@ -41,17 +41,16 @@ from meshcat.servers import zmqserver
 """
 _PAGE = """\
 PAGE = %r
-class _Page(zmqserver.StaticFileHandlerNoCache):
-    def get(self, path, include_body=True):
-        if path not in ("", zmqserver.VIEWER_HTML):
-            return super().get(path, include_body)
-        self.set_extra_headers(path)
+class _Page(tornado.web.RequestHandler):
+    def get(self):
+        self.set_header("Cache-Control", "no-store, no-cache, must-revalidate, max-age=0")
         self.set_header("Content-Type", "text/html; charset=UTF-8")
-        self.finish(PAGE if include_body else None)
+        self.finish(PAGE)
 def _make_app(self):
     return tornado.web.Application([
-        (r"/static/(.*)", _Page, {"path": zmqserver.VIEWER_ROOT,
-                                  "default_filename": zmqserver.VIEWER_HTML}),
+        (r"/static/(?:index\\.html)?", _Page),
+        (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache,
+         {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}),
         (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
     ])
 zmqserver.ZMQWebSocketBridge.make_app = _make_app

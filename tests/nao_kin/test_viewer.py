@@ -60,6 +60,13 @@ def ext_array(ext, dtype=np.float32) -> np.ndarray:
     return np.frombuffer(ext.data, dtype=dtype)
 
 
+def current_umask() -> int:
+    """The process umask, read in a child process (reading it here would mean setting it)."""
+    out = subprocess.run([sys.executable, "-c", "import os; m = os.umask(0); print(m)"],
+                         capture_output=True, text=True, check=True)
+    return int(out.stdout)
+
+
 @pytest.fixture(scope="module")
 def viewer():
     from nao_kin import NaoModel
@@ -80,6 +87,9 @@ def test_robot_drawn_from_urdf_primitives_with_materials(viewer):
     bicep = last(cmds, "set_object", "/meshcat/nao/visuals/LBicep_0/shape")["object"]
     assert bicep["geometries"][0]["type"] == "CylinderGeometry"
     assert bicep["materials"][0]["color"] == ORANGE
+    # three.js cylinders run along y, the URDF's along z: the shape node turns them
+    turn = matrix(last(cmds, "set_transform", "/meshcat/nao/visuals/LBicep_0/shape"))
+    np.testing.assert_allclose(turn @ [0, 1, 0, 0], [0, 0, 1, 0], atol=1e-12)
 
 
 def test_show_places_the_hand_where_fk_puts_it(viewer):
@@ -227,6 +237,8 @@ def test_save_static_is_atomic_and_self_contained(viewer, tmp_path, monkeypatch)
     assert "src=" not in html.split("<script>")[0]  # no external script
     assert [p.name for p in tmp_path.iterdir()] == ["scene.html"]
 
+    assert (out.stat().st_mode & 0o777) == 0o666 & ~current_umask()  # the umask's mode
+
     def fail(*args):
         raise OSError("disk full")
 
@@ -344,6 +356,10 @@ BAD_CALLS = [
     ("frustum", (-0.1,), {}, InputError, "depth_m"),
     ("frustum", (0.2, "bottom"), {}, InputError, "PinholeCamera"),
     ("camera", ([0.1, 0.1, 0.1], [0.1, 0.1, 0.1]), {}, InputError, "coincide"),
+    ("points", (np.zeros((5, 3)),), {"lines": 1}, InputError, "lines"),
+    ("points", (np.zeros((5, 3)),), {"label": ""}, InputError, "label"),
+    ("lattice", (np.zeros((4, 3)), 2, 2), {"size": 0.0}, InputError, "size"),
+    ("target", ([0.1, 0.1, 0.1],), {"radius": -0.01}, InputError, "radius"),
 ]
 
 

@@ -4,8 +4,17 @@ Chromium renders WebGL in software here (SwiftShader, through
 ``--enable-unsafe-swiftshader``; ``--use-gl=swiftshader`` gives a blank
 page). The screenshot is read back and its pixels are classified by hue, so
 shading (darker, or whitened by highlights) keeps a colour in its class.
+
+The first picture (the Nao, a babbling cloud and a lattice, as the viewer
+opens) is compared with the same page stripped of everything under
+``/meshcat`` (the robot and the overlays; background, camera and legend
+stay): the pixels that differ are the body and the data, and must fill a
+fair share of the picture, centred. The stripped page without its legend
+script shows where the legend is.
 """
 
+import base64
+import re
 import shutil
 import subprocess
 import tempfile
@@ -19,7 +28,8 @@ pytest.importorskip("meshcat", reason="the viewer needs meshcat: pip install 'me
 from matplotlib.colors import rgb_to_hsv  # noqa: E402
 from matplotlib.image import imread  # noqa: E402
 
-from nao_kin import ArmViewer  # noqa: E402
+from nao_kin import ArmViewer, NaoModel  # noqa: E402
+from nao_kin.viewer import legend, time_colors  # noqa: E402
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = pytest.mark.skipif(
@@ -36,17 +46,27 @@ ARM_UP = [-1.0, 1.0, -0.5, -0.6]
 ARM_DOWN = [1.4, 0.2, 0.0, -0.2]
 
 
-def screenshot(html: Path, png: Path) -> np.ndarray:
-    """Render ``html`` with headless Chromium; the picture as RGB floats, shape (768, 1024, 3)."""
+#: A page's scene commands, as meshcat's static export writes each.
+COMMAND = re.compile(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]*)"\)'
+                     r'\s*\.then\([^;]*;')
+
+
+def chromium(html: Path, *args: str) -> subprocess.CompletedProcess:
+    """Run headless Chromium on ``html`` with a fresh profile; ``args`` say what to produce."""
     with tempfile.TemporaryDirectory(prefix="chromium-profile-") as profile:
         cmd = [
             CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
             "--no-first-run", "--disable-background-networking", "--disable-component-update",
             "--disable-sync", "--disable-dev-shm-usage", "--enable-unsafe-swiftshader",
             f"--user-data-dir={profile}", "--window-size=1024,768",
-            "--virtual-time-budget=10000", f"--screenshot={png}", f"file://{html}",
+            "--virtual-time-budget=10000", *args, f"file://{html}",
         ]
-        done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+
+
+def screenshot(html: Path, png: Path) -> np.ndarray:
+    """Render ``html`` with headless Chromium; the picture as RGB floats, shape (768, 1024, 3)."""
+    done = chromium(html, f"--screenshot={png}")
     assert png.is_file(), f"chromium wrote no screenshot (status {done.returncode}):\n" + \
         done.stderr[-2000:]
     img = imread(png)[..., :3]
@@ -110,3 +130,81 @@ def test_animation_plays_in_the_static_page(renders):
     end = centroid(colour_mask(renders["animated"], ORANGE))
     # down -> up in half a second: after the page's ten seconds it rests on the last frame
     assert np.linalg.norm(end - up) < 0.2 * np.linalg.norm(end - down)
+
+
+# ------------------------------------------------------------ first picture
+def without_meshcat_nodes(html: str) -> str:
+    """``html`` without the commands under ``/meshcat``: the stage (background, camera, legend)."""
+    import umsgpack
+
+    def keep(match: re.Match) -> str:
+        cmd = umsgpack.unpackb(base64.b64decode(match.group(1)))
+        return "" if cmd["path"].startswith("/meshcat") else match.group(0)
+
+    return COMMAND.sub(keep, html)
+
+
+def changed(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pixels where two renders differ (any channel by more than 0.05)."""
+    return (np.abs(a - b) > 0.05).any(axis=-1)
+
+
+def box(mask: np.ndarray) -> tuple[int, int, int, int]:
+    """(x0, y0, x1, y1), the bounding box of the True pixels."""
+    ys, xs = np.nonzero(mask)
+    return xs.min(), ys.min(), xs.max(), ys.max()
+
+
+@pytest.fixture(scope="module")
+def first_picture(tmp_path_factory):
+    """The Nao with a babbling-like cloud (by time) and an ordered 10x10 lattice, as it opens."""
+    out = tmp_path_factory.mktemp("first")
+    nao = NaoModel.load()
+    rng = np.random.default_rng(5)
+    lo, hi = nao.babbling_ranges_rad[:, 0], nao.babbling_ranges_rad[:, 1]
+    steps = rng.normal(0.0, 0.04, (3000, 4)).cumsum(axis=0)  # a random walk, folded into range
+    q = lo + (hi - lo) * np.abs(((steps / (hi - lo)) % 2.0) - 1.0)
+    grid = np.stack(np.meshgrid(np.linspace(lo[0], hi[0], 10), np.linspace(lo[1], hi[1], 10),
+                                indexing="ij"), axis=-1).reshape(-1, 2)
+    units = nao.hand_position(np.column_stack([grid, np.full((100, 2), [0.9, -0.8])]))
+    with ArmViewer(nao) as v:
+        v.points(nao.marker_position(q), time_colors(len(q)), name="babbling")
+        v.lattice(units, 10, 10)
+        html = v.static_html()
+    pages = {"scene": html, "stage": without_meshcat_nodes(html)}
+    pages["bare"] = pages["stage"].replace(legend.SCRIPT, "")
+    shots = {}
+    for name, text in pages.items():
+        path = out / f"{name}.html"
+        path.write_text(text)
+        shots[name] = screenshot(path, path.with_suffix(".png"))
+    dom = chromium(out / "stage.html", "--dump-dom").stdout
+    return shots, dom
+
+
+def test_the_body_and_the_data_fill_the_first_picture(first_picture):
+    shots, _ = first_picture
+    drawn = changed(shots["scene"], shots["stage"])
+    h, w = drawn.shape
+    x0, y0, x1, y1 = box(drawn)
+    assert (x1 - x0) >= 0.3 * w and (y1 - y0) >= 0.3 * h, f"too small: {(x0, y0, x1, y1)}"
+    assert abs((x0 + x1) / 2 - w / 2) < 0.15 * w and abs((y0 + y1) / 2 - h / 2) < 0.15 * h, \
+        f"off-centre: {(x0, y0, x1, y1)}"
+    assert drawn.mean() > 0.1, "the body and the data cover too little of the picture"
+    img = shots["scene"]
+    assert colour_mask(img, ORANGE).sum() > 300, "the arm's orange is missing"
+    assert colour_mask(img, BLUE).sum() > 100, "the lattice's blue is missing"
+    assert colour_mask(img, (45.0, 65.0), min_sat=0.5).sum() > 50, "the late (yellow) samples"
+    assert colour_mask(img, (170.0, 195.0), min_sat=0.5).sum() > 50, "the early (teal) samples"
+
+
+def test_the_first_picture_has_its_legend(first_picture):
+    shots, dom = first_picture
+    box_drawn = changed(shots["stage"], shots["bare"])
+    h, w = box_drawn.shape
+    assert box_drawn.sum() > 2000, "no legend box on the page"
+    x0, y0, x1, y1 = box(box_drawn)
+    assert x1 < 0.35 * w and y1 < 0.35 * h, f"the legend is not in the top left: {(x0, y0, x1, y1)}"
+    assert 'id="nao-legend"' in dom
+    for text in ("robot (nao)", "camera's view", "babbling", "start", "end", "lattice"):
+        assert f">{text}<" in dom.replace("&#39;", "'"), text
