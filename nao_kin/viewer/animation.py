@@ -14,7 +14,7 @@ import numpy as np
 from nao_kin.body import Body
 from nao_kin.errors import InputError
 from nao_kin.viewer import scene as vs
-from nao_kin.viewer.robot import RobotDrawing
+from nao_kin.viewer.robot import RobotDrawing, camera_pose, check_head
 
 
 def check_sequences(
@@ -53,7 +53,7 @@ def check_sequences(
         raise InputError(f"q_arm_seq must have shape (n_frames, {body.n_arm}), n_frames >= 1; "
                          f"got {q_arm.shape}")
     n, k = len(q_arm), body.n_head
-    q_head = q_head_now if q_head_seq is None else body.check_head(q_head_seq, clip)
+    q_head = q_head_now if q_head_seq is None else check_head(body, q_head_seq, clip)
     if q_head.shape not in ((k,), (n, k)):
         raise InputError(f"q_head_seq must have shape ({k},) or ({n}, {k}), got {q_head.shape}")
     q_head = np.broadcast_to(q_head, (n, k)).copy()
@@ -106,7 +106,7 @@ def build_animation(
     body = robot.body
     anim = empty_animation(fps)
     configs = body.full_configuration(q_arm, q_head)
-    cams = body.camera_pose(q_head)
+    cams = camera_pose(body, q_head)
     for k in range(len(q_arm)):
         frame = anim.at_frame(vis, k)
         for path, T in robot.placements(configs[k], moving_only=True):

@@ -36,7 +36,7 @@ from nao_kin.viewer.animation import (
 )
 from nao_kin.viewer.canvas import Canvas
 from nao_kin.viewer.overview import Overview
-from nao_kin.viewer.robot import RobotDrawing
+from nao_kin.viewer.robot import RobotDrawing, camera_pose, check_head
 
 #: Default sizes as fractions of the arm's workspace (the longest side of the box
 #: around it, :attr:`Overview.size_m`; 0.30 m for the Nao): points, lattice units
@@ -107,7 +107,7 @@ class ArmViewer(Canvas):
             with self._link.talk() as vis:
                 self._robot.draw(vis)
             self.frustum()
-            self.show(self.q_arm, self.q_head)
+            self.show(self.q_arm)
             self._ready = True
             self._update_view()
             if open:
@@ -139,13 +139,13 @@ class ArmViewer(Canvas):
         if q_head is None:
             q_head = self.q_head
         else:
-            q_head = self._one(self.body.check_head(q_head, clip), "q_head")
+            q_head = self._one(check_head(self.body, q_head, clip), "q_head")
         with self._link.talk() as vis:
             if self._animated:
                 vis.set_animation(empty_animation(), play=False)
                 self._animated = False
             self._robot.display(vis, self.body.full_configuration(q_arm, q_head))
-            self._group("frustum").set_transform(self.body.camera_pose(q_head))
+            self._group("frustum").set_transform(camera_pose(self.body, q_head))
         self.q_arm, self.q_head = q_arm, q_head
 
     def animate(
@@ -304,13 +304,13 @@ class ArmViewer(Canvas):
         if not isinstance(camera, PinholeCamera):
             raise InputError(f"camera must be a PinholeCamera, got {type(camera).__name__}")
         if depth_m is None:
-            eye = self.body.camera_pose(self.q_head)[:3, 3]
+            eye = camera_pose(self.body, self.q_head)[:3, 3]
             depth_m = float(np.linalg.norm(self._overview.workspace_centre - eye))
         lines = vs.line_segments(vs.frustum_segments(camera, depth_m), color)
         entry = lg.swatch_entry("camera's view", vs.check_rgb(color))
         self._draw("frustum", {"lines": lines}, None, entry)
         with self._link.talk():
-            self._group("frustum").set_transform(self.body.camera_pose(self.q_head))
+            self._group("frustum").set_transform(camera_pose(self.body, self.q_head))
 
     # --------------------------------------------------------------- the rest
     def __enter__(self) -> ArmViewer:

@@ -112,15 +112,19 @@ def colors_entry(label: str, colors: np.ndarray) -> dict:
     """The entry for per-point colours ``colors`` (shape (n, 3), RGB in [0, 1]).
 
     One colour: a swatch. Colours that run linearly along the points from
-    the first to the last (:func:`nao_kin.viewer.time_colors`): a ramp.
-    Otherwise up to :data:`MAX_SWATCHES` swatches of the commonest colours.
+    the first to the last (:func:`nao_kin.viewer.time_colors`; checked at up
+    to 1,000 points): a ramp. Otherwise up to :data:`MAX_SWATCHES` swatches
+    of the commonest colours (among up to 10,000 points).
     """
     c = np.asarray(colors, dtype=float).reshape(-1, 3)
-    if len(c) > 2:
-        line = np.linspace(c[0], c[-1], len(c))
-        if np.abs(c - line).max() < 2e-3 and np.abs(c[-1] - c[0]).max() > 1e-3:
+    n = len(c)
+    if n > 2:  # checked at up to 1,000 points spread along the cloud
+        k = np.unique(np.linspace(0, n - 1, min(n, 1000)).round().astype(np.int64))
+        line = c[0] + (k / (n - 1))[:, None] * (c[-1] - c[0])
+        if np.abs(c[k] - line).max() < 2e-3 and np.abs(c[-1] - c[0]).max() > 1e-3:
             return ramp_entry(label, c[0], c[-1])
-    unique, counts = np.unique(np.round(c, 3), axis=0, return_counts=True)
+    sample = c[:: -(-n // 10_000)]  # the commonest colours of up to 10,000 points
+    unique, counts = np.unique(np.round(sample, 3), axis=0, return_counts=True)
     return swatch_entry(label, unique[np.argsort(-counts, kind="stable")][:MAX_SWATCHES])
 
 

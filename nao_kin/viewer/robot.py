@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from nao_kin.body import Body
-from nao_kin.errors import URDFError
+from nao_kin.errors import InputError, URDFError
 from nao_kin.viewer import scene as vs
 
 #: The child of each geometry's group that holds its (main) shape.
@@ -144,6 +144,32 @@ def geometry_parts(geometry_object) -> dict[str, tuple[object, np.ndarray]]:
             f"capsules, cones and {'/'.join(MESH_FORMATS)} meshes"
         )
     return {child: (geom, scale @ T) for child, (geom, T) in parts.items()}
+
+
+def check_head(body: Body, q_head: object, clip: bool) -> np.ndarray:
+    """``body.check_head(q_head, clip)``; a body with a fixed camera takes no head angles.
+
+    Raises
+    ------
+    InputError, JointLimitError
+    """
+    if not body.has_head:
+        raise InputError(f"body {body.name!r} has a fixed camera and no head joints; "
+                         "leave the head angles out (None)")
+    return body.check_head(q_head, clip)
+
+
+def camera_pose(body: Body, q_head: np.ndarray) -> np.ndarray:
+    """``T_base_cam`` at checked head angles ``q_head`` (..., n_head): ``(..., 4, 4)``.
+
+    A fixed camera's pose is the end of its chain (no joints), repeated.
+    """
+    if body.has_head:
+        return body.camera_pose(q_head)
+    chain = body.chain(body.camera_frame)
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = chain.end_R, chain.end_t
+    return np.broadcast_to(T, np.shape(q_head)[:-1] + (4, 4)).copy()
 
 
 def material(rgba: object):

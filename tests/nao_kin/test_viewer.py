@@ -151,6 +151,21 @@ def test_points_arrive_as_one_float32_cloud(viewer):
     assert not [c for c in commands(viewer) if c["path"].startswith("/meshcat/overlays/points")]
 
 
+def test_points_can_be_joined_into_a_trajectory(viewer):
+    p = np.random.default_rng(5).uniform(0.0, 0.3, (50, 3))
+    viewer.points(p, vs.time_colors(50), name="walk")
+    assert "/meshcat/overlays/walk/path" not in {c["path"] for c in commands(viewer)}  # off
+    viewer.points(p, vs.time_colors(50), name="walk", lines=True)
+    path = last(commands(viewer), "set_object", "/meshcat/overlays/walk/path")["object"]
+    assert path["object"]["type"] == "Line" and path["materials"][0]["vertexColors"]
+    attrs = path["geometries"][0]["data"]["attributes"]
+    np.testing.assert_array_equal(ext_array(attrs["position"]["array"]).reshape(-1, 3),
+                                  p.astype(np.float32))  # in time order
+    np.testing.assert_array_equal(ext_array(attrs["color"]["array"]).reshape(-1, 3),
+                                  vs.time_colors(50))
+    viewer.remove("walk")
+
+
 def test_lattice_units_and_grid_edges(viewer):
     rows, cols = 3, 4
     w = np.random.default_rng(1).uniform(0.0, 0.3, (rows * cols, 3))

@@ -19,7 +19,7 @@ pytest.importorskip("meshcat", reason="the viewer needs meshcat: pip install 'me
 import coal  # noqa: E402
 import pinocchio as pin  # noqa: E402
 
-from nao_kin import ArmViewer, PinholeCamera, URDFError  # noqa: E402
+from nao_kin import ArmViewer, InputError, NaoModel, PinholeCamera, URDFError  # noqa: E402
 from nao_kin.body import Body  # noqa: E402
 from nao_kin.chain import SerialChain  # noqa: E402
 from nao_kin.viewer import scene_commands  # noqa: E402
@@ -131,6 +131,26 @@ def test_romeo_is_drawn_from_its_meshes_where_pinocchio_puts_them():
 def test_meshes_outside_the_package_dirs_are_an_urdf_error():
     with pytest.raises(URDFError, match="visual geometry"):
         ArmViewer(romeo_body(package_dirs=()))
+
+
+def test_a_body_with_a_fixed_camera_is_drawn_without_head_angles():
+    nao = NaoModel.load()
+    fixed = SerialChain.from_model(nao.model, (), "CameraBottom_optical_frame")  # head at 0
+    fields = {f.name: getattr(nao, f.name) for f in dataclasses.fields(Body)}
+    fields.update(name="nao_fixed_camera", head_joints=(), head_lower=np.zeros(0),
+                  head_upper=np.zeros(0), _chains={**nao._chains, nao.camera_frame: fixed})
+    body = DrawnBody(**fields)
+    q = np.linspace([0.2, 0.3, -0.5, -0.8], [0.5, 0.3, -0.5, -0.8], 5)
+    with ArmViewer(body) as viewer:
+        viewer.animate(q, target_seq=np.full((5, 3), 0.2))
+        with pytest.raises(InputError, match="fixed camera"):
+            viewer.show(q[0], [0.0, 0.0])
+        viewer.show(q[0])
+        cmds = scene_commands(viewer.static_html())
+    assert viewer.q_head.shape == (0,)
+    frustum = [c for c in cmds if c["type"] == "set_transform"
+               and c["path"] == "/meshcat/overlays/frustum"][-1]
+    np.testing.assert_allclose(matrix(frustum), nao.camera_pose([0.0, 0.0]), atol=1e-12)
 
 
 # ------------------------------------------------------------------ meshes
