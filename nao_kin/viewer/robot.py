@@ -231,7 +231,7 @@ class RobotDrawing:
         self._moving = np.array([g.parentJoint != 0 for g in self.visual.geometryObjects])
 
     def draw(self, vis) -> None:
-        """Send every geometry to the meshcat visualizer ``vis`` (once, at the neutral pose)."""
+        """Send every geometry to the meshcat visualizer ``vis`` (once), posed as last computed."""
         for path, g in zip(self.paths, self.visual.geometryObjects, strict=True):
             look = material(g.meshColor)
             for child, (geometry, T) in geometry_parts(g).items():
