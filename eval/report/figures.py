@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from eval.io import atomic_write
-from nao_kin.viewer_scene import lattice_edges
+from nao_kin.viewer import lattice_edges
 
 #: Colours of the maps' models, largest first, the same in every figure; then the target's
 #: and the IK baseline's.

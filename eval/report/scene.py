@@ -62,7 +62,7 @@ def build_scene(viewer, dataset: Path | None, model: Path | None, pointing: Path
 
 def draw_dataset(viewer, ds, animate: bool = True) -> None:
     """``X`` by time, missed frames in grey, and the session's first seconds animated."""
-    from nao_kin.viewer_scene import time_colors
+    from nao_kin.viewer import time_colors
 
     X = np.asarray(ds.X, dtype=float)
     if len(X):
@@ -86,9 +86,9 @@ def draw_model(viewer, model) -> None:
     """The input map (hand space) and the output map's postures through FK, as lattices."""
     viewer.lattice(model.input_weights_, model.input_map.rows, model.input_map.cols,
                    name="input_map")
-    hands = viewer.nao.hand_position(np.asarray(model.output_weights_, dtype=float), clip=True)
+    hands = viewer.body.hand_position(np.asarray(model.output_weights_, dtype=float), clip=True)
     viewer.lattice(hands, model.output_map.rows, model.output_map.cols, name="output_map",
-                   color=OUTPUT_LATTICE_COLOR, size=0.008)
+                   color=OUTPUT_LATTICE_COLOR)
 
 
 def pointing_tags(columns) -> tuple[str, ...]:

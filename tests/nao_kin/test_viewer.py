@@ -17,11 +17,10 @@ import pytest
 pytest.importorskip("meshcat", reason="the viewer needs meshcat: pip install 'meshcat>=0.3.2'")
 
 from nao_kin import ArmViewer, InputError, JointLimitError, PinholeCamera, ViewerError  # noqa: E402
-from nao_kin import viewer_scene as vs  # noqa: E402
-from nao_kin.static_html import save_html, scene_commands  # noqa: E402
-from nao_kin.viewer_server import MeshcatServer  # noqa: E402
+from nao_kin.viewer import MeshcatServer, save_html, scene_commands  # noqa: E402
+from nao_kin.viewer import scene as vs  # noqa: E402
 
-ORANGE = 0xFF7200  # the URDF's arm_orange, rgba(1.0, 0.45, 0.0) as three.js takes it
+ORANGE = 0xFF7300  # the URDF's arm_orange, rgba(1.0, 0.45, 0.0): 0.45 * 255 = 114.75 rounds to 0x73
 
 
 def pid_alive(pid: int) -> bool:
@@ -61,6 +60,13 @@ def ext_array(ext, dtype=np.float32) -> np.ndarray:
     return np.frombuffer(ext.data, dtype=dtype)
 
 
+def current_umask() -> int:
+    """The process umask, read in a child process (reading it here would mean setting it)."""
+    out = subprocess.run([sys.executable, "-c", "import os; m = os.umask(0); print(m)"],
+                         capture_output=True, text=True, check=True)
+    return int(out.stdout)
+
+
 @pytest.fixture(scope="module")
 def viewer():
     from nao_kin import NaoModel
@@ -81,20 +87,23 @@ def test_robot_drawn_from_urdf_primitives_with_materials(viewer):
     bicep = last(cmds, "set_object", "/meshcat/nao/visuals/LBicep_0/shape")["object"]
     assert bicep["geometries"][0]["type"] == "CylinderGeometry"
     assert bicep["materials"][0]["color"] == ORANGE
+    # three.js cylinders run along y, the URDF's along z: the shape node turns them
+    turn = matrix(last(cmds, "set_transform", "/meshcat/nao/visuals/LBicep_0/shape"))
+    np.testing.assert_allclose(turn @ [0, 1, 0, 0], [0, 0, 1, 0], atol=1e-12)
 
 
 def test_show_places_the_hand_where_fk_puts_it(viewer):
     q = np.array([0.3, 0.6, -0.8, -1.0])
     viewer.show(q, [0.2, 0.1])
     T = matrix(last(commands(viewer), "set_transform", "/meshcat/nao/visuals/LHand_0"))
-    np.testing.assert_allclose(T[:3, 3], viewer.nao.hand_position(q), atol=1e-9)
+    np.testing.assert_allclose(T[:3, 3], viewer.body.hand_position(q), atol=1e-9)
     np.testing.assert_allclose(viewer.q_arm, q)
     cam = matrix(last(commands(viewer), "set_transform", "/meshcat/overlays/frustum"))
-    np.testing.assert_allclose(cam, viewer.nao.camera_pose([0.2, 0.1]), atol=1e-9)
+    np.testing.assert_allclose(cam, viewer.body.camera_pose([0.2, 0.1]), atol=1e-9)
 
 
 def test_animation_tracks_follow_fk(viewer):
-    nao = viewer.nao
+    nao = viewer.body
     q = np.linspace([1.2, 0.1, 0.0, -0.2], [-0.9, 1.0, -1.0, -1.2], 12)
     targets = np.linspace([0.25, 0.05, 0.0], [0.1, 0.3, 0.25], 12)
     viewer.animate(q, [0.0, 0.2], fps=24, target_seq=targets, repetitions=2)
@@ -140,6 +149,21 @@ def test_points_arrive_as_one_float32_cloud(viewer):
     np.testing.assert_array_equal(ext_array(attrs["color"]["array"]).reshape(-1, 3), colors)
     viewer.remove("points")
     assert not [c for c in commands(viewer) if c["path"].startswith("/meshcat/overlays/points")]
+
+
+def test_points_can_be_joined_into_a_trajectory(viewer):
+    p = np.random.default_rng(5).uniform(0.0, 0.3, (50, 3))
+    viewer.points(p, vs.time_colors(50), name="walk")
+    assert "/meshcat/overlays/walk/path" not in {c["path"] for c in commands(viewer)}  # off
+    viewer.points(p, vs.time_colors(50), name="walk", lines=True)
+    path = last(commands(viewer), "set_object", "/meshcat/overlays/walk/path")["object"]
+    assert path["object"]["type"] == "Line" and path["materials"][0]["vertexColors"]
+    attrs = path["geometries"][0]["data"]["attributes"]
+    np.testing.assert_array_equal(ext_array(attrs["position"]["array"]).reshape(-1, 3),
+                                  p.astype(np.float32))  # in time order
+    np.testing.assert_array_equal(ext_array(attrs["color"]["array"]).reshape(-1, 3),
+                                  vs.time_colors(50))
+    viewer.remove("walk")
 
 
 def test_lattice_units_and_grid_edges(viewer):
@@ -227,6 +251,8 @@ def test_save_static_is_atomic_and_self_contained(viewer, tmp_path, monkeypatch)
     assert html.lstrip().startswith("<!DOCTYPE html>") and "MeshCat.Viewer" in html
     assert "src=" not in html.split("<script>")[0]  # no external script
     assert [p.name for p in tmp_path.iterdir()] == ["scene.html"]
+
+    assert (out.stat().st_mode & 0o777) == 0o666 & ~current_umask()  # the umask's mode
 
     def fail(*args):
         raise OSError("disk full")
@@ -345,6 +371,10 @@ BAD_CALLS = [
     ("frustum", (-0.1,), {}, InputError, "depth_m"),
     ("frustum", (0.2, "bottom"), {}, InputError, "PinholeCamera"),
     ("camera", ([0.1, 0.1, 0.1], [0.1, 0.1, 0.1]), {}, InputError, "coincide"),
+    ("points", (np.zeros((5, 3)),), {"lines": 1}, InputError, "lines"),
+    ("points", (np.zeros((5, 3)),), {"label": ""}, InputError, "label"),
+    ("lattice", (np.zeros((4, 3)), 2, 2), {"size": 0.0}, InputError, "size"),
+    ("target", ([0.1, 0.1, 0.1],), {"radius": -0.01}, InputError, "radius"),
 ]
 
 
@@ -356,8 +386,8 @@ def test_bad_input_raises_nao_kin_errors(viewer, method, args, kwargs, error, ma
 
 
 def test_bad_constructor_and_output_arguments(viewer, tmp_path):
-    with pytest.raises(InputError, match="NaoModel"):
-        ArmViewer(nao="nao")
+    with pytest.raises(InputError, match="Body"):
+        ArmViewer(body="nao")
     with pytest.raises(InputError, match="timeout_s"):
         ArmViewer(timeout_s=-1)
     with pytest.raises(ViewerError, match="does not exist"):
