@@ -5,6 +5,8 @@ Batched forward kinematics, the pinhole camera, head gaze, the meshcat viewer
 torso frame (x forward, y left, z up), SI units.
 """
 
+from nao_kin.bodies import UrdfBody, available_bodies, get_body
+from nao_kin.body import Body
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
 from nao_kin.errors import InputError, JointLimitError, NaoKinError, URDFError, ViewerError
@@ -18,6 +20,7 @@ from nao_kin.viewer import ArmViewer
 __all__ = [
     "ARM_JOINTS",
     "ArmViewer",
+    "Body",
     "HEAD_JOINTS",
     "IKResult",
     "InputError",
@@ -27,8 +30,11 @@ __all__ = [
     "PinholeCamera",
     "SerialChain",
     "URDFError",
+    "UrdfBody",
     "ViewerError",
+    "available_bodies",
     "default_urdf_path",
+    "get_body",
     "invert_pose",
     "pointing_angle_deg",
     "solve_ik",

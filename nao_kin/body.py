@@ -16,6 +16,7 @@ Conventions: postures ``q_arm`` are ``(..., n_arm)`` in :attr:`arm_joints`
 order, head angles ``q_head`` ``(..., n_head)`` in :attr:`head_joints` order
 (rad); points ``(..., 3)`` in the base frame (m); poses ``(..., 4, 4)``.
 Joints of the model that are neither arm nor head joints are held at 0.
+The built-in bodies are in :mod:`nao_kin.bodies` (``get_body(name)``).
 """
 
 from __future__ import annotations
@@ -57,7 +58,8 @@ class Body(ABC):
     babbling_ranges_rad : ndarray, shape (n_arm, 2)
         The default babbling sub-ranges of the limits, ``[low, high]`` per joint.
     head_joints : tuple of str
-        Pan then tilt joint moving the camera (empty: a fixed camera).
+        The two joints moving the camera, root to tip: pan then tilt on most
+        heads (Talos tilts first); empty for a fixed camera.
     head_lower, head_upper : ndarray, shape (n_head,)
     hand_frame, marker_frame, camera_frame : str
         The hand point, the tracked point (its +z the marker's normal where
@@ -74,7 +76,7 @@ class Body(ABC):
     """
 
     name: str
-    model: pin.Model
+    model: pin.Model = field(repr=False)
     urdf_path: Path
     package_dirs: tuple[Path, ...]
     base_frame: str

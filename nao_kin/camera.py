@@ -1,4 +1,4 @@
-"""The pinhole camera model of the Nao's head cameras.
+"""The pinhole camera model of the bodies' head cameras (the Nao's by default).
 
 Pixel coordinates ``(u, v)`` are continuous: the image spans ``[0, width)``
 by ``[0, height)``, ``u`` to the right and ``v`` down, so the centre of pixel
@@ -66,8 +66,26 @@ class PinholeCamera:
             raise InputError(
                 f"the Nao camera delivers {NAO_RESOLUTIONS}, not {width}x{height}"
             )
-        fx = 0.5 * width / math.tan(math.radians(NAO_HFOV_DEG) / 2)
-        fy = 0.5 * height / math.tan(math.radians(NAO_VFOV_DEG) / 2)
+        return cls.from_fov(width, height, NAO_HFOV_DEG, NAO_VFOV_DEG)
+
+    @classmethod
+    def from_fov(cls, width: int, height: int, hfov_deg: float,
+                 vfov_deg: float) -> PinholeCamera:
+        """A camera of ``width x height`` px with the given full fields of view (degrees).
+
+        Focal lengths ``fx = (width / 2) / tan(hfov / 2)`` (likewise ``fy``),
+        the principal point at the image centre.
+
+        Raises
+        ------
+        InputError
+            If a field of view is not in (0, 180) degrees.
+        """
+        for name, fov in (("hfov_deg", hfov_deg), ("vfov_deg", vfov_deg)):
+            if not (isinstance(fov, (int, float)) and 0 < fov < 180):
+                raise InputError(f"{name} must be in (0, 180) degrees, got {fov!r}")
+        fx = 0.5 * width / math.tan(math.radians(hfov_deg) / 2)
+        fy = 0.5 * height / math.tan(math.radians(vfov_deg) / 2)
         return cls(width, height, fx, fy, width / 2.0, height / 2.0)
 
     def resized(self, width: int, height: int) -> PinholeCamera:

@@ -186,7 +186,7 @@ class SerialChain:
         R = np.broadcast_to(self.end_R, (n, 3, 3))
         p = np.broadcast_to(self.end_t, (n, 3))
         for j in range(self.n_joints - 1, -1, -1):
-            M = self.fixed_R[j] @ _rotations(self.axes[j], flat[:, j])  # (n, 3, 3)
+            M = self.fixed_R[j] @ axis_rotations(self.axes[j], flat[:, j])  # (n, 3, 3)
             p = self.fixed_t[j] + (M @ p[:, :, None])[:, :, 0]
             R = M @ R
         out = np.zeros((n, 4, 4))
@@ -196,7 +196,7 @@ class SerialChain:
         return out.reshape(q.shape[:-1] + (4, 4))
 
 
-def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+def axis_rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     """Rotation matrices about a unit ``axis`` (3,) by ``angle`` (n,), shape (n, 3, 3).
 
     Rodrigues: ``cos(q) I + sin(q) [a]x + (1 - cos(q)) a a^T``.
@@ -206,3 +206,38 @@ def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     a0, a1, a2 = axis
     K = np.array([[0.0, -a2, a1], [a2, 0.0, -a0], [-a1, a0, 0.0]])
     return c * np.eye(3) + s * K + (1.0 - c) * np.outer(axis, axis)
+
+
+def joint_origins_axes(
+    chain: SerialChain, q: np.ndarray, rotation=None
+) -> tuple[list, list, np.ndarray]:
+    """Each active joint's origin and axis in the root frame, and the end point.
+
+    Parameters
+    ----------
+    chain : SerialChain
+    q : ndarray, shape (k,) or (n, k), rad
+    rotation : callable, optional
+        ``rotation(axis, angle) -> (3, 3) or (n, 3, 3)``; :func:`axis_rotations`
+        by default (batches need it).
+
+    Returns
+    -------
+    origins, axes : list of k ndarrays, each shape (3,) or (n, 3)
+    p : ndarray, shape (3,) or (n, 3), m
+        The end frame's origin.
+    """
+    rotation = axis_rotations if rotation is None else rotation
+    if q.ndim == 1:
+        R, t = np.eye(3), np.zeros(3)
+    else:
+        R, t = np.broadcast_to(np.eye(3), (q.shape[0], 3, 3)), np.zeros((q.shape[0], 3))
+    origins, axes = [], []
+    for k in range(chain.n_joints):
+        t = t + R @ chain.fixed_t[k]
+        R = R @ chain.fixed_R[k]
+        origins.append(t)
+        axes.append(R @ chain.axes[k])
+        R = R @ rotation(chain.axes[k], q[..., k])
+    return origins, axes, t + R @ chain.end_t
+

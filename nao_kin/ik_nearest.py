@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_kin.chain import SerialChain
+from nao_kin.chain import SerialChain, joint_origins_axes
 from nao_kin.ik_geometry import ArmGeometry
 
 #: How many seed postures (those with hands nearest the target) start the search.
@@ -39,21 +39,16 @@ def hand_jacobian(chain: SerialChain, q_arm: np.ndarray) -> tuple[np.ndarray, np
     J : ndarray, shape (3, 4), m/rad
         ``J[:, k] = z_k x (p - o_k)``, joint ``k``'s axis and origin in the torso frame.
     """
-    R = np.eye(3)
-    t = np.zeros(3)
-    origins, axes = [], []
-    for k in range(chain.n_joints):
-        t = t + R @ chain.fixed_t[k]
-        R = R @ chain.fixed_R[k]
-        a = chain.axes[k]
-        origins.append(t)
-        axes.append(R @ a)
-        c, s = np.cos(q_arm[k]), np.sin(q_arm[k])
-        K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
-        R = R @ (np.eye(3) + s * K + (1.0 - c) * (K @ K))
-    p = t + R @ chain.end_t
+    origins, axes, p = joint_origins_axes(chain, q_arm, _rotation)
     J = np.cross(np.array(axes), p - np.array(origins)).T
     return p, J
+
+
+def _rotation(a: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation by ``angle`` about the unit axis ``a``: ``I + s K + (1 - c) K^2``."""
+    c, s = np.cos(angle), np.sin(angle)
+    K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
 
 
 def nearest_postures(

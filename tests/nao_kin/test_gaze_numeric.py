@@ -21,6 +21,10 @@ def points_in_front(chain, lower, upper, rng, n):
     return q_head, T[:, :3, 3] + rng.uniform(0.1, 2.0, (n, 1)) * T[:, :3, 2]
 
 
+#: The skewed head's limits (rad).
+SKEWED_LOWER, SKEWED_UPPER = np.array([-1.5, -0.6]), np.array([1.5, 0.6])
+
+
 def skewed_head(nao):
     """The Nao's head with the axes 3 cm apart and tilted, the camera off both axes."""
     chain = nao.chain(nao.camera_frame)
@@ -55,22 +59,20 @@ def test_numeric_flags_points_the_limits_keep_off_axis(nao):
 
 def test_numeric_centres_on_a_head_whose_axes_do_not_meet(nao):
     chain = skewed_head(nao)
-    lower, upper = np.array([-1.5, -0.6]), np.array([1.5, 0.6])
-    rng = np.random.default_rng(1)
-    _, p = points_in_front(chain, lower, upper, rng, 3000)
-    q, clipped = look_at_numeric(chain, lower, upper, p)
+    _, p = points_in_front(chain, SKEWED_LOWER, SKEWED_UPPER, np.random.default_rng(1), 3000)
+    q, clipped = look_at_numeric(chain, SKEWED_LOWER, SKEWED_UPPER, p)
     assert not clipped.any()
     assert off_axis_rad(chain.poses(q), p).max() < 1e-6
-    assert ((q >= lower) & (q <= upper)).all()
+    assert ((q >= SKEWED_LOWER) & (q <= SKEWED_UPPER)).all()
 
 
 def test_start_from_the_last_angles_gives_the_same_answer(nao):
     chain = skewed_head(nao)
-    lower, upper = np.array([-1.5, -0.6]), np.array([1.5, 0.6])
-    rng = np.random.default_rng(2)
-    q_head, p = points_in_front(chain, lower, upper, rng, 500)
-    q_from_zero, _ = look_at_numeric(chain, lower, upper, p)
-    q_from_near, _ = look_at_numeric(chain, lower, upper, p, q_start=q_head + 0.05)
+    q_head, p = points_in_front(chain, SKEWED_LOWER, SKEWED_UPPER, np.random.default_rng(2),
+                                500)
+    q_from_zero, _ = look_at_numeric(chain, SKEWED_LOWER, SKEWED_UPPER, p)
+    q_from_near, _ = look_at_numeric(chain, SKEWED_LOWER, SKEWED_UPPER, p,
+                                     q_start=q_head + 0.05)
     np.testing.assert_allclose(q_from_near, q_from_zero, atol=1e-8)
 
 
@@ -84,9 +86,9 @@ def test_scalar_kernels_match_the_chain(nao):
         np.testing.assert_allclose(R, T[:3, :3], atol=1e-14)
         np.testing.assert_allclose(t, T[:3, 3], atol=1e-14)
     p = T[:3, 3] + 0.8 * T[:3, 2]
-    lower, upper = np.array([-1.5, -0.6]), np.array([1.5, 0.6])
     yaw, pitch, clipped = look_at_chain(*p, chain.fixed_R, chain.fixed_t, chain.axes,
-                                        chain.end_R, chain.end_t, lower, upper, 0.0, 0.0)
+                                        chain.end_R, chain.end_t, SKEWED_LOWER, SKEWED_UPPER,
+                                        0.0, 0.0)
     assert not clipped
     np.testing.assert_allclose([yaw, pitch], [-1.2, 0.5], atol=1e-8)
 
