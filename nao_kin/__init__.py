@@ -10,10 +10,9 @@ from nao_kin.body import Body
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
 from nao_kin.errors import InputError, JointLimitError, NaoKinError, URDFError, ViewerError
-from nao_kin.ik import IKResult, solve_ik
+from nao_kin.ik import IKResult, pointing_angle_deg, solve_ik
 from nao_kin.model import ARM_JOINTS, HEAD_JOINTS, NaoModel
 from nao_kin.paths import default_urdf_path
-from nao_kin.pointing import pointing_angle_deg
 from nao_kin.transforms import invert_pose, transform_points
 from nao_kin.viewer import ArmViewer
 

@@ -133,8 +133,8 @@ class NaoModel(Body):
 
     def solve_ik(self, p_base: object, q_preferred: object | None = None,
                  frame: str | None = None):
-        """The analytic IK, :func:`nao_kin.ik.solve_ik` (hand frame by default)."""
-        from nao_kin.ik import solve_ik
+        """The analytic IK, :func:`nao_kin.ik.analytic.solve_ik` (hand frame by default)."""
+        from nao_kin.ik.analytic import solve_ik  # the IK imports this module
 
         return solve_ik(self, p_base, q_preferred, frame=self.hand_frame if frame is None
                         else frame)

@@ -7,7 +7,7 @@ base frame (the root->base transform, every joint at 0, composed into each
 chain's first placement). Joints the spec does not name are held at 0, which
 must lie within their limits. :meth:`UrdfBody.look_at` is the numerical gaze
 (:mod:`nao_kin.gaze.numeric`), :meth:`UrdfBody.solve_ik` the numerical IK
-(:mod:`nao_kin.ik_numerical`).
+(:mod:`nao_kin.ik.numerical`).
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.gaze.numeric import look_at_numeric
+from nao_kin.ik.numerical import solve_ik_numerical
 from nao_kin.loading import build_model, joint_limits
 
 
@@ -118,15 +119,13 @@ class UrdfBody(Body):
 
     def solve_ik(self, p_base: object, q_preferred: object | None = None,
                  frame: str | None = None):
-        """Numerical IK, :func:`nao_kin.ik_numerical.solve_ik_numerical` (hand frame by default).
+        """Numerical IK, :func:`nao_kin.ik.numerical.solve_ik_numerical` (hand frame by default).
 
         Returns
         -------
         nao_kin.ik.IKResult
             Statuses ``"reached"``, ``"pointing"`` or ``"nearest"`` as the Nao's.
         """
-        from nao_kin.ik_numerical import solve_ik_numerical
-
         return solve_ik_numerical(self, p_base, q_preferred, frame)
 
 

@@ -4,9 +4,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from nao_kin import InputError, invert_pose, transform_points
+from nao_kin import InputError, invert_pose, pointing_angle_deg, solve_ik, transform_points
 from nao_kin.bodies import available_bodies, get_body, visibility_fraction
 from nao_kin.bodies.registry import SPECS
+from nao_kin.ik import reachable
 
 BODIES = available_bodies()
 
@@ -144,3 +145,25 @@ def test_ik_points_at_targets_out_of_reach(body):
     assert (along >= np.linalg.norm(body.hand_position(q_arm) - body.shoulder_position, axis=1)
             - 1e-6).all()
     assert ((result.q >= body.arm_lower) & (result.q <= body.arm_upper)).all()
+
+
+def test_package_level_ik_and_pointing_angle_work_for_every_body(body):
+    q_arm, _ = random_postures(body, 50, 8)
+    p = body.hand_position(q_arm)
+    result = solve_ik(body, p)
+    assert (result.status == "reached").all() and reachable(body, p).all()
+    assert pointing_angle_deg(body, result.q, p).max() < 1e-3
+    u = p - body.shoulder_position
+    far = body.shoulder_position + 4.0 * u / np.linalg.norm(u, axis=1, keepdims=True)
+    pointed = solve_ik(body, far)
+    assert not reachable(body, far).any()
+    on_ray = pointed.status == "pointing"
+    assert on_ray.all()
+    assert pointing_angle_deg(body, pointed.q, far)[on_ray].max() < 1e-3
+
+
+def test_package_level_ik_refuses_what_is_not_a_body():
+    with pytest.raises(InputError, match="Body"):
+        solve_ik("romeo", [0.3, 0.2, 0.0])
+    with pytest.raises(InputError, match="Body"):
+        pointing_angle_deg(None, [0.0] * 4, [0.3, 0.2, 0.0])

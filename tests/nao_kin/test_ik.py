@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 
 from nao_kin import InputError, JointLimitError, NaoKinError, URDFError, solve_ik
 from nao_kin.ik import NEAREST, POINTING, REACHED, REST_POSTURE, IKResult, reachable
-from nao_kin.ik_geometry import arm_geometry
-from nao_kin.ik_search import solve_batch
+from nao_kin.ik.geometry import arm_geometry
+from nao_kin.ik.search import solve_batch
 
 EXACT_M = 1e-9
 

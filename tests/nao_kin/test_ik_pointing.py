@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from nao_kin import InputError, JointLimitError, pointing_angle_deg, solve_ik
 from nao_kin.ik import NEAREST, POINTING, REACHED, reachable
-from nao_kin.ik_geometry import arm_geometry
+from nao_kin.ik.geometry import arm_geometry
 
 ON_RAY_DEG = 0.01
 

@@ -1,7 +1,7 @@
 """The search over a target's swivel circle for the nearest in-limit posture (numba).
 
 For each target the in-limit solutions form arcs of the swivel circle
-(:mod:`nao_kin.ik_swivel`). :func:`solve_batch` picks, for each target, the
+(:mod:`nao_kin.ik.swivel`). :func:`solve_batch` picks, for each target, the
 one closest to the preferred posture, ``min |q - q_pref|^2`` over the
 in-limit arcs:
 
@@ -15,21 +15,21 @@ in-limit arcs:
    keeping the in-limit side); otherwise bounded Brent minimization of
    ``cost + penalty * violation``, which hands over to the same end search as
    soon as it meets a cheaper posture outside the limits
-   (:func:`nao_kin.ik_refine.minimize_cost`); then the local maxima of the
+   (:func:`nao_kin.ik.refine.minimize_cost`); then the local maxima of the
    margin just outside the limits that are cheaper are explored for arcs
    shorter than the grid step (:func:`_next_maximum`,
-   :func:`nao_kin.ik_refine.explore`);
+   :func:`nao_kin.ik.refine.explore`);
 3. when no grid posture is in limits, every arc is shorter than the grid step
    (targets on the workspace's boundary, e.g. made by postures with two or
    three joints on limits, where the arc is one point): a finer grid, then
    every crossing of a joint with a limit between two of its samples
    (:func:`_explore_crossings`) and the margin's local maxima, accepting
-   postures within :data:`~nao_kin.ik_refine.FEASIBLE_TOL_RAD` of the limits
+   postures within :data:`~nao_kin.ik.refine.FEASIBLE_TOL_RAD` of the limits
    (clamped onto them).
 
-The local searches are in :mod:`nao_kin.ik_refine`; :func:`solve_batch` also
-follows pointing rays (:mod:`nao_kin.pointing`). How the kernels are compiled:
-:mod:`nao_kin.ik_jit`.
+The local searches are in :mod:`nao_kin.ik.refine`; :func:`solve_batch` also
+follows pointing rays (:mod:`nao_kin.ik.pointing`). How the kernels are compiled:
+:mod:`nao_kin.ik.jit`.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ import math
 
 import numpy as np
 
-from nao_kin.ik_geometry import (
+from nao_kin.ik.geometry import (
     G_HI,
     G_LO,
     G_NE,
@@ -50,8 +50,8 @@ from nao_kin.ik_geometry import (
     G_SIGNS_S,
     NG,
 )
-from nao_kin.ik_jit import entry, inline, inline_ir, values
-from nao_kin.ik_refine import (
+from nao_kin.ik.jit import entry, inline, inline_ir, values
+from nao_kin.ik.refine import (
     EXACT_TOL_RAD,
     FEASIBLE_TOL_RAD,
     NW,
@@ -66,7 +66,7 @@ from nao_kin.ik_refine import (
     minimize_cost,
     settle_point,
 )
-from nao_kin.ik_swivel import (
+from nao_kin.ik.swivel import (
     NT,
     T_QP,
     T_SE,
@@ -287,7 +287,7 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
     Parameters
     ----------
     g : ndarray, shape (NG,)
-        :attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array`.
+        :attr:`~nao_kin.ik.geometry.ArmGeometry.kernel_array`.
     grid, grid_fine : ndarray, shape (2, K) and (2, K_fine)
         Cosines and sines of the swivel angles of the grid, and of the finer
         one searched when no grid posture is in limits.
@@ -297,7 +297,7 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
     p : ndarray, shape (n, 3), m
     q_pref : ndarray, shape (n, 4), rad
     n_radii, n_bisect : int
-        0, 0: each target itself. Else (pointing, :mod:`nao_kin.pointing`) the
+        0, 0: each target itself. Else (pointing, :mod:`nao_kin.ik.pointing`) the
         reachable point of largest radius on each shoulder->target ray:
         ``n_radii`` radii from the outer workspace radius down to the inner
         one; the first reachable one and its outer neighbour bracket the

@@ -1,15 +1,15 @@
-"""Inverse kinematics of the left arm: put the hand point on a target, or point at it.
+"""The Nao's analytic inverse kinematics: put the hand point on a target, or point at it.
 
 :func:`solve_ik` is closed form where the target can be reached (the elbow's
-swivel circle, :mod:`nao_kin.ik_swivel`, searched for the posture nearest the
-preferred one, :mod:`nao_kin.ik_search`), and falls back, in this order, to
+swivel circle, :mod:`nao_kin.ik.swivel`, searched for the posture nearest the
+preferred one, :mod:`nao_kin.ik.search`), and falls back, in this order, to
 
 - ``"pointing"``: the reachable point of largest radius on the
   shoulder->target ray, the arm stretched towards the target as far as the
   limits allow (exact on the ray; the radius found by bisection to ~1e-11 m);
 - ``"nearest"``: when no point of the ray can be reached (or the target is
   the shoulder centre and there is no ray), the nearest reachable point, by
-  bounded least squares (:mod:`nao_kin.ik_nearest`).
+  bounded least squares (:mod:`nao_kin.ik.nearest`).
 
 Every returned posture lies within the joint limits (LWristYaw at 0).
 Derivation, criterion and measured figures: ``docs/ik.md``.
@@ -17,25 +17,15 @@ Derivation, criterion and measured figures: ``docs/ik.md``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from nao_kin._checks import as_array
 from nao_kin.errors import InputError
-from nao_kin.ik_geometry import arm_geometry
-from nao_kin.ik_nearest import nearest_postures
-from nao_kin.ik_search import solve_batch, workspace
+from nao_kin.ik.geometry import arm_geometry
+from nao_kin.ik.nearest import nearest_postures
+from nao_kin.ik.result import NEAREST, POINTING, REACHED, IKResult
+from nao_kin.ik.search import solve_batch, workspace
 from nao_kin.model import HAND_FRAME, NaoModel
-
-#: Status of a target the hand point reaches (residual at round-off, < 1e-9 m).
-REACHED = "reached"
-#: Status of a target out of reach, pointed at along the shoulder->target ray.
-POINTING = "pointing"
-#: Status of a target whose ray holds no reachable point: the nearest reachable point.
-NEAREST = "nearest"
-#: All statuses, in order of preference.
-STATUSES = (REACHED, POINTING, NEAREST)
 
 #: Default preferred posture [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll] (rad):
 #: the arm down and slightly forward (pitch 80 deg), out from the body (roll 17 deg), the
@@ -59,41 +49,6 @@ def _swivel_grid(k: int) -> np.ndarray:
 
 
 _GRIDS = (_swivel_grid(N_SWIVEL), _swivel_grid(N_SWIVEL_FINE))
-
-
-@dataclass(frozen=True)
-class IKResult:
-    """What :func:`solve_ik` returns; arrays are read-only.
-
-    Attributes
-    ----------
-    q : ndarray, shape (..., 4), rad
-        Arm postures [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll],
-        within the joint limits, never NaN.
-    status : ndarray of str, shape (...)
-        :data:`REACHED`, :data:`POINTING` or :data:`NEAREST` per target;
-        compare with ``==`` (``result.status == "reached"``).
-    residual_m : ndarray, shape (...), m
-        ``|FK(q) - p_torso|``.
-    p_hand_torso : ndarray, shape (..., 3), m
-        The placed point ``FK(q)`` in the torso frame: the hand point, or the
-        ``frame`` given to :func:`solve_ik`.
-    """
-
-    q: np.ndarray
-    status: np.ndarray
-    residual_m: np.ndarray
-    p_hand_torso: np.ndarray
-
-    def __post_init__(self):
-        for name in ("q", "status", "residual_m", "p_hand_torso"):
-            getattr(self, name).setflags(write=False)
-
-    def count(self, status: str) -> int:
-        """How many targets have ``status``."""
-        if status not in STATUSES:
-            raise InputError(f"unknown status {status!r}; choose from {STATUSES}")
-        return int(np.count_nonzero(self.status == status))
 
 
 def solve_ik(

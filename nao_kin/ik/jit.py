@@ -3,16 +3,16 @@
 ``solve_ik`` must compile quickly on a fresh install (an empty numba cache):
 numba types and lowers every kernel, and LLVM optimizes and compiles each
 kernel's module *with the code of every kernel it calls* (linked in and
-compiled again). The kernels of :mod:`nao_kin.ik_swivel`,
-:mod:`nao_kin.ik_refine` and :mod:`nao_kin.ik_search` therefore follow a few
+compiled again). The kernels of :mod:`nao_kin.ik.swivel`,
+:mod:`nao_kin.ik.refine` and :mod:`nao_kin.ik.search` therefore follow a few
 rules:
 
-- one entry point called from Python (:func:`~nao_kin.ik_search.solve_batch`,
+- one entry point called from Python (:func:`~nao_kin.ik.search.solve_batch`,
   reached and pointing targets alike), which holds the search itself: the
   large pieces are compiled once, not once per caller;
 - only three kernels with many callers are modules of their own
-  (:func:`~nao_kin.ik_refine.evaluate`, :func:`~nao_kin.ik_refine.refine`,
-  :func:`~nao_kin.ik_refine.minimize_cost`) (decorator :data:`kernel`, no
+  (:func:`~nao_kin.ik.refine.evaluate`, :func:`~nao_kin.ik.refine.refine`,
+  :func:`~nao_kin.ik.refine.minimize_cost`) (decorator :data:`kernel`, no
   Python wrapper);
 - small helpers are inlined by LLVM (:data:`inline`): compiled once,
   however many call sites; the few pieces with one or two call sites are

@@ -1,7 +1,7 @@
 """Local searches on one target's swivel circle (numba kernels).
 
-The pieces :mod:`nao_kin.ik_search` assembles: every swivel angle evaluated
-is an exact posture (:mod:`nao_kin.ik_swivel`), and every posture within the
+The pieces :mod:`nao_kin.ik.search` assembles: every swivel angle evaluated
+is an exact posture (:mod:`nao_kin.ik.swivel`), and every posture within the
 tolerance of the limits that is nearer ``q_pref`` than the best so far is kept
 in the work array (``w[W_COST]``, ``w[W_Q:W_Q + 4]``). The searches only decide
 where to look:
@@ -17,8 +17,8 @@ where to look:
   there (:func:`settle_point`).
 
 Every kernel takes ``(g, t, w)``: the geometry array
-(:attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array`), the target array
-(:mod:`nao_kin.ik_swivel`'s ``T_*`` offsets: the swivel circle, the
+(:attr:`~nao_kin.ik.geometry.ArmGeometry.kernel_array`), the target array
+(:mod:`nao_kin.ik.swivel`'s ``T_*`` offsets: the swivel circle, the
 preference, the root branches searched) and the work array (``W_*``
 offsets: the answer and scratch), all float64: one type each, so every kernel
 compiles once.
@@ -30,9 +30,9 @@ import math
 
 import numpy as np
 
-from nao_kin.ik_geometry import NG
-from nao_kin.ik_jit import inline, inline_ir, kernel, values
-from nao_kin.ik_swivel import NT, T_SE, T_SS, distance2, margin, posture
+from nao_kin.ik.geometry import NG
+from nao_kin.ik.jit import inline, inline_ir, kernel, values
+from nao_kin.ik.swivel import NT, T_SE, T_SS, distance2, margin, posture
 
 #: Postures this far outside a limit (rad) count as in limits and are clamped onto it:
 #: round-off, for a posture on a limit.

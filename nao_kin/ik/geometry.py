@@ -1,6 +1,6 @@
 """The left arm's geometry for the closed-form inverse kinematics, read off the model.
 
-The closed form (:mod:`nao_kin.ik_swivel`) needs the arm to be two pairs of
+The closed form (:mod:`nao_kin.ik.swivel`) needs the arm to be two pairs of
 intersecting revolute axes: LShoulderPitch and LShoulderRoll meeting at the
 shoulder centre ``S``, LElbowYaw and LElbowRoll meeting at the elbow centre
 ``E``. Every number comes from the hand's :class:`~nao_kin.chain.SerialChain`,
@@ -74,7 +74,7 @@ class ArmGeometry:
         In-limit postures at the inner and the outer radius (rad).
     subproblems : ndarray, shape (2, 8)
         Constants of the shoulder and elbow two-axis subproblems
-        (:func:`nao_kin.ik_swivel.two_axes`): ``w1.w2``, ``1 / ((w1.w2)^2 - 1)``,
+        (:func:`nao_kin.ik.swivel.two_axes`): ``w1.w2``, ``1 / ((w1.w2)^2 - 1)``,
         ``w1 x w2``, ``1 / |w1 x w2|^2``, ``|p|^2``, ``w2.p``.
     seed_q : ndarray, shape (N_SEED_POSTURES, 4)
         Random in-limit postures (seed 0) with their hand points ``seed_p_torso``
@@ -153,7 +153,7 @@ class ArmGeometry:
 
     @cached_property
     def kernel_array(self) -> np.ndarray:
-        """Everything the kernels of :mod:`nao_kin.ik_search` need, in one float array.
+        """Everything the kernels of :mod:`nao_kin.ik.search` need, in one float array.
 
         Shape ``(NG,)``, read-only, laid out by the ``G_*`` offsets: the
         :attr:`vectors` row by row, the :attr:`rotations` row-major, the
@@ -161,7 +161,7 @@ class ArmGeometry:
         :attr:`radius_range_m`, the :attr:`subproblems`, then the numbers of
         root branches and the branches (padded with 0). One array of one type:
         the kernels compile once, and a kernel takes it as values
-        (:func:`nao_kin.ik_jit.values`) where its loops must vectorize.
+        (:func:`nao_kin.ik.jit.values`) where its loops must vectorize.
         """
         g = np.zeros(NG)
         g[G_S:G_R1] = self.vectors.ravel()

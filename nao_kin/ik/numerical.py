@@ -6,7 +6,7 @@ frame of the arm (the hand by default) with batched damped least squares
 the joint limits kept by projection: a joint on a limit that the gradient
 pushes outwards is held there for the step, and every step is clipped to the
 box. Every target is solved at once, one batched step at a time. The
-statuses are the Nao's (:mod:`nao_kin.ik`):
+statuses are the Nao's (:mod:`nao_kin.ik.analytic`):
 
 - ``"reached"``: the frame within :data:`REACH_TOL_M` of the target, found
   from the preferred posture (the body's default: the middle of its babbling
@@ -35,8 +35,8 @@ import numpy as np
 
 from nao_kin._checks import as_array
 from nao_kin.chain import SerialChain, joint_origins_axes
-from nao_kin.errors import InputError
-from nao_kin.ik import NEAREST, POINTING, REACHED, IKResult
+from nao_kin.errors import InputError, URDFError
+from nao_kin.ik.result import NEAREST, POINTING, REACHED, IKResult
 
 #: A target counts as reached within this distance (m) ...
 REACH_TOL_M = 1e-7
@@ -185,12 +185,52 @@ def solve_ik_numerical(body, p_base: object, q_preferred: object | None = None,
     InputError, JointLimitError
         Bad targets or preferred postures.
     URDFError
-        A frame the body has no arm chain to.
+        A frame the body has no chain to, or one not moved by the arm joints.
+    """
+    chain, targets, lead, q, dist = _reach(body, p_base, q_preferred, frame)
+    n, k = q.shape
+    lo, hi = body.arm_lower, body.arm_upper
+    status = np.full(n, REACHED, dtype="<U8")
+    miss = np.flatnonzero(dist > REACH_TOL_M)
+    if miss.size:
+        q_ray, on_ray = _farthest_on_ray(chain, lo, hi, body.shoulder_position, targets[miss],
+                                         q[miss])
+        q[miss[on_ray]] = q_ray[on_ray]
+        status[miss] = np.where(on_ray, POINTING, NEAREST)
+    placed = chain.positions(q)
+    residual = np.linalg.norm(placed - targets, axis=1)
+    return IKResult(q=q.reshape(lead + (k,)), status=status.reshape(lead),
+                    residual_m=residual.reshape(lead), p_hand_torso=placed.reshape(lead + (3,)))
+
+
+def reachable_numerical(body, p_base: object, frame: str | None = None) -> np.ndarray:
+    """Whether an in-limit posture puts ``frame`` on each target (the reaching stage alone).
+
+    Parameters
+    ----------
+    body : nao_kin.body.Body
+    p_base : array-like, shape (..., 3), m
+    frame : str, optional
+        An arm frame (default the hand frame).
+
+    Returns
+    -------
+    ndarray of bool, shape (...)
+    """
+    _, _, lead, _, dist = _reach(body, p_base, None, frame)
+    return (dist <= REACH_TOL_M).reshape(lead)
+
+
+def _reach(body, p_base, q_preferred, frame):
+    """The reaching stage: from the preferred posture, then from the nearest seeds.
+
+    Returns the chain, the targets (n, 3), their leading shape, the postures
+    (n, k) and their distances (n,).
     """
     chain = body.chain(body.hand_frame if frame is None else frame)
     if chain.joint_names != body.arm_joints:
-        raise InputError(f"frame {chain.end_frame!r} is not moved by the arm joints "
-                         f"{body.arm_joints}; pass an arm frame")
+        raise URDFError(f"frame {chain.end_frame!r} is moved by {chain.joint_names}, not by "
+                        f"the arm joints {body.arm_joints}; pass an arm frame")
     p = as_array(p_base, (3,), "p_base")
     lead = p.shape[:-1]
     targets = np.ascontiguousarray(p.reshape(-1, 3))
@@ -207,17 +247,7 @@ def solve_ik_numerical(body, p_base: object, q_preferred: object | None = None,
     miss = np.flatnonzero(dist > REACH_TOL_M)
     if miss.size:
         q[miss], dist[miss] = _from_seeds(chain, lo, hi, targets[miss], q[miss], dist[miss])
-    status = np.full(n, REACHED, dtype="<U8")
-    miss = np.flatnonzero(dist > REACH_TOL_M)
-    if miss.size:
-        q_ray, on_ray = _farthest_on_ray(chain, lo, hi, body.shoulder_position, targets[miss],
-                                         q[miss])
-        q[miss[on_ray]] = q_ray[on_ray]
-        status[miss] = np.where(on_ray, POINTING, NEAREST)
-    placed = chain.positions(q)
-    residual = np.linalg.norm(placed - targets, axis=1)
-    return IKResult(q=q.reshape(lead + (k,)), status=status.reshape(lead),
-                    residual_m=residual.reshape(lead), p_hand_torso=placed.reshape(lead + (3,)))
+    return chain, targets, lead, q, dist
 
 
 def _from_seeds(chain, lo, hi, targets, q_best, d_best):
@@ -301,6 +331,7 @@ __all__ = [
     "chain_jacobians",
     "damped_least_squares",
     "reach_bound_m",
+    "reachable_numerical",
     "seed_postures",
     "solve_ik_numerical",
 ]

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from nao_kin.chain import SerialChain, joint_origins_axes
-from nao_kin.ik_geometry import ArmGeometry
+from nao_kin.ik.geometry import ArmGeometry
 
 #: How many seed postures (those with hands nearest the target) start the search.
 N_STARTS = 8

@@ -1,7 +1,7 @@
 """The arm posture for one target and one swivel angle, in closed form (numba).
 
 Derivation (see also ``docs/ik.md``). With the notation of
-:mod:`nao_kin.ik_geometry`, every posture puts the elbow centre ``E`` at
+:mod:`nao_kin.ik.geometry`, every posture puts the elbow centre ``E`` at
 ``|E - S| = a`` from the shoulder and the hand point at ``|p - E| = b`` from the
 elbow (``a = |t_3|``, ``b = |e|``: the 15 mm elbow offset and the hand's 12 mm
 drop are inside these vectors, not approximated). For a target ``p`` at
@@ -18,15 +18,15 @@ radius ``rho = sqrt(a^2 - x^2)``; the swivel angle ``phi`` picks
    again.
 
 Each subproblem has two roots (a sign); the limits keep one of each on the Nao
-(:func:`nao_kin.ik_geometry._feasible_signs`). Angles come from ``atan2`` (a
+(:func:`nao_kin.ik.geometry._feasible_signs`). Angles come from ``atan2`` (a
 branch-free one, :func:`atan2`, so that grids of swivel angles vectorize), so
 every posture is exact to round-off: its hand point is ``p``.
 
 The kernels take the geometry as values, ``gv``
-(:attr:`~nao_kin.ik_geometry.ArmGeometry.kernel_array` as a tuple, offsets
+(:attr:`~nao_kin.ik.geometry.ArmGeometry.kernel_array` as a tuple, offsets
 ``G_*``), and the target as values, ``tv`` (the target array as a tuple,
 offsets ``T_*``): loop invariants that stay in registers. The helpers are
-inlined by LLVM (:data:`nao_kin.ik_jit.inline`).
+inlined by LLVM (:data:`nao_kin.ik.jit.inline`).
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from nao_kin.ik_geometry import (
+from nao_kin.ik.geometry import (
     G_A,
     G_B,
     G_HI,
@@ -54,7 +54,7 @@ from nao_kin.ik_geometry import (
     G_W3,
     G_W4P,
 )
-from nao_kin.ik_jit import inline
+from nao_kin.ik.jit import inline
 
 #: A subproblem whose squared gap exceeds this (relative to |p|^2) has no root.
 _GAP_TOL = 1e-12
@@ -170,7 +170,7 @@ def two_axes(w1, w2, p, q, sign, k):  # pragma: no cover - jitted
     The intermediate point ``z = Rot(w2, t2) p`` satisfies ``w1.z = w1.q``,
     ``w2.z = w2.p`` and ``|z| = |p|``: ``z = alpha w1 + beta w2 + gamma (w1 x w2)``
     with ``gamma = sign * sqrt(...)``. ``k``: the constants of ``(w1, w2, p)``,
-    a row of :attr:`~nao_kin.ik_geometry.ArmGeometry.subproblems` (an 8-tuple).
+    a row of :attr:`~nao_kin.ik.geometry.ArmGeometry.subproblems` (an 8-tuple).
 
     Returns
     -------
