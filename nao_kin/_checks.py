@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
+import numbers
+
 import numpy as np
 
-from nao_kin import _kernels
+import nao_kin._kernels as _kernels
 from nao_kin.errors import InputError, JointLimitError
 
 #: Angles this close outside a limit (rad) are accepted as on the limit (round-off).
@@ -112,3 +115,74 @@ def raise_if_outside(
         names[col], value, lower[col], upper[col],
         hint=f"sample {row} of {flat.shape[0]}; pass clip=True to clamp",
     )
+
+
+def check_number(
+    value: object, name: str, low: float = -math.inf, high: float = math.inf, *,
+    low_open: bool = False, high_open: bool = False,
+) -> float:
+    """``value`` as a float, finite and within ``low``..``high`` (open ends if asked).
+
+    Raises
+    ------
+    InputError
+        On a non-number (bools included), NaN/inf, or a value outside the interval.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+            or not math.isfinite(value):
+        raise InputError(f"{name} must be a finite number, got {value!r}")
+    above = value > low if low_open else value >= low
+    below = value < high if high_open else value <= high
+    if not (above and below):
+        interval = f"{'(' if low_open else '['}{low}, {high}{')' if high_open else ']'}"
+        raise InputError(f"{name} must be in {interval}, got {value!r}")
+    return float(value)
+
+
+def check_count(value: object, name: str, low: int = 1) -> int:
+    """``value`` as an int ``>= low`` (bools refused).
+
+    Raises
+    ------
+    InputError
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
+        raise InputError(f"{name} must be an integer >= {low}, got {value!r}")
+    return int(value)
+
+
+def broadcast_rows(a: np.ndarray, lead: tuple[int, ...], name: str) -> np.ndarray:
+    """``a`` (..., k) broadcast to ``lead + (k,)`` and flattened to rows ``(prod(lead), k)``.
+
+    Raises
+    ------
+    InputError
+        If it does not broadcast to the targets' leading shape.
+    """
+    want = lead + a.shape[-1:]
+    try:
+        return np.broadcast_to(a, want).reshape(-1, a.shape[-1])
+    except ValueError:
+        raise InputError(f"{name} of shape {a.shape} does not broadcast to the targets' "
+                         f"{want}") from None
+
+
+def common_lead(*named: tuple[str, np.ndarray]) -> tuple[int, ...]:
+    """The broadcast of the arrays' leading shapes (all axes but the last).
+
+    Parameters
+    ----------
+    *named : (str, ndarray)
+        Each array with its argument name.
+
+    Raises
+    ------
+    InputError
+        If the leading axes do not broadcast.
+    """
+    try:
+        return np.broadcast_shapes(*(a.shape[:-1] for _, a in named))
+    except ValueError:
+        shapes = " and ".join(f"{n} {a.shape}" for n, a in named)
+        raise InputError(f"{shapes} do not broadcast over their leading axes") from None
+

@@ -14,6 +14,8 @@ import math
 import numba
 import numpy as np
 
+from nao_kin._jit import EXACT_OPTIONS, FK_OPTIONS
+
 _TWO_OVER_PI = 2.0 / math.pi
 _PIO2_HI = 1.5707963267341256e00  # pi/2 to 33 bits (Cody-Waite reduction, as fdlibm)
 _PIO2_LO = 6.0771005065061922e-11  # pi/2 - _PIO2_HI
@@ -24,7 +26,7 @@ _C2, _C4, _C6, _C8 = -0.5, 1.0 / 24, -1.0 / 720, 1.0 / 40320
 _C10, _C12, _C14, _C16 = -1.0 / 3628800, 1.0 / 479001600, -1.0 / 87178291200, 1.0 / 20922789888000
 
 
-@numba.njit(inline="always", cache=True, fastmath=True)
+@numba.njit(inline="always", **FK_OPTIONS)
 def sincos(x):  # pragma: no cover - jitted
     """``(sin(x), cos(x))`` to within 3e-16 for joint-sized angles (|x| < 1e5).
 
@@ -47,7 +49,7 @@ def sincos(x):  # pragma: no cover - jitted
     return sign_s * (s + swap * (c - s)), sign_c * (c + swap * (s - c))
 
 
-@numba.njit(cache=True)
+@numba.njit(**EXACT_OPTIONS)
 def transpose_count_outside(q, lower, upper, tol, qT):  # pragma: no cover - jitted
     """Copy ``q`` (n, k) into ``qT`` (k, n) and count entries outside their limits.
 
@@ -66,7 +68,7 @@ def transpose_count_outside(q, lower, upper, tol, qT):  # pragma: no cover - jit
     return bad
 
 
-@numba.njit(cache=True)
+@numba.njit(**EXACT_OPTIONS)
 def first_outside(q, lower, upper, tol):  # pragma: no cover - jitted
     """Flat index of the first entry of ``q`` (n, k) outside its column's limits, or -1."""
     n, k = q.shape
@@ -86,7 +88,7 @@ _BLOCK = 256
 KIND_X, KIND_Y, KIND_Z, KIND_GENERAL = 0, 1, 2, 3
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(**FK_OPTIONS)
 def chain_positions(qT, kinds, fixed_R, fixed_t, axes, end_t, out):  # pragma: no cover - jitted
     """End-point positions of a chain for every column of ``qT``.
 

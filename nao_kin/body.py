@@ -32,7 +32,7 @@ import pinocchio as pin
 from nao_kin._checks import as_array, check_limits, transposed_within_limits
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
-from nao_kin.errors import URDFError
+from nao_kin.errors import InputError, URDFError
 
 
 @dataclass(frozen=True, eq=False)
@@ -237,6 +237,15 @@ class Body(ABC):
         nao_kin.ik.IKResult
         """
 
+    @abstractmethod
+    def reachable(self, p_base: object, frame: str | None = None) -> np.ndarray:
+        """Whether an in-limit arm posture puts ``frame`` (the hand frame) on each target.
+
+        Returns
+        -------
+        ndarray of bool, shape (...)
+        """
+
     def full_configuration(self, q_arm: object, q_head: object | None = None) -> np.ndarray:
         """Pinocchio configuration vectors ``(..., model.nq)`` for arm (and head) angles.
 
@@ -254,4 +263,18 @@ class Body(ABC):
         return q
 
 
-__all__ = ["Body"]
+def as_body(body: object) -> Body:
+    """``body`` if it is a :class:`Body`.
+
+    Raises
+    ------
+    InputError
+        Otherwise (naming what to pass).
+    """
+    if not isinstance(body, Body):
+        raise InputError(f"body must be a nao_kin Body (NaoModel.load() or get_body(name)), "
+                         f"got {type(body).__name__}")
+    return body
+
+
+__all__ = ["Body", "as_body"]

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from nao_kin._checks import as_array
+from nao_kin._checks import as_array, check_number
 from nao_kin.errors import InputError
 
 #: Field of view of the Nao V4/V5 cameras (MT9M114), degrees.
@@ -47,13 +47,9 @@ class PinholeCamera:
 
     def __post_init__(self) -> None:
         for name in ("width", "height", "fx", "fy"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise InputError(f"PinholeCamera.{name} must be a positive number, got {value!r}")
+            check_number(getattr(self, name), f"PinholeCamera.{name}", 0.0, low_open=True)
         for name in ("cx", "cy"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value)):
-                raise InputError(f"PinholeCamera.{name} must be a finite number, got {value!r}")
+            check_number(getattr(self, name), f"PinholeCamera.{name}")
 
     @classmethod
     def nao_bottom(cls, width: int = 640, height: int = 480) -> PinholeCamera:
@@ -82,8 +78,7 @@ class PinholeCamera:
             If a field of view is not in (0, 180) degrees.
         """
         for name, fov in (("hfov_deg", hfov_deg), ("vfov_deg", vfov_deg)):
-            if not (isinstance(fov, (int, float)) and 0 < fov < 180):
-                raise InputError(f"{name} must be in (0, 180) degrees, got {fov!r}")
+            check_number(fov, name, 0.0, 180.0, low_open=True, high_open=True)
         fx = 0.5 * width / math.tan(math.radians(hfov_deg) / 2)
         fy = 0.5 * height / math.tan(math.radians(vfov_deg) / 2)
         return cls(width, height, fx, fy, width / 2.0, height / 2.0)
@@ -150,8 +145,7 @@ class PinholeCamera:
         a = np.asarray(uv, dtype=np.float64)
         if a.ndim < 1 or a.shape[-1] != 2:
             raise InputError(f"uv must have shape (..., 2), got shape {a.shape}")
-        if not math.isfinite(margin_px) or margin_px < 0:
-            raise InputError(f"margin_px must be a finite number >= 0, got {margin_px!r}")
+        check_number(margin_px, "margin_px", 0.0)
         u, v = a[..., 0], a[..., 1]
         return (
             (u >= margin_px)

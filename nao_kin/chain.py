@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from nao_kin import _kernels
+import nao_kin._kernels as _kernels
 from nao_kin.errors import URDFError
 
 _AXIS_OF = {

@@ -14,23 +14,19 @@ from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry
 from nao_kin.gaze import look_at as _look_at
+from nao_kin.ik.analytic import reachable as _reachable
+from nao_kin.ik.analytic import solve_ik as _solve_ik
 from nao_kin.loading import build_model, joint_limits
+from nao_kin.nao_names import (
+    ARM_JOINTS,
+    ARM_POINT_FRAMES,
+    BABBLING_RANGES_RAD,
+    CAMERA_FRAME,
+    HAND_FRAME,
+    HEAD_JOINTS,
+    MARKER_FRAME,
+)
 from nao_kin.paths import default_urdf_path
-
-#: The four babbling joints of the paper, shoulder to elbow.
-ARM_JOINTS = ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll")
-#: The head joints, in the order of ``q_head``.
-HEAD_JOINTS = ("HeadYaw", "HeadPitch")
-#: Frames the model must have.
-HAND_FRAME = "LHand"
-MARKER_FRAME = "LMarker"
-CAMERA_FRAME = "CameraBottom_optical_frame"
-#: The default babbling ranges (rad), [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll]:
-#: the sub-ranges of the limits in which the back-of-hand marker stays visible to a
-#: tracking head for about 95% of uniformly drawn postures (see docs/babbling.md).
-BABBLING_RANGES_RAD = ((-0.75, 0.50), (-0.30, 0.70), (0.55, 1.30), (-1.50, -0.10))
-#: Frames drawn by :meth:`NaoModel.arm_points`: shoulder, elbow, wrist, hand.
-ARM_POINT_FRAMES = ("LShoulderPitch", "LElbowYaw", "LWristYaw", HAND_FRAME)
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,12 +130,18 @@ class NaoModel(Body):
     def solve_ik(self, p_base: object, q_preferred: object | None = None,
                  frame: str | None = None):
         """The analytic IK, :func:`nao_kin.ik.analytic.solve_ik` (hand frame by default)."""
-        from nao_kin.ik.analytic import solve_ik  # the IK imports this module
+        return _solve_ik(self, p_base, q_preferred, frame=self.hand_frame if frame is None
+                         else frame)
 
-        return solve_ik(self, p_base, q_preferred, frame=self.hand_frame if frame is None
-                        else frame)
+    def reachable(self, p_base: object, frame: str | None = None) -> np.ndarray:
+        """The closed-form search alone, :func:`nao_kin.ik.analytic.reachable`."""
+        return _reachable(self, p_base, self.hand_frame if frame is None else frame)
 
 
 def _n_before(frame: str) -> int:
     """How many arm joints move the joint frame ``frame`` (elbow: 2, wrist: 4)."""
     return {"LElbowYaw": 2, "LWristYaw": 4}[frame]
+
+
+#: The Nao's names (:mod:`nao_kin.nao_names`) stay importable from here.
+__all__ = ["NaoModel"]

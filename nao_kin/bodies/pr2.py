@@ -26,3 +26,6 @@ PR2 = BodySpec(
         "greedy shrink of the limits for the visibility fraction (docs/bodies.md)."
     ),
 )
+
+
+__all__ = ["PR2"]

@@ -27,3 +27,6 @@ ROMEO = BodySpec(
         "limits for the visibility fraction (docs/bodies.md)."
     ),
 )
+
+
+__all__ = ["ROMEO"]

@@ -94,4 +94,4 @@ class BodySpec:
         return self.camera if isinstance(self.camera, str) else self.camera.name
 
 
-__all__ = ["OPTICAL_RPY", "AddedFrame", "BodySpec"]
+__all__ = ["AddedFrame", "BodySpec", "OPTICAL_RPY"]

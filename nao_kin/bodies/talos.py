@@ -27,3 +27,6 @@ TALOS = BodySpec(
         "for the visibility fraction (docs/bodies.md)."
     ),
 )
+
+
+__all__ = ["TALOS"]

@@ -29,3 +29,6 @@ TIAGO = BodySpec(
         "for the visibility fraction (docs/bodies.md)."
     ),
 )
+
+
+__all__ = ["TIAGO", "XTION_FOV_DEG"]

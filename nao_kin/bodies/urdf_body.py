@@ -27,7 +27,7 @@ from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.gaze.numeric import look_at_numeric
-from nao_kin.ik.numerical import solve_ik_numerical
+from nao_kin.ik.numerical import reachable_numerical, solve_ik_numerical
 from nao_kin.loading import build_model, joint_limits
 
 
@@ -127,6 +127,10 @@ class UrdfBody(Body):
             Statuses ``"reached"``, ``"pointing"`` or ``"nearest"`` as the Nao's.
         """
         return solve_ik_numerical(self, p_base, q_preferred, frame)
+
+    def reachable(self, p_base: object, frame: str | None = None) -> np.ndarray:
+        """The numerical reaching stage alone, :func:`nao_kin.ik.numerical.reachable_numerical`."""
+        return reachable_numerical(self, p_base, frame)
 
 
 def add_frame(model: pin.Model, added: AddedFrame) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from nao_kin._checks import check_count, check_number
 from nao_kin.errors import InputError
 from nao_kin.transforms import invert_pose, transform_points
 
@@ -38,11 +39,10 @@ def visibility_fraction(body, n_samples: int = 20000, seed: int = 0,
     InputError
         On a non-positive sample count or an empty depth range.
     """
-    if not (isinstance(n_samples, int) and n_samples > 0):
-        raise InputError(f"n_samples must be a positive int, got {n_samples!r}")
-    near, far = depth_range_m
-    if not 0 <= near < far:
-        raise InputError(f"depth_range_m must be (near, far) with 0 <= near < far, "
+    n_samples = check_count(n_samples, "n_samples")
+    near, far = (check_number(d, "depth_range_m", 0.0) for d in depth_range_m)
+    if near >= far:
+        raise InputError(f"depth_range_m must be (near, far) with near < far, "
                          f"got {depth_range_m!r}")
     rng = np.random.default_rng(seed)
     lo, hi = body.babbling_ranges_rad[:, 0], body.babbling_ranges_rad[:, 1]

@@ -33,10 +33,10 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
-from nao_kin._checks import as_array
+from nao_kin._checks import as_array, broadcast_rows
+from nao_kin._jit import exact
 from nao_kin.errors import InputError
 
 #: A point this close to the optical axis (rad) counts as centred.
@@ -49,7 +49,7 @@ MAX_HALVINGS = 30
 _CONVERGED_RAD = 1e-15
 
 
-@numba.njit(cache=True)
+@exact
 def _rotation(a, q, out):  # pragma: no cover - jitted
     """Rodrigues: ``out`` (3, 3) = rotation by ``q`` about the unit axis ``a`` (3,)."""
     c = math.cos(q)
@@ -67,7 +67,7 @@ def _rotation(a, q, out):  # pragma: no cover - jitted
     out[2, 2] = c + k * z * z
 
 
-@numba.njit(cache=True)
+@exact
 def _matmul(A, B, out):  # pragma: no cover - jitted
     """``out`` = ``A @ B`` for 3x3 matrices (``out`` distinct from both)."""
     for i in range(3):
@@ -75,7 +75,7 @@ def _matmul(A, B, out):  # pragma: no cover - jitted
             out[i, j] = A[i, 0] * B[0, j] + A[i, 1] * B[1, j] + A[i, 2] * B[2, j]
 
 
-@numba.njit(cache=True)
+@exact
 def _forward(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t, R_out, t_out,
              w_out, o_out):  # pragma: no cover - jitted
     """Camera pose, and each joint's axis ``w_out`` and origin ``o_out`` (2, 3), base frame."""
@@ -102,7 +102,7 @@ def _forward(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t, R_out, t_out,
         t_out[i] = o_out[1, i] + M[i, 0] * end_t[0] + M[i, 1] * end_t[1] + M[i, 2] * end_t[2]
 
 
-@numba.njit(cache=True)
+@exact
 def head_pose_chain(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t,
                     R_out, t_out):  # pragma: no cover - jitted
     """``T_base_cam`` of a two-joint head chain, written into ``R_out`` and ``t_out``.
@@ -126,7 +126,7 @@ def head_pose_chain(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t,
     _forward(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t, R_out, t_out, w, o)
 
 
-@numba.njit(cache=True)
+@exact
 def _signed_angle(a, u0, u1, u2, v0, v1, v2):  # pragma: no cover - jitted
     """Angle about the unit axis ``a`` (3,) turning ``u``'s projection onto ``v``'s (rad)."""
     du = a[0] * u0 + a[1] * u1 + a[2] * u2
@@ -138,7 +138,7 @@ def _signed_angle(a, u0, u1, u2, v0, v1, v2):  # pragma: no cover - jitted
     return math.atan2(cross, u0 * v0 + u1 * v1 + u2 * v2)
 
 
-@numba.njit(cache=True)
+@exact
 def _first_guess(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
                  pitch0):  # pragma: no cover - jitted
     """Yaw then pitch, each turning the optical axis onto the point about its own axis."""
@@ -171,7 +171,7 @@ def _first_guess(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
     return yaw, pitch
 
 
-@numba.njit(cache=True)
+@exact
 def _off_axis(px, py, pz, R, t):  # pragma: no cover - jitted
     """Angle between the point and the optical axis (rad), ``pi`` at the optical centre."""
     e0, e1, e2 = px - t[0], py - t[1], pz - t[2]
@@ -183,7 +183,7 @@ def _off_axis(px, py, pz, R, t):  # pragma: no cover - jitted
     return math.atan2(math.hypot(x, y), z)
 
 
-@numba.njit(cache=True)
+@exact
 def _refine(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
             yaw, pitch):  # pragma: no cover - jitted
     """Projected Gauss-Newton from ``(yaw, pitch)``; returns ``(yaw, pitch, off_axis_rad)``."""
@@ -270,7 +270,7 @@ def _refine(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
     return q[0], q[1], angle
 
 
-@numba.njit(cache=True)
+@exact
 def look_at_chain(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
                   yaw0, pitch0):  # pragma: no cover - jitted
     """Head angles within ``[lower, upper]`` that put a point on the optical axis.
@@ -320,7 +320,7 @@ def look_at_chain(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper
     return yaw, pitch, angle > CENTRED_RAD
 
 
-@numba.njit(cache=True)
+@exact
 def _look_at_many(p, q0, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
                   q_out, clipped_out):  # pragma: no cover - jitted
     for i in range(p.shape[0]):
@@ -370,12 +370,7 @@ def look_at_numeric(chain, lower: object, upper: object, p_base: object,
     if q_start is None:
         q0 = np.broadcast_to(np.clip(0.0, lo, hi), (flat.shape[0], 2))
     else:
-        q = as_array(q_start, (2,), "q_start")
-        try:
-            q0 = np.broadcast_to(q, lead + (2,)).reshape(-1, 2)
-        except ValueError:
-            raise InputError(f"q_start of shape {q.shape} does not broadcast against "
-                             f"p_base of shape {p.shape}") from None
+        q0 = broadcast_rows(as_array(q_start, (2,), "q_start"), lead, "q_start")
     q0 = np.ascontiguousarray(q0, dtype=np.float64)
     q_out = np.empty((flat.shape[0], 2))
     clipped = np.empty(flat.shape[0], dtype=np.bool_)

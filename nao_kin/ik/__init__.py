@@ -18,14 +18,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_kin.body import Body
-from nao_kin.errors import InputError
-from nao_kin.ik import analytic
+from nao_kin.body import Body, as_body
 from nao_kin.ik.analytic import REST_POSTURE
-from nao_kin.ik.numerical import reachable_numerical
 from nao_kin.ik.pointing import pointing_angle_deg
 from nao_kin.ik.result import NEAREST, POINTING, REACHED, STATUSES, IKResult
-from nao_kin.model import HAND_FRAME, NaoModel
 
 
 def solve_ik(body: Body, p_torso: object, q_preferred: object | None = None,
@@ -58,7 +54,7 @@ def solve_ik(body: Body, p_torso: object, q_preferred: object | None = None,
         On a body that is not a :class:`Body`, bad targets or preferred
         postures, or a frame not moved by the arm.
     """
-    return _checked(body).solve_ik(p_torso, q_preferred, frame)
+    return as_body(body).solve_ik(p_torso, q_preferred, frame)
 
 
 def reachable(body: Body, p_torso: object, frame: str | None = None) -> np.ndarray:
@@ -67,25 +63,16 @@ def reachable(body: Body, p_torso: object, frame: str | None = None) -> np.ndarr
     The Nao: the closed-form search alone (as fast as the reachable case);
     other bodies: the numerical reaching stage (no pointing).
     """
-    if isinstance(_checked(body), NaoModel):
-        return analytic.reachable(body, p_torso, HAND_FRAME if frame is None else frame)
-    return reachable_numerical(body, p_torso, frame)
-
-
-def _checked(body: object) -> Body:
-    if not isinstance(body, Body):
-        raise InputError(f"body must be a nao_kin Body (NaoModel.load() or get_body(name)), "
-                         f"got {type(body).__name__}")
-    return body
+    return as_body(body).reachable(p_torso, frame)
 
 
 __all__ = [
+    "IKResult",
     "NEAREST",
     "POINTING",
     "REACHED",
     "REST_POSTURE",
     "STATUSES",
-    "IKResult",
     "pointing_angle_deg",
     "reachable",
     "solve_ik",

@@ -19,13 +19,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_kin._checks import as_array
+from nao_kin._checks import as_array, broadcast_rows
+from nao_kin.body import Body
 from nao_kin.errors import InputError
 from nao_kin.ik.geometry import arm_geometry
 from nao_kin.ik.nearest import nearest_postures
 from nao_kin.ik.result import NEAREST, POINTING, REACHED, IKResult
 from nao_kin.ik.search import solve_batch, workspace
-from nao_kin.model import HAND_FRAME, NaoModel
+from nao_kin.nao_names import ARM_JOINTS, HAND_FRAME
 
 #: Default preferred posture [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll] (rad):
 #: the arm down and slightly forward (pitch 80 deg), out from the body (roll 17 deg), the
@@ -52,7 +53,7 @@ _GRIDS = (_swivel_grid(N_SWIVEL), _swivel_grid(N_SWIVEL_FINE))
 
 
 def solve_ik(
-    nao: NaoModel, p_torso: object, q_preferred: object | None = None, frame: str = HAND_FRAME
+    nao: Body, p_torso: object, q_preferred: object | None = None, frame: str = HAND_FRAME
 ) -> IKResult:
     """Arm postures that put the hand point on the targets, or point at them.
 
@@ -125,7 +126,7 @@ def solve_ik(
     )
 
 
-def reachable(nao: NaoModel, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray:
+def reachable(nao: Body, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray:
     """Whether an in-limit posture puts the point ``frame`` on each target.
 
     The closed-form search of :func:`solve_ik` alone (no pointing, no
@@ -162,18 +163,14 @@ def _kernel_args(geometry):
 
 def _check_targets(nao, p_torso, q_preferred):
     """Targets (n, 3) and preferred postures (n, 4), fresh C arrays, and the leading shape."""
-    if not isinstance(nao, NaoModel):
-        raise InputError(f"nao must be a NaoModel (NaoModel.load()), got {type(nao).__name__}")
+    if not (isinstance(nao, Body) and nao.arm_joints == ARM_JOINTS):
+        raise InputError(f"nao must be the Nao, a NaoModel (NaoModel.load()), got "
+                         f"{type(nao).__name__}")
     p = as_array(p_torso, (3,), "p_torso")
     lead = p.shape[:-1]
     q_pref = REST_POSTURE if q_preferred is None else nao.check_arm(q_preferred)
-    try:
-        q_pref = np.broadcast_to(q_pref, lead + (4,))
-    except ValueError:
-        raise InputError(
-            f"q_preferred of shape {q_pref.shape} does not broadcast to the targets' {lead + (4,)}"
-        ) from None
+    q_pref = broadcast_rows(q_pref, lead, "q_preferred")
     # fresh writable C arrays, whatever came in (read-only views, broadcasts): the kernel
     # is compiled for one array type only
     flat_p = np.array(p.reshape(-1, 3), dtype=np.float64, order="C")
-    return flat_p, np.array(q_pref.reshape(-1, 4), dtype=np.float64, order="C"), lead
+    return flat_p, np.array(q_pref, dtype=np.float64, order="C"), lead

@@ -22,8 +22,9 @@ from functools import cached_property
 
 import numpy as np
 
+from nao_kin.body import Body
 from nao_kin.errors import URDFError
-from nao_kin.model import HAND_FRAME, NaoModel
+from nao_kin.nao_names import HAND_FRAME
 
 #: Joint origins closer than this (m) coincide.
 _COINCIDE_TOL_M = 1e-12
@@ -96,7 +97,7 @@ class ArmGeometry:
     seed_p_torso: np.ndarray
 
     @classmethod
-    def from_model(cls, nao: NaoModel, frame: str = HAND_FRAME) -> ArmGeometry:
+    def from_model(cls, nao: Body, frame: str = HAND_FRAME) -> ArmGeometry:
         """Read the geometry off ``nao``'s chain to ``frame`` and check the closed form's premises.
 
         ``frame`` is the point to place: the hand point (default) or any frame
@@ -179,7 +180,7 @@ class ArmGeometry:
 _CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def arm_geometry(nao: NaoModel, frame: str = HAND_FRAME) -> ArmGeometry:
+def arm_geometry(nao: Body, frame: str = HAND_FRAME) -> ArmGeometry:
     """The :class:`ArmGeometry` of ``nao`` for the point ``frame``, built once and cached."""
     per_frame = _CACHE.setdefault(nao, {})
     geometry = per_frame.get(frame)

@@ -22,7 +22,8 @@ rules:
 - arguments are float64 arrays of one type each (the geometry, a target, a
   work array: offsets as constants), never heterogeneous tuples, and never
   constant integers, which numba would compile a kernel for once per value;
-- ``cache=True`` throughout, no global numba configuration.
+- the options of :mod:`nao_kin._jit` (``cache=True``, no fast-math), no global
+  numba configuration.
 
 The geometry reaches the vectorized loops as values (:func:`values`), so
 that they stay in registers.
@@ -35,10 +36,12 @@ from numba.core import cgutils, types
 from numba.core.errors import RequireLiteralValue, TypingError
 from numba.extending import intrinsic
 
-#: No LLVM fast-math: reassociation and contraction round differently in freshly compiled
-#: and cached code, which would make results depend on the process (see som._kernels).
-FASTMATH = False
-_OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": FASTMATH}
+from nao_kin._jit import EXACT_OPTIONS
+
+#: No LLVM fast-math (:data:`nao_kin._jit.EXACT_OPTIONS`): reassociation and contraction
+#: round differently in freshly compiled and cached code, which would make results depend
+#: on the process.
+_OPTIONS = {**EXACT_OPTIONS, "error_model": "numpy"}
 _INTERNAL = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True, **_OPTIONS}
 
 #: Kernels called from Python (no C-callback wrapper: never passed as a function).

@@ -33,9 +33,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_kin._checks import as_array
+from nao_kin._checks import as_array, broadcast_rows
 from nao_kin.chain import SerialChain, joint_origins_axes
-from nao_kin.errors import InputError, URDFError
+from nao_kin.errors import URDFError
 from nao_kin.ik.result import NEAREST, POINTING, REACHED, IKResult
 
 #: A target counts as reached within this distance (m) ...
@@ -234,14 +234,9 @@ def _reach(body, p_base, q_preferred, frame):
     p = as_array(p_base, (3,), "p_base")
     lead = p.shape[:-1]
     targets = np.ascontiguousarray(p.reshape(-1, 3))
-    n, k = targets.shape[0], body.n_arm
     rest = body.babbling_ranges_rad.mean(axis=1)
     q_pref = rest if q_preferred is None else body.check_arm(q_preferred)
-    try:
-        q_pref = np.broadcast_to(q_pref, lead + (k,)).reshape(n, k)
-    except ValueError:
-        raise InputError(f"q_preferred of shape {np.shape(q_pref)} does not broadcast to the "
-                         f"targets' {lead + (k,)}") from None
+    q_pref = broadcast_rows(q_pref, lead, "q_preferred")
     lo, hi = body.arm_lower, body.arm_upper
     q, dist = damped_least_squares(chain, lo, hi, q_pref, targets)
     miss = np.flatnonzero(dist > REACH_TOL_M)

@@ -16,9 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from nao_kin._checks import as_array
-from nao_kin.body import Body
-from nao_kin.errors import InputError
+from nao_kin._checks import as_array, common_lead
+from nao_kin.body import Body, as_body
 
 
 def pointing_angle_deg(
@@ -50,17 +49,10 @@ def pointing_angle_deg(
         On wrong shapes, NaN/inf, postures outside the limits, or leading
         axes that do not broadcast.
     """
-    if not isinstance(body, Body):
-        raise InputError(f"body must be a nao_kin Body (get_body(name)), got "
-                         f"{type(body).__name__}")
+    body = as_body(body)
     q = body.check_arm(q_arm)
     p = as_array(p_torso, (3,), "p_torso")
-    try:
-        np.broadcast_shapes(q.shape[:-1], p.shape[:-1])
-    except ValueError:
-        raise InputError(
-            f"q_arm {q.shape} and p_torso {p.shape} do not broadcast over their leading axes"
-        ) from None
+    common_lead(("q_arm", q), ("p_torso", p))
     chain = body.chain(body.hand_frame if frame is None else frame)
     to_hand = chain.positions(q) - body.shoulder_position
     to_target = p - body.shoulder_position

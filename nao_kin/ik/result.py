@@ -54,4 +54,4 @@ class IKResult:
         return int(np.count_nonzero(self.status == status))
 
 
-__all__ = ["NEAREST", "POINTING", "REACHED", "STATUSES", "IKResult"]
+__all__ = ["IKResult", "NEAREST", "POINTING", "REACHED", "STATUSES"]
