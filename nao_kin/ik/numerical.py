@@ -12,6 +12,8 @@ statuses are the Nao's (:mod:`nao_kin.ik.analytic`):
   from the preferred posture (the body's default: the middle of its babbling
   ranges) or, failing that, from the :data:`N_STARTS` seed postures whose
   frames lie nearest the target (:data:`N_SEEDS` fixed in-limit postures);
+  a near miss (within :data:`NEAR_MISS_M`, a nearly stretched arm converging
+  slowly) is then given up to :data:`MAX_STEPS_NEAR` more steps;
 - ``"pointing"``: out of reach, the farthest reachable point on the
   shoulder->target ray. The arm is first brought onto the ray anywhere
   (least squares across it, from the nearest point found); failing that,
@@ -43,9 +45,11 @@ REACH_TOL_M = 1e-7
 #: ... and the solves go on to this one (a step or two more where they converge).
 POLISH_TOL_M = 1e-12
 #: Fixed seed postures (uniform in the limits, seed 0) and how many of them start a miss.
-N_SEEDS, N_STARTS = 256, 4
+N_SEEDS, N_STARTS = 256, 8
 #: Damped least-squares steps at most per solve (from a start, or per ray point).
 MAX_STEPS, MAX_STEPS_RAY = 80, 40
+#: Misses closer than this (m) after the starts get up to :data:`MAX_STEPS_NEAR` more steps.
+NEAR_MISS_M, MAX_STEPS_NEAR = 1e-3, 3000
 #: Radii sampled along a pointing ray, then bisections.
 N_RADII, N_BISECT = 24, 28
 #: Initial damping (m^2) and the bound beyond which a solve has stalled.
@@ -199,6 +203,7 @@ def solve_ik_numerical(body, p_base: object, q_preferred: object | None = None,
         status[miss] = np.where(on_ray, POINTING, NEAREST)
     placed = chain.positions(q)
     residual = np.linalg.norm(placed - targets, axis=1)
+    status[residual <= REACH_TOL_M] = REACHED  # a ray search that ended on the target
     return IKResult(q=q.reshape(lead + (k,)), status=status.reshape(lead),
                     residual_m=residual.reshape(lead), p_hand_torso=placed.reshape(lead + (3,)))
 
@@ -242,6 +247,11 @@ def _reach(body, p_base, q_preferred, frame):
     miss = np.flatnonzero(dist > REACH_TOL_M)
     if miss.size:
         q[miss], dist[miss] = _from_seeds(chain, lo, hi, targets[miss], q[miss], dist[miss])
+    # near misses: slow convergence by a nearly stretched arm, given more steps
+    near = np.flatnonzero((dist > REACH_TOL_M) & (dist < NEAR_MISS_M))
+    if near.size:
+        q[near], dist[near] = damped_least_squares(chain, lo, hi, q[near], targets[near],
+                                                   MAX_STEPS_NEAR)
     return chain, targets, lead, q, dist
 
 
@@ -317,6 +327,8 @@ def _farthest_on_ray(chain, lo, hi, shoulder, targets, q_start):
 
 __all__ = [
     "MAX_STEPS",
+    "MAX_STEPS_NEAR",
+    "NEAR_MISS_M",
     "N_BISECT",
     "N_RADII",
     "N_SEEDS",

@@ -119,7 +119,7 @@ def test_urdf_bodies_say_where_their_choices_came_from(name):
 
 
 def test_ik_reaches_targets_of_in_range_postures(body):
-    q_arm, _ = random_postures(body, 200, 5)
+    q_arm, _ = random_postures(body, 1000, 5)
     for frame in (body.hand_frame, body.marker_frame):
         p = body.frame_position(frame, q_arm)
         result = body.solve_ik(p, frame=frame)

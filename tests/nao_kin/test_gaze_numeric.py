@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from nao_kin import InputError, invert_pose, transform_points
+from nao_kin import InputError, available_bodies, get_body, invert_pose, transform_points
 from nao_kin.gaze import head_pose_chain, look_at_chain, look_at_numeric
 
 
@@ -102,3 +102,21 @@ def test_look_at_numeric_rejects_bad_input(nao):
     with pytest.raises(InputError, match="q_start"):
         look_at_numeric(chain, nao.head_lower, nao.head_upper, np.ones((4, 3)),
                         q_start=np.zeros((3, 2)))
+
+
+@pytest.mark.parametrize("name", available_bodies())
+def test_numeric_gaze_on_every_registered_body(name):
+    body = get_body(name)
+    chain = body.chain(body.camera_frame)
+    rng = np.random.default_rng(3)
+    _, p = points_in_front(chain, body.head_lower, body.head_upper, rng, 2000)
+    q, clipped = look_at_numeric(chain, body.head_lower, body.head_upper, p)
+    assert clipped.mean() < 0.01
+    assert off_axis_rad(chain.poses(q), p)[~clipped].max() < 1e-6
+    R, t = np.empty((3, 3)), np.empty(3)
+    for yaw, pitch in rng.uniform(body.head_lower, body.head_upper, (20, 2)):
+        head_pose_chain(yaw, pitch, chain.fixed_R, chain.fixed_t, chain.axes, chain.end_R,
+                        chain.end_t, R, t)
+        T = chain.poses(np.array([yaw, pitch]))
+        np.testing.assert_allclose(R, T[:3, :3], atol=1e-14)
+        np.testing.assert_allclose(t, T[:3, 3], atol=1e-14)
