@@ -9,8 +9,9 @@ tilt, or a fixed one when ``head_joints`` is empty).
 
 Every kinematic quantity comes from :class:`~nao_kin.chain.SerialChain`\\ s
 read off the model, expressed in the base frame, so the model stays the one
-source of every dimension. Subclasses supply :meth:`look_at` and
-:meth:`solve_ik` (the Nao: closed forms; other bodies: numerical).
+source of every dimension. Subclasses supply :meth:`look_at`,
+:meth:`solve_ik` and :meth:`reachable` (the Nao, :class:`~nao_kin.model.NaoModel`:
+closed forms; the URDF bodies, :class:`~nao_kin.bodies.UrdfBody`: numerical).
 
 Conventions: postures ``q_arm`` are ``(..., n_arm)`` in :attr:`arm_joints`
 order, head angles ``q_head`` ``(..., n_head)`` in :attr:`head_joints` order
