@@ -9,13 +9,15 @@ tilt, or a fixed one when ``head_joints`` is empty).
 
 Every kinematic quantity comes from :class:`~nao_kin.chain.SerialChain`\\ s
 read off the model, expressed in the base frame, so the model stays the one
-source of every dimension. Subclasses supply :meth:`look_at` and
-:meth:`solve_ik` (the Nao: closed forms; other bodies: numerical).
+source of every dimension. Subclasses supply :meth:`look_at`,
+:meth:`solve_ik` and :meth:`reachable` (the Nao, :class:`~nao_kin.model.NaoModel`:
+closed forms; the URDF bodies, :class:`~nao_kin.bodies.UrdfBody`: numerical).
 
 Conventions: postures ``q_arm`` are ``(..., n_arm)`` in :attr:`arm_joints`
 order, head angles ``q_head`` ``(..., n_head)`` in :attr:`head_joints` order
 (rad); points ``(..., 3)`` in the base frame (m); poses ``(..., 4, 4)``.
 Joints of the model that are neither arm nor head joints are held at 0.
+The built-in bodies are in :mod:`nao_kin.bodies` (``get_body(name)``).
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ import pinocchio as pin
 from nao_kin._checks import as_array, check_limits, transposed_within_limits
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
-from nao_kin.errors import URDFError
+from nao_kin.errors import InputError, URDFError
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,7 +59,8 @@ class Body(ABC):
     babbling_ranges_rad : ndarray, shape (n_arm, 2)
         The default babbling sub-ranges of the limits, ``[low, high]`` per joint.
     head_joints : tuple of str
-        Pan then tilt joint moving the camera (empty: a fixed camera).
+        The two joints moving the camera, root to tip: pan then tilt on most
+        heads (Talos tilts first); empty for a fixed camera.
     head_lower, head_upper : ndarray, shape (n_head,)
     hand_frame, marker_frame, camera_frame : str
         The hand point, the tracked point (its +z the marker's normal where
@@ -74,7 +77,7 @@ class Body(ABC):
     """
 
     name: str
-    model: pin.Model
+    model: pin.Model = field(repr=False)
     urdf_path: Path
     package_dirs: tuple[Path, ...]
     base_frame: str
@@ -235,6 +238,15 @@ class Body(ABC):
         nao_kin.ik.IKResult
         """
 
+    @abstractmethod
+    def reachable(self, p_base: object, frame: str | None = None) -> np.ndarray:
+        """Whether an in-limit arm posture puts ``frame`` (the hand frame) on each target.
+
+        Returns
+        -------
+        ndarray of bool, shape (...)
+        """
+
     def full_configuration(self, q_arm: object, q_head: object | None = None) -> np.ndarray:
         """Pinocchio configuration vectors ``(..., model.nq)`` for arm (and head) angles.
 
@@ -252,4 +264,18 @@ class Body(ABC):
         return q
 
 
-__all__ = ["Body"]
+def as_body(body: object) -> Body:
+    """``body`` if it is a :class:`Body`.
+
+    Raises
+    ------
+    InputError
+        Otherwise (naming what to pass).
+    """
+    if not isinstance(body, Body):
+        raise InputError(f"body must be a nao_kin Body (NaoModel.load() or get_body(name)), "
+                         f"got {type(body).__name__}")
+    return body
+
+
+__all__ = ["Body", "as_body"]

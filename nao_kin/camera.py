@@ -1,4 +1,4 @@
-"""The pinhole camera model of the Nao's head cameras.
+"""The pinhole camera model of the bodies' head cameras (the Nao's by default).
 
 Pixel coordinates ``(u, v)`` are continuous: the image spans ``[0, width)``
 by ``[0, height)``, ``u`` to the right and ``v`` down, so the centre of pixel
@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from nao_kin._checks import as_array
+from nao_kin._checks import as_array, check_number
 from nao_kin.errors import InputError
 
 #: Field of view of the Nao V4/V5 cameras (MT9M114), degrees.
@@ -47,13 +47,9 @@ class PinholeCamera:
 
     def __post_init__(self) -> None:
         for name in ("width", "height", "fx", "fy"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise InputError(f"PinholeCamera.{name} must be a positive number, got {value!r}")
+            check_number(getattr(self, name), f"PinholeCamera.{name}", 0.0, low_open=True)
         for name in ("cx", "cy"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value)):
-                raise InputError(f"PinholeCamera.{name} must be a finite number, got {value!r}")
+            check_number(getattr(self, name), f"PinholeCamera.{name}")
 
     @classmethod
     def nao_bottom(cls, width: int = 640, height: int = 480) -> PinholeCamera:
@@ -66,8 +62,25 @@ class PinholeCamera:
             raise InputError(
                 f"the Nao camera delivers {NAO_RESOLUTIONS}, not {width}x{height}"
             )
-        fx = 0.5 * width / math.tan(math.radians(NAO_HFOV_DEG) / 2)
-        fy = 0.5 * height / math.tan(math.radians(NAO_VFOV_DEG) / 2)
+        return cls.from_fov(width, height, NAO_HFOV_DEG, NAO_VFOV_DEG)
+
+    @classmethod
+    def from_fov(cls, width: int, height: int, hfov_deg: float,
+                 vfov_deg: float) -> PinholeCamera:
+        """A camera of ``width x height`` px with the given full fields of view (degrees).
+
+        Focal lengths ``fx = (width / 2) / tan(hfov / 2)`` (likewise ``fy``),
+        the principal point at the image centre.
+
+        Raises
+        ------
+        InputError
+            If a field of view is not in (0, 180) degrees.
+        """
+        for name, fov in (("hfov_deg", hfov_deg), ("vfov_deg", vfov_deg)):
+            check_number(fov, name, 0.0, 180.0, low_open=True, high_open=True)
+        fx = 0.5 * width / math.tan(math.radians(hfov_deg) / 2)
+        fy = 0.5 * height / math.tan(math.radians(vfov_deg) / 2)
         return cls(width, height, fx, fy, width / 2.0, height / 2.0)
 
     def resized(self, width: int, height: int) -> PinholeCamera:
@@ -132,8 +145,7 @@ class PinholeCamera:
         a = np.asarray(uv, dtype=np.float64)
         if a.ndim < 1 or a.shape[-1] != 2:
             raise InputError(f"uv must have shape (..., 2), got shape {a.shape}")
-        if not math.isfinite(margin_px) or margin_px < 0:
-            raise InputError(f"margin_px must be a finite number >= 0, got {margin_px!r}")
+        check_number(margin_px, "margin_px", 0.0)
         u, v = a[..., 0], a[..., 1]
         return (
             (u >= margin_px)

@@ -1,15 +1,15 @@
-"""Inverse kinematics of the left arm: put the hand point on a target, or point at it.
+"""The Nao's analytic inverse kinematics: put the hand point on a target, or point at it.
 
 :func:`solve_ik` is closed form where the target can be reached (the elbow's
-swivel circle, :mod:`nao_kin.ik_swivel`, searched for the posture nearest the
-preferred one, :mod:`nao_kin.ik_search`), and falls back, in this order, to
+swivel circle, :mod:`nao_kin.ik.swivel`, searched for the posture nearest the
+preferred one, :mod:`nao_kin.ik.search`), and falls back, in this order, to
 
 - ``"pointing"``: the reachable point of largest radius on the
   shoulder->target ray, the arm stretched towards the target as far as the
   limits allow (exact on the ray; the radius found by bisection to ~1e-11 m);
 - ``"nearest"``: when no point of the ray can be reached (or the target is
   the shoulder centre and there is no ray), the nearest reachable point, by
-  bounded least squares (:mod:`nao_kin.ik_nearest`).
+  bounded least squares (:mod:`nao_kin.ik.nearest`).
 
 Every returned posture lies within the joint limits (LWristYaw at 0).
 Derivation, criterion and measured figures: ``docs/ik.md``.
@@ -17,25 +17,16 @@ Derivation, criterion and measured figures: ``docs/ik.md``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from nao_kin._checks import as_array
+from nao_kin._checks import as_array, broadcast_rows
+from nao_kin.body import Body
 from nao_kin.errors import InputError
-from nao_kin.ik_geometry import arm_geometry
-from nao_kin.ik_nearest import nearest_postures
-from nao_kin.ik_search import solve_batch, workspace
-from nao_kin.model import HAND_FRAME, NaoModel
-
-#: Status of a target the hand point reaches (residual at round-off, < 1e-9 m).
-REACHED = "reached"
-#: Status of a target out of reach, pointed at along the shoulder->target ray.
-POINTING = "pointing"
-#: Status of a target whose ray holds no reachable point: the nearest reachable point.
-NEAREST = "nearest"
-#: All statuses, in order of preference.
-STATUSES = (REACHED, POINTING, NEAREST)
+from nao_kin.ik.geometry import arm_geometry
+from nao_kin.ik.nearest import nearest_postures
+from nao_kin.ik.result import NEAREST, POINTING, REACHED, IKResult
+from nao_kin.ik.search import solve_batch, workspace
+from nao_kin.nao_names import ARM_JOINTS, HAND_FRAME
 
 #: Default preferred posture [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll] (rad):
 #: the arm down and slightly forward (pitch 80 deg), out from the body (roll 17 deg), the
@@ -61,43 +52,8 @@ def _swivel_grid(k: int) -> np.ndarray:
 _GRIDS = (_swivel_grid(N_SWIVEL), _swivel_grid(N_SWIVEL_FINE))
 
 
-@dataclass(frozen=True)
-class IKResult:
-    """What :func:`solve_ik` returns; arrays are read-only.
-
-    Attributes
-    ----------
-    q : ndarray, shape (..., 4), rad
-        Arm postures [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll],
-        within the joint limits, never NaN.
-    status : ndarray of str, shape (...)
-        :data:`REACHED`, :data:`POINTING` or :data:`NEAREST` per target;
-        compare with ``==`` (``result.status == "reached"``).
-    residual_m : ndarray, shape (...), m
-        ``|FK(q) - p_torso|``.
-    p_hand_torso : ndarray, shape (..., 3), m
-        The placed point ``FK(q)`` in the torso frame: the hand point, or the
-        ``frame`` given to :func:`solve_ik`.
-    """
-
-    q: np.ndarray
-    status: np.ndarray
-    residual_m: np.ndarray
-    p_hand_torso: np.ndarray
-
-    def __post_init__(self):
-        for name in ("q", "status", "residual_m", "p_hand_torso"):
-            getattr(self, name).setflags(write=False)
-
-    def count(self, status: str) -> int:
-        """How many targets have ``status``."""
-        if status not in STATUSES:
-            raise InputError(f"unknown status {status!r}; choose from {STATUSES}")
-        return int(np.count_nonzero(self.status == status))
-
-
 def solve_ik(
-    nao: NaoModel, p_torso: object, q_preferred: object | None = None, frame: str = HAND_FRAME
+    nao: Body, p_torso: object, q_preferred: object | None = None, frame: str = HAND_FRAME
 ) -> IKResult:
     """Arm postures that put the hand point on the targets, or point at them.
 
@@ -170,7 +126,7 @@ def solve_ik(
     )
 
 
-def reachable(nao: NaoModel, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray:
+def reachable(nao: Body, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray:
     """Whether an in-limit posture puts the point ``frame`` on each target.
 
     The closed-form search of :func:`solve_ik` alone (no pointing, no
@@ -207,18 +163,14 @@ def _kernel_args(geometry):
 
 def _check_targets(nao, p_torso, q_preferred):
     """Targets (n, 3) and preferred postures (n, 4), fresh C arrays, and the leading shape."""
-    if not isinstance(nao, NaoModel):
-        raise InputError(f"nao must be a NaoModel (NaoModel.load()), got {type(nao).__name__}")
+    if not (isinstance(nao, Body) and nao.arm_joints == ARM_JOINTS):
+        raise InputError(f"nao must be the Nao, a NaoModel (NaoModel.load()), got "
+                         f"{type(nao).__name__}")
     p = as_array(p_torso, (3,), "p_torso")
     lead = p.shape[:-1]
     q_pref = REST_POSTURE if q_preferred is None else nao.check_arm(q_preferred)
-    try:
-        q_pref = np.broadcast_to(q_pref, lead + (4,))
-    except ValueError:
-        raise InputError(
-            f"q_preferred of shape {q_pref.shape} does not broadcast to the targets' {lead + (4,)}"
-        ) from None
+    q_pref = broadcast_rows(q_pref, lead, "q_preferred")
     # fresh writable C arrays, whatever came in (read-only views, broadcasts): the kernel
     # is compiled for one array type only
     flat_p = np.array(p.reshape(-1, 3), dtype=np.float64, order="C")
-    return flat_p, np.array(q_pref.reshape(-1, 4), dtype=np.float64, order="C"), lead
+    return flat_p, np.array(q_pref, dtype=np.float64, order="C"), lead

@@ -3,16 +3,16 @@
 ``solve_ik`` must compile quickly on a fresh install (an empty numba cache):
 numba types and lowers every kernel, and LLVM optimizes and compiles each
 kernel's module *with the code of every kernel it calls* (linked in and
-compiled again). The kernels of :mod:`nao_kin.ik_swivel`,
-:mod:`nao_kin.ik_refine` and :mod:`nao_kin.ik_search` therefore follow a few
+compiled again). The kernels of :mod:`nao_kin.ik.swivel`,
+:mod:`nao_kin.ik.refine` and :mod:`nao_kin.ik.search` therefore follow a few
 rules:
 
-- one entry point called from Python (:func:`~nao_kin.ik_search.solve_batch`,
+- one entry point called from Python (:func:`~nao_kin.ik.search.solve_batch`,
   reached and pointing targets alike), which holds the search itself: the
   large pieces are compiled once, not once per caller;
 - only three kernels with many callers are modules of their own
-  (:func:`~nao_kin.ik_refine.evaluate`, :func:`~nao_kin.ik_refine.refine`,
-  :func:`~nao_kin.ik_refine.minimize_cost`) (decorator :data:`kernel`, no
+  (:func:`~nao_kin.ik.refine.evaluate`, :func:`~nao_kin.ik.refine.refine`,
+  :func:`~nao_kin.ik.refine.minimize_cost`) (decorator :data:`kernel`, no
   Python wrapper);
 - small helpers are inlined by LLVM (:data:`inline`): compiled once,
   however many call sites; the few pieces with one or two call sites are
@@ -22,7 +22,8 @@ rules:
 - arguments are float64 arrays of one type each (the geometry, a target, a
   work array: offsets as constants), never heterogeneous tuples, and never
   constant integers, which numba would compile a kernel for once per value;
-- ``cache=True`` throughout, no global numba configuration.
+- the options of :mod:`nao_kin._jit` (``cache=True``, no fast-math), no global
+  numba configuration.
 
 The geometry reaches the vectorized loops as values (:func:`values`), so
 that they stay in registers.
@@ -35,10 +36,12 @@ from numba.core import cgutils, types
 from numba.core.errors import RequireLiteralValue, TypingError
 from numba.extending import intrinsic
 
-#: No LLVM fast-math: reassociation and contraction round differently in freshly compiled
-#: and cached code, which would make results depend on the process (see som._kernels).
-FASTMATH = False
-_OPTIONS = {"cache": True, "error_model": "numpy", "fastmath": FASTMATH}
+from nao_kin._jit import EXACT_OPTIONS
+
+#: No LLVM fast-math (:data:`nao_kin._jit.EXACT_OPTIONS`): reassociation and contraction
+#: round differently in freshly compiled and cached code, which would make results depend
+#: on the process.
+_OPTIONS = {**EXACT_OPTIONS, "error_model": "numpy"}
 _INTERNAL = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True, **_OPTIONS}
 
 #: Kernels called from Python (no C-callback wrapper: never passed as a function).
