@@ -1,11 +1,14 @@
 """The experience: motor babbling, the camera that watches it, and the datasets it yields.
 
-``babble(minutes, seed, strategy, config)`` simulates a session of the Nao's
-left arm babbling while its head tracks the marker on its hand, and returns a
-:class:`BabblingDataset` whose ``X`` (estimated marker positions, torso frame,
-m) and ``Y`` (measured arm joints, rad) train the maps. Real robot logs enter
-through :meth:`BabblingDataset.from_arrays` and :meth:`BabblingDataset.from_csv`;
-datasets are saved as Parquet with their provenance. See ``docs/babbling.md``.
+``babble(minutes, seed, strategy, body, config)`` simulates a session of a
+body's arm babbling while its head (if it has one) tracks the marker on its
+hand, the same pipeline for every body (``body=None`` is the Nao), and returns
+a :class:`BabblingDataset` whose ``X`` (estimated marker positions, the body's
+base frame, m) and ``Y`` (measured arm joints, rad) train the maps. Datasets
+carry the body's name and joint names and are saved as Parquet with their
+provenance (:mod:`babbling.schema`); real robot logs enter through
+:meth:`BabblingDataset.from_arrays` and :meth:`BabblingDataset.from_csv`.
+See ``docs/babbling.md``.
 """
 
 from babbling.config import BabblingConfig, Config, ObservationConfig, TrackingConfig
@@ -19,7 +22,7 @@ from babbling.errors import (
     ForeignFileError,
     SchemaVersionError,
 )
-from babbling.frames import Frames
+from babbling.frames import NAO_LAYOUT, BodyLayout, Frames
 from babbling.goal import GoalBabbling, GoalRollout
 from babbling.io import SCHEMA_VERSION, load, read_metadata, save
 from babbling.observation import FrameStatus, Observation, ObservationNoise, Observer
@@ -36,10 +39,12 @@ from babbling.strategies import (
 from babbling.workspace import bounding_box, occupied_voxels
 
 __all__ = [
+    "NAO_LAYOUT",
     "SCHEMA_VERSION",
     "BabblingConfig",
     "BabblingDataset",
     "BabblingError",
+    "BodyLayout",
     "Config",
     "ConfigError",
     "CorruptFileError",

@@ -1,16 +1,24 @@
-"""The sequential part of the observation model, compiled with numba (``cache=True``).
+"""The sequential part of the observation model, compiled with numba (:mod:`babbling._jit`).
 
 Frame ``k``'s head posture depends on whether, and where, the marker was seen
 in frame ``k - 1``, so the head, the camera and the detector run as one loop
 over the frames. Everything that does not depend on the head (the arm's
 kinematics, every random draw) is computed before, batched.
 
-The head kinematics here is the closed form for the Nao's head (HeadYaw about
-z, then HeadPitch about y through the same point, the camera in the head's
-x-z plane): ``T_torso_cam = Trans(neck) Rz(yaw) Ry(pitch) E``. Those premises
-are checked when :class:`nao_kin.gaze.GazeGeometry` is built from the model;
-tests compare both functions with ``NaoModel.camera_pose`` and
-``NaoModel.look_at``.
+The loop knows three kinds of head (:class:`HeadGeometry`, read off the
+body's camera chain):
+
+``CLOSED_FORM``
+    A pan joint about z and a tilt joint about y through the same point, the
+    camera in the head's x-z plane (the Nao): ``T_base_cam = Trans(neck)
+    Rz(yaw) Ry(pitch) E``, and the closed-form gaze. Those premises are
+    checked by :class:`nao_kin.gaze.GazeGeometry`; tests compare both
+    functions with ``NaoModel.camera_pose`` and ``NaoModel.look_at``.
+``CHAIN``
+    Any other pan/tilt head: the generic kernels of :mod:`nao_kin.gaze.numeric`
+    on the camera chain's arrays.
+``FIXED``
+    No head joints: the camera never moves and tracking is off.
 """
 
 from __future__ import annotations
@@ -18,13 +26,70 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numba
 import numpy as np
+
+from babbling._jit import jit
+from nao_kin.errors import URDFError
+from nao_kin.gaze import GazeGeometry
 
 #: Frame status codes, as stored (see :class:`babbling.observation.FrameStatus`).
 DETECTED, DEPTH, OUT_OF_IMAGE, GRAZING, DROPOUT = 0, 1, 2, 3, 4
 #: What the head does when the marker is lost.
 HOLD, SEARCH = 0, 1
+#: Kinds of head (see the module docstring).
+CLOSED_FORM, CHAIN, FIXED = 0, 1, 2
+
+
+class HeadGeometry(NamedTuple):
+    """The camera chain's arrays as the loop takes them (base frame, m, rad).
+
+    Attributes
+    ----------
+    kind : int
+        :data:`CLOSED_FORM`, :data:`CHAIN` or :data:`FIXED`.
+    fixed_R, fixed_t, axes : ndarray, shapes (n_head, 3, 3), (n_head, 3), (n_head, 3)
+        The chain's joint placements and axes (``fixed_t[0]`` is the neck
+        point of a closed-form head).
+    end_R, end_t : ndarray, shapes (3, 3), (3,)
+        The optical frame in the last head joint's frame (in the base frame
+        for a fixed camera).
+    center, axis : ndarray, shape (2,)
+        The closed form's optical centre and axis in the head's x-z plane
+        (zeros for other kinds).
+    lower, upper : ndarray, shape (n_head,)
+        Head limits.
+    """
+
+    kind: int
+    fixed_R: np.ndarray
+    fixed_t: np.ndarray
+    axes: np.ndarray
+    end_R: np.ndarray
+    end_t: np.ndarray
+    center: np.ndarray
+    axis: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @classmethod
+    def of(cls, body) -> HeadGeometry:
+        """The head of a :class:`nao_kin.body.Body`: closed form where its premises hold."""
+        chain = body.chain(body.camera_frame)
+        lower = np.ascontiguousarray(body.head_lower, dtype=np.float64)
+        upper = np.ascontiguousarray(body.head_upper, dtype=np.float64)
+        center, axis = np.zeros(2), np.zeros(2)
+        if not body.has_head:
+            kind = FIXED
+        else:
+            try:
+                gaze = GazeGeometry.from_chain(chain, lower, upper)
+            except URDFError:
+                kind = CHAIN
+            else:
+                kind, center, axis = CLOSED_FORM, gaze.center_head, gaze.axis_head
+        return cls(kind, *(np.ascontiguousarray(a, dtype=np.float64) for a in (
+            chain.fixed_R, chain.fixed_t, chain.axes, chain.end_R, chain.end_t, center, axis)),
+            lower, upper)
 
 
 class TrackingParams(NamedTuple):
@@ -47,20 +112,20 @@ class TrackingParams(NamedTuple):
     corner_noise_px: float
     lateral_noise_factor: float
     frame_rate_hz: float
-    max_step_yaw_rad: float
-    max_step_pitch_rad: float
+    max_step_pan_rad: float
+    max_step_tilt_rad: float
     on_lost: int
     search_delay_frames: int
-    search_yaw_rad: float
-    search_pitch_rad: float
+    search_pan_rad: float
+    search_tilt_rad: float
     continuous: bool
     tracking: bool
     has_normal: bool
 
 
-@numba.njit(cache=True)
+@jit
 def head_pose(yaw, pitch, neck, end_R, end_t, R, t):  # pragma: no cover - jitted
-    """``T_torso_cam`` at one head posture, written into ``R`` (3, 3) and ``t`` (3,)."""
+    """The closed form's ``T_base_cam`` at one head posture, into ``R`` (3, 3) and ``t`` (3,)."""
     cy, sy = math.cos(yaw), math.sin(yaw)
     cp, sp = math.cos(pitch), math.sin(pitch)
     # M = Rz(yaw) Ry(pitch)
@@ -78,9 +143,9 @@ def head_pose(yaw, pitch, neck, end_R, end_t, R, t):  # pragma: no cover - jitte
     t[2] = neck[2] + m20 * e0 + m21 * e1 + m22 * e2
 
 
-@numba.njit(cache=True)
+@jit
 def look_at(px, py, pz, neck, center, axis, lower, upper):  # pragma: no cover - jitted
-    """Head angles ``(yaw, pitch)`` centring the torso point ``p``, clipped to the limits.
+    """Closed-form head angles ``(yaw, pitch)`` centring the point ``p``, clipped to the limits.
 
     The scalar form of :func:`nao_kin.gaze.look_at` (see its docstring for the
     geometry): the two roots ``theta = phi +/- delta`` are formed from their
@@ -122,49 +187,71 @@ def look_at(px, py, pz, neck, center, axis, lower, upper):  # pragma: no cover -
     return yaw, pitch
 
 
-@numba.njit(cache=True)
+@jit
+def camera_pose(kind, pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t):
+    """``T_base_cam`` of any kind of head at one posture, into ``R`` (3, 3) and ``t`` (3,)."""
+    if kind == CLOSED_FORM:
+        head_pose(pan, tilt, fixed_t[0], end_R, end_t, R, t)
+    else:  # FIXED: the chain has no joints, its end is the camera in the base frame
+        R[:, :] = end_R
+        t[:] = end_t
+
+
+@jit
+def gaze_target(kind, px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, center, axis, lower,
+                upper, pan, tilt):
+    """The head angles centring ``p`` (from the current ``pan``, ``tilt``), within the limits."""
+    return look_at(px, py, pz, fixed_t[0], center, axis, lower, upper)
+
+
+@jit
 def track(
-    p_torso, n_torso, head_noise, est_noise, u_drop, q_head0,
-    neck, end_R, end_t, center, axis, lower, upper, prm,
+    p_base, n_base, head_noise, est_noise, u_drop, q_head0, head, prm,
     head_true, head_meas, uv, depth, p_est, status,
 ):  # pragma: no cover - jitted
     """Run head tracking and the marker detector over all frames.
 
     Parameters
     ----------
-    p_torso, n_torso : ndarray, shape (n, 3)
-        True marker centre (m) and unit normal in the torso frame.
-    head_noise : ndarray, shape (n, 2), rad
+    p_base, n_base : ndarray, shape (n, 3)
+        True marker centre (m) and unit normal in the base frame.
+    head_noise : ndarray, shape (n, n_head), rad
         Head encoder errors (already scaled).
     est_noise : ndarray, shape (n, 3)
         Standard normal draws: lateral x, lateral y, depth.
     u_drop : ndarray, shape (n,)
         Uniform draws in [0, 1) for the dropout.
-    q_head0 : ndarray, shape (2,), rad
-    neck, end_R, end_t, center, axis, lower, upper : head geometry and limits
+    q_head0 : ndarray, shape (n_head,), rad
+    head : HeadGeometry
     prm : TrackingParams
     head_true, head_meas, uv, depth, p_est, status : outputs, written in place
-        shapes (n, 2), (n, 2), (n, 2), (n,), (n, 3), (n,); ``p_est`` is NaN
-        where the marker was not detected, ``uv`` NaN behind the camera.
+        shapes (n, n_head), (n, n_head), (n, 2), (n,), (n, 3), (n,); ``p_est``
+        is NaN where the marker was not detected, ``uv`` NaN behind the camera.
     """
-    n = p_torso.shape[0]
+    kind, fR, ft, ax, eR, et = head.kind, head.fixed_R, head.fixed_t, head.axes, head.end_R, \
+        head.end_t
+    lower, upper = head.lower, head.upper
+    moves = kind != FIXED
+    n = p_base.shape[0]
     R = np.empty((3, 3))
     t = np.empty(3)
     Rm = np.empty((3, 3))
     tm = np.empty(3)
     f = 0.5 * (prm.fx + prm.fy)
     half_diag = prm.marker_side_m * math.sqrt(0.5) * f
-    yaw, pitch = q_head0[0], q_head0[1]
+    yaw, pitch = (q_head0[0], q_head0[1]) if moves else (0.0, 0.0)
+    yaw_m, pitch_m = yaw, pitch
     target_yaw, target_pitch = yaw, pitch
     missing = 0
     prev_u, prev_v = math.nan, math.nan
     for i in range(n):
-        head_true[i, 0], head_true[i, 1] = yaw, pitch
-        yaw_m = min(max(yaw + head_noise[i, 0], lower[0]), upper[0])
-        pitch_m = min(max(pitch + head_noise[i, 1], lower[1]), upper[1])
-        head_meas[i, 0], head_meas[i, 1] = yaw_m, pitch_m
-        head_pose(yaw, pitch, neck, end_R, end_t, R, t)
-        d0, d1, d2 = p_torso[i, 0] - t[0], p_torso[i, 1] - t[1], p_torso[i, 2] - t[2]
+        if moves:
+            head_true[i, 0], head_true[i, 1] = yaw, pitch
+            yaw_m = min(max(yaw + head_noise[i, 0], lower[0]), upper[0])
+            pitch_m = min(max(pitch + head_noise[i, 1], lower[1]), upper[1])
+            head_meas[i, 0], head_meas[i, 1] = yaw_m, pitch_m
+        camera_pose(kind, yaw, pitch, fR, ft, ax, eR, et, R, t)
+        d0, d1, d2 = p_base[i, 0] - t[0], p_base[i, 1] - t[1], p_base[i, 2] - t[2]
         x = R[0, 0] * d0 + R[1, 0] * d1 + R[2, 0] * d2  # p_cam = R^T (p - t)
         y = R[0, 1] * d0 + R[1, 1] * d1 + R[2, 1] * d2
         z = R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2
@@ -183,7 +270,7 @@ def track(
             if not (u >= m and u < prm.width - m and v >= m and v < prm.height - m):
                 code = OUT_OF_IMAGE
             elif prm.has_normal:
-                n0, n1, n2 = n_torso[i, 0], n_torso[i, 1], n_torso[i, 2]
+                n0, n1, n2 = n_base[i, 0], n_base[i, 1], n_base[i, 2]
                 nx = R[0, 0] * n0 + R[1, 0] * n1 + R[2, 0] * n2
                 ny = R[0, 1] * n0 + R[1, 1] * n1 + R[2, 1] * n2
                 nz = R[0, 2] * n0 + R[1, 2] * n1 + R[2, 2] * n2
@@ -210,21 +297,23 @@ def track(
             ex = x * scale + s_lat * est_noise[i, 0]
             ey = y * scale + s_lat * est_noise[i, 1]
             ez = z * scale
-            head_pose(yaw_m, pitch_m, neck, end_R, end_t, Rm, tm)
+            camera_pose(kind, yaw_m, pitch_m, fR, ft, ax, eR, et, Rm, tm)
             for r in range(3):
                 p_est[i, r] = tm[r] + Rm[r, 0] * ex + Rm[r, 1] * ey + Rm[r, 2] * ez
-            target_yaw, target_pitch = look_at(
-                p_est[i, 0], p_est[i, 1], p_est[i, 2], neck, center, axis, lower, upper)
+            if moves:
+                target_yaw, target_pitch = gaze_target(
+                    kind, p_est[i, 0], p_est[i, 1], p_est[i, 2], fR, ft, ax, eR, et,
+                    head.center, head.axis, lower, upper, yaw, pitch)
             missing = 0
         else:
             for r in range(3):
                 p_est[i, r] = math.nan
             missing += 1
             if prm.on_lost == SEARCH and missing > prm.search_delay_frames:
-                target_yaw, target_pitch = prm.search_yaw_rad, prm.search_pitch_rad
+                target_yaw, target_pitch = prm.search_pan_rad, prm.search_tilt_rad
             else:
                 target_yaw, target_pitch = yaw, pitch
         if prm.tracking:
-            yaw += min(max(target_yaw - yaw, -prm.max_step_yaw_rad), prm.max_step_yaw_rad)
-            pitch += min(max(target_pitch - pitch, -prm.max_step_pitch_rad),
-                         prm.max_step_pitch_rad)
+            yaw += min(max(target_yaw - yaw, -prm.max_step_pan_rad), prm.max_step_pan_rad)
+            pitch += min(max(target_pitch - pitch, -prm.max_step_tilt_rad),
+                         prm.max_step_tilt_rad)

@@ -6,17 +6,25 @@ configuration can be stored next to the data it made) and :meth:`Config.replace`
 A configuration that exists is valid: ``__post_init__`` checks every field and
 raises :class:`~babbling.errors.ConfigError` saying what is wrong.
 
-The defaults and their sources are listed in ``docs/babbling.md``.
+Configurations hold no body. Their body-free fields are checked on
+construction; what depends on the body (one value per joint, joint limits, the
+camera's aspect ratio) is checked by :meth:`check_body` and resolved by
+:meth:`bind`, which returns the configuration a session with that body runs
+(``None`` defaults replaced by the body's values) and stores with its data.
+
+The defaults and their sources are listed in ``docs/babbling.md``; each is
+written once, here, and everything else reads it.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import typing
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from babbling._validate import (
     check_bool,
@@ -25,20 +33,15 @@ from babbling._validate import (
     check_option,
     check_posture,
     check_vector,
+    posture_for_body,
 )
 from babbling.errors import ConfigError
-from nao_kin import NaoModel
+from nao_kin.body import Body
+from nao_kin.camera import PinholeCamera
+from nao_kin.errors import NaoKinError
 
-#: Resolutions the Nao's cameras deliver (px).
-RESOLUTIONS = ((160, 120), (320, 240), (640, 480), (1280, 960))
 #: What the head does when the marker is lost.
 ON_LOST = ("hold", "search")
-
-
-@functools.lru_cache(maxsize=1)
-def default_model() -> NaoModel:
-    """The project's Nao model (loaded once); configurations check joint limits against it."""
-    return NaoModel.load()
 
 
 def _plain(value: object) -> object:
@@ -95,6 +98,20 @@ class Config:
         """Store the canonical form of a field during ``__post_init__`` (frozen)."""
         object.__setattr__(self, name, value)
 
+    def bind(self, body: Body) -> Config:
+        """This configuration as a session with ``body`` runs it: checked, defaults resolved.
+
+        Raises
+        ------
+        ConfigError
+            Naming the body and the field (and joint) that do not fit it.
+        """
+        return self
+
+    def check_body(self, body: Body) -> None:
+        """Raise :class:`ConfigError` unless this configuration fits ``body`` (see :meth:`bind`)."""
+        self.bind(body)
+
 
 def _check_sub(value: object, name: str, cls: type) -> None:
     if not isinstance(value, cls):
@@ -103,13 +120,15 @@ def _check_sub(value: object, name: str, cls: type) -> None:
 
 @dataclass(frozen=True)
 class ObservationConfig(Config):
-    """The bottom camera, the marker detector's gates and noise, the head encoders.
+    """The camera, the marker detector's gates and noise, the head encoders.
 
     Attributes
     ----------
     resolution_px : (int, int)
-        Image width and height; one of :data:`RESOLUTIONS`. Focal lengths
-        follow from the published field of view (543.5 px at 640x480).
+        Image width and height. The body's camera is scaled to it
+        (:meth:`camera`), so it must keep that camera's aspect ratio; the
+        Nao's bottom camera at 640x480 has f = 543.5 px (its published field
+        of view), at 320x240 half of that.
     marker_side_m : float
         Side of the square marker on the back of the hand (30 mm).
     margin_px : float
@@ -153,10 +172,7 @@ class ObservationConfig(Config):
 
     def __post_init__(self) -> None:
         pair = _pair(self.resolution_px, "resolution_px")
-        res = tuple(check_int(v, "resolution_px", 1) for v in pair)
-        if res not in RESOLUTIONS:
-            raise ConfigError(f"resolution_px {res} is not a Nao camera mode; choose {RESOLUTIONS}")
-        self._set("resolution_px", res)
+        self._set("resolution_px", tuple(check_int(v, "resolution_px", 1) for v in pair))
         self._set("marker_side_m", check_float(self.marker_side_m, "marker_side_m", 0, 1))
         self._set("margin_px", check_float(self.margin_px, "margin_px", 0, 1e4, low_open=False))
         self._set("depth_min_m", check_float(self.depth_min_m, "depth_min_m", 0, 100))
@@ -188,6 +204,24 @@ class ObservationConfig(Config):
                         low_open=False),
         )
 
+    def camera(self, body: Body) -> PinholeCamera:
+        """The body's camera at :attr:`resolution_px` (``body.camera.resized``).
+
+        Raises
+        ------
+        ConfigError
+            If the resolution changes the camera's aspect ratio.
+        """
+        try:
+            return body.camera.resized(*self.resolution_px)
+        except NaoKinError as exc:
+            raise ConfigError(f"resolution_px {self.resolution_px} does not fit the camera of "
+                              f"body {body.name!r}: {exc}") from None
+
+    def bind(self, body: Body) -> ObservationConfig:
+        self.camera(body)
+        return self
+
 
 @dataclass(frozen=True)
 class TrackingConfig(Config):
@@ -197,20 +231,22 @@ class TrackingConfig(Config):
     towards the head angles that centre its estimated position (``look_at``),
     at most ``max_speed_rad_s`` per joint. When it is lost, the head holds
     still; with ``on_lost="search"`` it returns to ``search_posture_rad`` once
-    the marker has been missing for ``search_delay_s``.
+    the marker has been missing for ``search_delay_s``. A body with a fixed
+    camera (no head joints) does not track: :meth:`bind` switches tracking off.
 
     Attributes
     ----------
     enabled : bool
         False keeps the head still at its initial posture.
     max_speed_rad_s : (float, float)
-        Speed limits of HeadYaw and HeadPitch (the motors allow 8.3 and 7.2).
+        Speed limits of the pan and tilt joints (the Nao's motors allow 8.3 and 7.2).
     on_lost : {"hold", "search"}
     search_delay_s : float
         How long the marker must be missing before the search starts (>= 0).
-    search_posture_rad : (float, float)
-        [HeadYaw, HeadPitch] of the search posture, within the head limits:
-        by default the gaze at the middle of the default babbling workspace.
+    search_posture_rad : (float, float) or None
+        Pan and tilt of the search posture, within the head limits. None: the
+        body's gaze at the marker in the middle of its babbling ranges, rounded
+        to 0.01 rad (:func:`middle_gaze`; the Nao: (0.51, -0.23)).
     initial_posture_rad : (float, float) or None
         Head angles at the start; None looks at the marker's first position.
     """
@@ -219,24 +255,54 @@ class TrackingConfig(Config):
     max_speed_rad_s: tuple[float, float] = (1.5, 1.5)
     on_lost: str = "hold"
     search_delay_s: float = 0.5
-    search_posture_rad: tuple[float, float] = (0.51, -0.23)
+    search_posture_rad: tuple[float, float] | None = None
     initial_posture_rad: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
-        m = default_model()
         self._set("enabled", check_bool(self.enabled, "enabled"))
         self._set("max_speed_rad_s", check_vector(self.max_speed_rad_s, "max_speed_rad_s", 2,
                                                   0, 100))
         self._set("on_lost", check_option(self.on_lost, "on_lost", ON_LOST))
         self._set("search_delay_s", check_float(self.search_delay_s, "search_delay_s", 0, 3600,
                                                 low_open=False))
-        self._set("search_posture_rad", check_posture(
-            self.search_posture_rad, "search_posture_rad", m.head_joints, m.head_lower,
-            m.head_upper))
-        if self.initial_posture_rad is not None:
-            self._set("initial_posture_rad", check_posture(
-                self.initial_posture_rad, "initial_posture_rad", m.head_joints, m.head_lower,
-                m.head_upper))
+        for name in ("search_posture_rad", "initial_posture_rad"):
+            if getattr(self, name) is not None:
+                self._set(name, check_posture(getattr(self, name), name))
+
+    def bind(self, body: Body) -> TrackingConfig:
+        """Check the postures against the body's head; fill in the search posture.
+
+        A fixed camera (``body.has_head`` False) gives ``enabled=False`` and
+        takes no postures.
+        """
+        if not body.has_head:
+            given = [n for n in ("search_posture_rad", "initial_posture_rad")
+                     if getattr(self, n) is not None]
+            if given:
+                raise ConfigError(f"body {body.name!r} has a fixed camera (no head joints): "
+                                  f"leave {given} at None")
+            return self.replace(enabled=False) if self.enabled else self
+        search = (middle_gaze(body) if self.search_posture_rad is None
+                  else self.search_posture_rad)
+        for name, value in (("search_posture_rad", search),
+                            ("initial_posture_rad", self.initial_posture_rad)):
+            if value is not None:
+                posture_for_body(value, name, body.head_joints, body.head_lower,
+                                 body.head_upper, body.name)
+        return self if search == self.search_posture_rad else self.replace(
+            search_posture_rad=search)
+
+
+def middle_gaze(body: Body) -> tuple[float, ...]:
+    """Head angles looking at the marker in the middle of the body's babbling ranges.
+
+    Rounded to 0.01 rad (and kept within the head limits), so that stored
+    configurations read well: the Nao's is (0.51, -0.23).
+    """
+    middle = np.asarray(body.babbling_ranges_rad).mean(axis=1)
+    q_head, _ = body.look_at(body.marker_position(middle))
+    q_head = np.clip(np.round(q_head, 2), body.head_lower, body.head_upper)
+    return tuple(float(v) for v in q_head)
 
 
 @dataclass(frozen=True)
@@ -269,6 +335,13 @@ class BabblingConfig(Config):
         self._set("arm_lag_frames", check_int(self.arm_lag_frames, "arm_lag_frames", 0))
         _check_sub(self.observation, "observation", ObservationConfig)
         _check_sub(self.tracking, "tracking", TrackingConfig)
+
+    def bind(self, body: Body) -> BabblingConfig:
+        """The observation and tracking configurations bound to ``body``."""
+        observation, tracking = self.observation.bind(body), self.tracking.bind(body)
+        if observation is self.observation and tracking is self.tracking:
+            return self
+        return self.replace(observation=observation, tracking=tracking)
 
 
 def _pair(value: object, name: str) -> tuple:

@@ -1,10 +1,18 @@
 """The babbling dataset: every frame of a session, and the training pairs ``X``, ``Y``.
 
-``X`` are the camera's estimates of the marker position (torso frame, m) in
-the frames where the marker was detected, in time order; ``Y`` the four arm
-joints *measured* by the encoders in the same frames (rad), which is what the
-robot logs beside each detection (the commanded angles lag the arm and are
-kept per frame for reference, but never used as ``Y``).
+``X`` are the camera's estimates of the marker position (the body's base
+frame, m) in the frames where the marker was detected, in time order; ``Y``
+the arm joints *measured* by the encoders in the same frames (rad, in the
+body's arm-joint order), which is what the robot logs beside each detection
+(the commanded angles lag the arm and are kept per frame for reference, but
+never used as ``Y``). A dataset carries its body's names (:class:`BodyLayout`),
+never the body itself: it loads without one, and whoever needs the body gets
+it from the registry by name (``nao_kin.bodies.get_body(dataset.body_name)``).
+
+Files: :meth:`BabblingDataset.save` and :meth:`BabblingDataset.load` go
+through :mod:`babbling.schema`; real logs come in through
+:meth:`BabblingDataset.from_arrays` and :meth:`BabblingDataset.from_csv`
+(:mod:`babbling.logs`). Neither module imports this one.
 """
 
 from __future__ import annotations
@@ -13,16 +21,19 @@ import hashlib
 import json
 import math
 import numbers
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from babbling import logs, schema
+from babbling._validate import check_float
 from babbling.config import BabblingConfig
-from babbling.errors import DataError
-from babbling.frames import Frames
+from babbling.errors import BabblingError, CorruptFileError, DataError
+from babbling.frames import DETECTED_COLUMN, NAO_LAYOUT, BodyLayout, Frames
 from babbling.observation import FrameStatus
-from babbling.strategies import StrategyConfig, strategy_to_dict
+from babbling.strategies import StrategyConfig, strategy_from_dict, strategy_to_dict
 from babbling.workspace import bounding_box, occupied_voxels
 
 #: Where a dataset came from.
@@ -68,6 +79,9 @@ class BabblingDataset:
     ----------
     frames : Frames
         One record per camera frame, detected or not.
+    layout : BodyLayout
+        The body's names (registry name, arm joints, head joints); the Nao's
+        by default.
     config : BabblingConfig or None
         The session's configuration (None for a real log).
     strategy : StrategyConfig or None
@@ -85,10 +99,14 @@ class BabblingDataset:
     seed: int | None = None
     minutes: float | None = None
     source: str = "synthetic"
+    layout: BodyLayout = NAO_LAYOUT
 
     def __post_init__(self) -> None:
         if not isinstance(self.frames, Frames):
             raise DataError(f"frames must be Frames, got {type(self.frames).__name__}")
+        if not isinstance(self.layout, BodyLayout):
+            raise DataError(f"layout must be a BodyLayout, got {self.layout!r}")
+        self.frames.check_layout(self.layout)
         if self.source not in SOURCES:
             raise DataError(f"source must be one of {SOURCES}, got {self.source!r}")
         if self.config is not None and not isinstance(self.config, BabblingConfig):
@@ -114,19 +132,36 @@ class BabblingDataset:
     def __repr__(self) -> str:
         name = None if self.strategy is None else self.strategy.name
         return (
-            f"BabblingDataset(source={self.source!r}, strategy={name!r}, seed={self.seed}, "
-            f"n_frames={self.n_frames}, n_detections={self.n_detections})"
+            f"BabblingDataset(body={self.body_name!r}, source={self.source!r}, "
+            f"strategy={name!r}, seed={self.seed}, n_frames={self.n_frames}, "
+            f"n_detections={self.n_detections})"
         )
+
+    # ----------------------------------------------------------------- body
+    @property
+    def body_name(self) -> str:
+        """The body's registry name (``nao_kin.bodies.get_body(body_name)``)."""
+        return self.layout.name
+
+    @property
+    def arm_joints(self) -> tuple[str, ...]:
+        """The arm joints, in the order of ``Y``'s columns."""
+        return self.layout.arm_joints
+
+    @property
+    def head_joints(self) -> tuple[str, ...]:
+        """The head joints (pan, tilt; empty for a fixed camera)."""
+        return self.layout.head_joints
 
     # ----------------------------------------------------------------- data
     @property
     def X(self) -> np.ndarray:
-        """Estimated marker positions of the detected frames, shape (n, 3), m, torso frame."""
+        """Estimated marker positions of the detected frames, shape (n, 3), m, base frame."""
         return self._X
 
     @property
     def Y(self) -> np.ndarray:
-        """Measured arm joints of the same frames, shape (n, 4), rad (ARM_JOINTS order)."""
+        """Measured arm joints of the same frames, shape (n, n_arm), rad (:attr:`arm_joints`)."""
         return self._Y
 
     @property
@@ -169,17 +204,14 @@ class BabblingDataset:
         DataError
             If ``fraction`` is not in (0, 1] or there are no detections.
         """
-        if isinstance(fraction, bool) or not isinstance(fraction, numbers.Real) or not (
-            0 < fraction <= 1
-        ):
-            raise DataError(f"fraction must be a number in (0, 1], got {fraction!r}")
+        check_float(fraction, "fraction", 0, 1, error=DataError)
         if self.n_detections == 0:
             raise DataError("the dataset has no detections to take a fraction of")
         keep = max(1, int(round(fraction * self.n_detections)))
         last = np.flatnonzero(self.frames.detected)[keep - 1]
         return BabblingDataset(
             self.frames.take(slice(0, last + 1)), config=self.config, strategy=self.strategy,
-            seed=self.seed, minutes=self.minutes, source=self.source,
+            seed=self.seed, minutes=self.minutes, source=self.source, layout=self.layout,
         )
 
     def summary(self, voxel_m: float = 0.01) -> DatasetSummary:
@@ -200,47 +232,98 @@ class BabblingDataset:
 
     # ------------------------------------------------------------- metadata
     def metadata(self) -> dict:
-        """The provenance stored with the data: source, seed, minutes, config, strategy."""
+        """The provenance stored with the data: source, seed, minutes, config, strategy, body.
+
+        ``body`` is ``{"name": ..., "arm_joints": [...], "head_joints": [...]}``.
+        """
         return {
             "source": self.source,
             "seed": self.seed,
             "minutes": self.minutes,
             "config": None if self.config is None else self.config.to_dict(),
             "strategy": None if self.strategy is None else strategy_to_dict(self.strategy),
+            "body": self.layout.to_dict(),
         }
 
     def fingerprint(self) -> str:
-        """SHA-256 (hex) of every frame's bytes and the metadata: equal iff bit-identical."""
+        """SHA-256 (hex) of every frame's bytes and the metadata: equal iff bit-identical.
+
+        The body's names enter the hash unless they are the Nao's, so that a
+        Nao dataset keeps the fingerprint it had under schema 1.
+        """
+        meta = self.metadata()
+        body = meta.pop("body")
         h = hashlib.sha256(self.frames.digest().encode())
-        h.update(json.dumps(self.metadata(), sort_keys=True).encode())
+        h.update(json.dumps(meta, sort_keys=True).encode())
+        if self.layout != NAO_LAYOUT:
+            h.update(json.dumps(body, sort_keys=True).encode())
         return h.hexdigest()
 
     # ------------------------------------------------------------------ I/O
-    def save(self, path: str | Path) -> Path:
-        """Write to Parquet atomically (see :func:`babbling.io.save`); returns the path."""
-        from babbling.io import save
+    def columns(self) -> dict[str, np.ndarray]:
+        """The flat per-frame columns, named from the body's joints (as in the file)."""
+        return self.frames.columns(self.layout)
 
-        return save(self, path)
+    def save(self, path: str | Path) -> Path:
+        """Write to Parquet atomically (the format: :mod:`babbling.schema`); returns the path.
+
+        Raises
+        ------
+        DatasetFileError
+            If the folder does not exist or cannot be written.
+        """
+        return schema.write(path, self.columns(), self.layout, self.metadata())
 
     @classmethod
     def load(cls, path: str | Path) -> BabblingDataset:
-        """Read a file written by :meth:`save` (see :func:`babbling.io.load`)."""
-        from babbling.io import load
+        """Read a file written by :meth:`save` (any schema version this package reads).
 
-        return load(path)
+        No body object is needed: the file names its body and joints.
+
+        Raises
+        ------
+        DatasetFileError
+            If the file does not exist.
+        CorruptFileError
+            If it is truncated or damaged, or its data do not decode or validate.
+        ForeignFileError
+            If it is Parquet but not ours (metadata or columns missing).
+        SchemaVersionError
+            If it was written with a schema version this package does not read.
+        """
+        columns, meta = schema.read(path)
+        try:
+            frames = Frames.from_columns(columns, meta["layout"])
+            if not np.array_equal(columns[DETECTED_COLUMN], frames.detected):
+                raise DataError("column 'detected' disagrees with 'status'")
+            config = None if meta["config"] is None else BabblingConfig.from_dict(meta["config"])
+            strategy = (None if meta["strategy"] is None
+                        else strategy_from_dict(meta["strategy"]))
+            return cls(frames, config=config, strategy=strategy, seed=meta["seed"],
+                       minutes=meta["minutes"], source=meta["source"], layout=meta["layout"])
+        except BabblingError as exc:
+            raise CorruptFileError(f"{str(path)!r} holds invalid data: {exc}") from None
 
     @classmethod
     def from_arrays(cls, marker_xyz: object, joints: object, t: object | None = None,
                     **kwargs: object) -> BabblingDataset:
-        """A dataset from a robot's log; see :func:`babbling.logs.from_arrays`."""
-        from babbling.logs import from_arrays
+        """A dataset from a robot's logged arrays (``source="real"``).
 
-        return from_arrays(marker_xyz, joints, t, **kwargs)
+        See :func:`babbling.logs.log_frames` for the parameters (units, the
+        detected flags, the body's ``layout`` and optional joint limits) and
+        the checks.
+        """
+        layout = kwargs.get("layout") or NAO_LAYOUT
+        return cls(logs.log_frames(marker_xyz, joints, t, **kwargs), source="real",
+                   layout=layout)
 
     @classmethod
-    def from_csv(cls, path: str | Path, columns: dict | None = None,
-                 **kwargs: object) -> BabblingDataset:
-        """A dataset from a robot's CSV log; see :func:`babbling.logs.from_csv`."""
-        from babbling.logs import from_csv
+    def from_csv(cls, path: str | Path, columns: Mapping[str, str] | None = None, *,
+                 delimiter: str = ",", **kwargs: object) -> BabblingDataset:
+        """A dataset from a robot's CSV log; see :func:`babbling.logs.read_csv_log`.
 
-        return from_csv(path, columns, **kwargs)
+        ``kwargs`` go to :meth:`from_arrays` (``layout``, ``limits_rad``, units).
+        """
+        arrays = logs.read_csv_log(path, columns, delimiter=delimiter,
+                                   layout=kwargs.get("layout"))
+        return cls.from_arrays(**arrays, **kwargs)

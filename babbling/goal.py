@@ -9,7 +9,9 @@ and learns from what it actually reached.
 Each frame ``t``:
 
 1. the goal ``x*_t`` moves along a straight path towards a random goal point
-   in the box at ``goal_speed_m_s``; a new point is drawn when it arrives;
+   in the box at ``goal_speed_m_s``; a new point is drawn when it arrives
+   (the box: the body's tuned one, :data:`TUNED_GOAL_BOXES_M`, or else the
+   box the marker spans over the body's babbling ranges, :func:`goal_box`);
 2. the inverse estimate ``g`` is a nearest-neighbour model of the outcomes so
    far: the posture that reached the stored outcome nearest ``x*_t`` (one
    stored sample per ``memory_voxel_m`` voxel, the latest; rebuilt every
@@ -20,7 +22,7 @@ Each frame ``t``:
 4. the outcome ``x_t`` (the marker's position at the command, from forward
    kinematics) joins the memory.
 
-The strategy interface is open-loop (``trajectory(n, rate, rng)``), so the
+The strategy interface is open-loop (``trajectory(n, rate, rng, body)``), so the
 closed loop runs inside the strategy on the *kinematic* outcome: the learner
 sees where the marker went without the camera's noise, gating or head lag
 (as if every frame were observed). The dataset itself then goes through the
@@ -30,6 +32,8 @@ same observation pipeline as every other strategy (:func:`babbling.babble`,
 
 from __future__ import annotations
 
+import itertools
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -38,13 +42,16 @@ from scipy.signal import lfilter
 from scipy.spatial import cKDTree
 
 from babbling._validate import check_float, check_vector
-from babbling.config import default_model
 from babbling.errors import ConfigError
-from babbling.strategies import DEFAULT_RANGES_RAD, StrategyConfig, _check_start, register_strategy
-from nao_kin.model import MARKER_FRAME
+from babbling.strategies import StrategyConfig, register_strategy
+from nao_kin.body import Body
 
-#: Default goal box in the torso frame (m): in front of the left shoulder, in view.
-DEFAULT_GOAL_BOX_M = ((0.08, -0.02, -0.04), (0.24, 0.24, 0.24))
+#: Goal boxes chosen by hand for a body, ``(low, high)`` in its base frame (m), used
+#: in place of the derived :func:`goal_box`. The Nao's lies in front of its left
+#: shoulder, in view (the figures of docs/beyond.md were measured with it).
+TUNED_GOAL_BOXES_M = {"nao": ((0.08, -0.02, -0.04), (0.24, 0.24, 0.24))}
+#: Postures per joint of the grid :func:`goal_box` spans the workspace with (at most).
+_GRID_MAX_POINTS = 20_000
 
 
 @dataclass(frozen=True)
@@ -53,10 +60,10 @@ class GoalRollout:
 
     Attributes
     ----------
-    q_rad : ndarray, shape (n, 4)
+    q_rad : ndarray, shape (n, n_arm)
         Commanded postures.
     goals_m : ndarray, shape (n, 3)
-        The goal of each frame (torso frame).
+        The goal of each frame (base frame).
     outcomes_m : ndarray, shape (n, 3)
         Where the marker went (forward kinematics of the command).
     """
@@ -78,58 +85,67 @@ class GoalBabbling(StrategyConfig):
 
     Attributes
     ----------
-    ranges_rad : 4 (low, high) pairs, rad
-        Commands stay inside these sub-ranges of the joint limits.
-    goal_low_m, goal_high_m : 3 floats, m
-        The goal box (torso frame).
+    ranges_rad : n_arm (low, high) pairs, rad, or None
+        Commands stay inside these sub-ranges of the joint limits (None: the body's).
+    goal_low_m, goal_high_m : 3 floats, m, or None
+        The goal box (base frame); None (both): the body's (:func:`goal_box`).
     goal_speed_m_s : float
         Speed of the goal along its path.
-    noise_rad : float or 4 floats
+    noise_rad : float or n_arm floats
         Stationary standard deviation of the exploratory joint noise.
     noise_time_s : float
         Correlation time of the exploratory noise.
-    max_speed_rad_s : float or 4 floats
+    max_speed_rad_s : float or n_arm floats
         Per-joint speed limits of the arm.
     update_s : float
         How often the inverse estimate is rebuilt from the outcomes.
     memory_voxel_m : float
         The memory keeps the latest outcome per voxel of this side.
-    start_rad : 4 floats or None
+    start_rad : n_arm floats or None
         Initial posture; None starts in the middle of the ranges.
     """
 
     name: ClassVar[str] = "goal"
+    per_joint: ClassVar[dict[str, float]] = {"noise_rad": 10.0, "max_speed_rad_s": 100.0}
 
-    ranges_rad: tuple[tuple[float, float], ...] = DEFAULT_RANGES_RAD
-    goal_low_m: tuple[float, ...] = DEFAULT_GOAL_BOX_M[0]
-    goal_high_m: tuple[float, ...] = DEFAULT_GOAL_BOX_M[1]
+    ranges_rad: tuple[tuple[float, float], ...] | None = None
+    goal_low_m: tuple[float, ...] | None = None
+    goal_high_m: tuple[float, ...] | None = None
     goal_speed_m_s: float = 0.10
-    noise_rad: tuple[float, ...] = (0.15, 0.15, 0.15, 0.15)
+    noise_rad: float | tuple[float, ...] = 0.15
     noise_time_s: float = 1.0
-    max_speed_rad_s: tuple[float, ...] = (0.5, 0.5, 0.5, 0.5)
+    max_speed_rad_s: float | tuple[float, ...] = 0.5
     update_s: float = 0.5
     memory_voxel_m: float = 0.01
     start_rad: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         self._check_common()
-        lo = check_vector(self.goal_low_m, "goal_low_m", 3, -2.0, 2.0)
-        hi = check_vector(self.goal_high_m, "goal_high_m", 3, -2.0, 2.0)
-        if not all(a < b for a, b in zip(lo, hi, strict=True)):
-            raise ConfigError(f"goal box {lo} .. {hi} is empty; give goal_low_m < goal_high_m")
-        self._set("goal_low_m", lo)
-        self._set("goal_high_m", hi)
+        if (self.goal_low_m is None) != (self.goal_high_m is None):
+            raise ConfigError("give both goal_low_m and goal_high_m (the goal box), or neither "
+                              "(the body's box)")
+        if self.goal_low_m is not None:
+            lo = check_vector(self.goal_low_m, "goal_low_m", 3, -10.0, 10.0)
+            hi = check_vector(self.goal_high_m, "goal_high_m", 3, -10.0, 10.0)
+            if not all(a < b for a, b in zip(lo, hi, strict=True)):
+                raise ConfigError(f"goal box {lo} .. {hi} is empty; give goal_low_m < goal_high_m")
+            self._set("goal_low_m", lo)
+            self._set("goal_high_m", hi)
         self._set("goal_speed_m_s", check_float(self.goal_speed_m_s, "goal_speed_m_s", 0, 10))
-        self._set("noise_rad", check_vector(self.noise_rad, "noise_rad", 4, 0, 10))
         self._set("noise_time_s", check_float(self.noise_time_s, "noise_time_s", 0, 3600))
-        self._set("max_speed_rad_s", check_vector(self.max_speed_rad_s, "max_speed_rad_s", 4,
-                                                  0, 100))
         self._set("update_s", check_float(self.update_s, "update_s", 0, 3600))
         self._set("memory_voxel_m", check_float(self.memory_voxel_m, "memory_voxel_m", 0, 1))
-        _check_start(self)
 
-    def trajectory(self, n_frames, frame_rate_hz, rng):
-        return self.rollout(n_frames, frame_rate_hz, rng).q_rad
+    def bind(self, body: Body) -> GoalBabbling:
+        """:meth:`StrategyConfig.bind`, and the goal box of the body when it is None."""
+        bound = super().bind(body)
+        if bound.goal_low_m is not None:
+            return bound
+        low, high = goal_box(body)
+        return bound.replace(goal_low_m=low, goal_high_m=high)
+
+    def trajectory(self, n_frames, frame_rate_hz, rng, body):
+        return self.rollout(n_frames, frame_rate_hz, rng, body).q_rad
 
     # ------------------------------------------------------------------ pieces
     def goal_path(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator
@@ -150,30 +166,36 @@ class GoalBabbling(StrategyConfig):
 
     def exploration_noise(self, n_frames: int, frame_rate_hz: float,
                           rng: np.random.Generator) -> np.ndarray:
-        """Ornstein-Uhlenbeck joint noise with the configured SD, shape (n, 4), rad."""
-        a = np.exp(-1.0 / (frame_rate_hz * self.noise_time_s))
-        white = rng.standard_normal((n_frames, 4)) * np.sqrt(1.0 - a * a)
-        white[0] /= np.sqrt(1.0 - a * a)  # start in the stationary distribution
-        return lfilter([1.0], [1.0, -a], white, axis=0) * np.array(self.noise_rad)
+        """Ornstein-Uhlenbeck joint noise with the configured SD, shape (n, n_arm), rad.
 
-    def rollout(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator
-                ) -> GoalRollout:
-        """Run the closed loop: goals, inverse estimate, noisy commands, outcomes.
-
-        Takes the arguments of :meth:`trajectory` and returns a :class:`GoalRollout`.
+        Of a bound strategy (``noise_rad`` one value per joint).
         """
-        chain = default_model().chain(MARKER_FRAME)
-        low, high = self.low, self.high
-        goals = self.goal_path(n_frames, frame_rate_hz, rng)
-        noise = self.exploration_noise(n_frames, frame_rate_hz, rng)
-        max_step = np.array(self.max_speed_rad_s) / frame_rate_hz
-        block = max(1, int(round(self.update_s * frame_rate_hz)))
+        sd = np.atleast_1d(np.array(self.noise_rad))
+        a = np.exp(-1.0 / (frame_rate_hz * self.noise_time_s))
+        white = rng.standard_normal((n_frames, sd.shape[0])) * np.sqrt(1.0 - a * a)
+        white[0] /= np.sqrt(1.0 - a * a)  # start in the stationary distribution
+        return lfilter([1.0], [1.0, -a], white, axis=0) * sd
+
+    def rollout(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator,
+                body: Body) -> GoalRollout:
+        """Run the closed loop on ``body``: goals, inverse estimate, noisy commands, outcomes.
+
+        Takes the arguments of :meth:`trajectory` and returns a :class:`GoalRollout`;
+        the outcomes are the positions of ``body.marker_frame``.
+        """
+        s = self.bind(body)
+        chain = body.chain(body.marker_frame)
+        low, high = s.low, s.high
+        goals = s.goal_path(n_frames, frame_rate_hz, rng)
+        noise = s.exploration_noise(n_frames, frame_rate_hz, rng)
+        max_step = np.array(s.max_speed_rad_s) / frame_rate_hz
+        block = max(1, int(round(s.update_s * frame_rate_hz)))
         # Row 0 is the start; row t + 1 is frame t.
-        q = np.empty((n_frames + 1, 4))
+        q = np.empty((n_frames + 1, body.n_arm))
         outcomes = np.empty((n_frames + 1, 3))
-        q[0] = self._start(self.start_rad)
+        q[0] = s._start(s.start_rad)
         outcomes[0] = chain.positions(q[:1])[0]
-        memory = dict(zip(_voxel_keys(outcomes[:1], self.memory_voxel_m).tolist(), [0],
+        memory = dict(zip(_voxel_keys(outcomes[:1], s.memory_voxel_m).tolist(), [0],
                           strict=True))
         for lo in range(1, n_frames + 1, block):
             hi = min(lo + block, n_frames + 1)
@@ -186,10 +208,29 @@ class GoalBabbling(StrategyConfig):
                 current = current + step
                 q[t] = current
             outcomes[lo:hi] = chain.positions(q[lo:hi])
-            memory.update(zip(_voxel_keys(outcomes[lo:hi], self.memory_voxel_m).tolist(),
+            memory.update(zip(_voxel_keys(outcomes[lo:hi], s.memory_voxel_m).tolist(),
                               range(lo, hi), strict=True))
         q, outcomes = q[1:], outcomes[1:]
         return GoalRollout(q_rad=q, goals_m=goals, outcomes_m=outcomes)
+
+
+def goal_box(body: Body) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The goal box of ``body``, ``(low, high)`` in its base frame (m).
+
+    The tuned box of :data:`TUNED_GOAL_BOXES_M` when the body has one;
+    otherwise the box the marker spans over a grid of postures in the body's
+    babbling ranges (about 20,000 postures), widened to whole centimetres.
+    """
+    if body.name in TUNED_GOAL_BOXES_M:
+        return TUNED_GOAL_BOXES_M[body.name]
+    ranges = np.asarray(body.babbling_ranges_rad)
+    per_joint = max(2, int(_GRID_MAX_POINTS ** (1.0 / body.n_arm)))
+    grid = np.array(list(itertools.product(*(np.linspace(lo, hi, per_joint)
+                                             for lo, hi in ranges))))
+    p = body.marker_position(grid)
+    low = tuple(math.floor(v * 100.0) / 100.0 for v in p.min(axis=0))
+    high = tuple(math.ceil(v * 100.0) / 100.0 for v in p.max(axis=0))
+    return low, high
 
 
 def _voxel_keys(p: np.ndarray, side_m: float) -> np.ndarray:
@@ -198,4 +239,4 @@ def _voxel_keys(p: np.ndarray, side_m: float) -> np.ndarray:
     return (k[:, 0] << 42) | (k[:, 1] << 21) | k[:, 2]
 
 
-__all__ = ["DEFAULT_GOAL_BOX_M", "GoalBabbling", "GoalRollout"]
+__all__ = ["TUNED_GOAL_BOXES_M", "GoalBabbling", "GoalRollout", "goal_box"]

@@ -1,8 +1,9 @@
 """The observation model: a head that tracks, a camera that sees, a detector that errs.
 
-:class:`Observer` watches any moving point given in the torso frame (the
+:class:`Observer` watches any moving point given in a body's base frame (the
 hand's marker during babbling; an object moved by a person in the pointing
-experiment) through the bottom camera, with
+experiment) through that body's camera (``body.camera`` at the configured
+resolution), the same way for every body, with
 
 - **head tracking**: while the marker was detected in the previous frame, the
   head turns towards the posture that centres its *estimated* position
@@ -17,8 +18,11 @@ experiment) through the bottom camera, with
 - **noise**: corner pixel noise ``sigma`` gives the pose estimate a depth
   error along the line of sight of ``z^2 sigma/(f s)`` and a lateral error of
   ``0.5 z sigma/f`` (the factor is configurable) (Abawi et al. 2004, see NAO_FACTS.md); head encoder
-  noise; the estimate is mapped to the torso frame with the *measured* head
+  noise; the estimate is mapped to the base frame with the *measured* head
   angles, as the robot would.
+
+A body with a fixed camera (no head joints) is watched the same way, with
+tracking off.
 
 The sequential loop is :func:`babbling._tracking.track` (numba); every random
 draw is made up front by :meth:`Observer.draw_noise`, so that any other
@@ -33,13 +37,11 @@ from enum import IntEnum
 
 import numpy as np
 
-from babbling import _tracking
-from babbling._validate import check_float
-from babbling.config import ObservationConfig, TrackingConfig, default_model
+from babbling import _body, _tracking
+from babbling._validate import as_matrix, check_float
+from babbling.config import ObservationConfig, TrackingConfig
 from babbling.errors import ConfigError, DataError
-from nao_kin import NaoModel, PinholeCamera
-from nao_kin.gaze import GazeGeometry
-from nao_kin.model import CAMERA_FRAME
+from nao_kin.body import Body
 
 
 class FrameStatus(IntEnum):
@@ -64,7 +66,7 @@ class ObservationNoise:
 
     Attributes
     ----------
-    head_rad : ndarray, shape (n, 2)
+    head_rad : ndarray, shape (n, n_head)
         Head encoder errors (rad).
     estimate : ndarray, shape (n, 3)
         Standard normal draws for the pose estimate: lateral x, lateral y, depth.
@@ -91,14 +93,14 @@ class Observation:
 
     Attributes
     ----------
-    head_true_rad, head_meas_rad : ndarray, shape (n, 2)
-        Real and measured [HeadYaw, HeadPitch] (rad).
+    head_true_rad, head_meas_rad : ndarray, shape (n, n_head)
+        Real and measured head angles, pan then tilt (rad; width 0 for a fixed camera).
     uv_px : ndarray, shape (n, 2)
         Where the marker's centre projects (px); NaN when behind the camera.
     depth_m : ndarray, shape (n,)
         The marker's depth (optical z, m); negative behind the camera.
     p_est_torso_m : ndarray, shape (n, 3)
-        Estimated marker position in the torso frame (m); NaN where not detected.
+        Estimated marker position in the base frame (m); NaN where not detected.
     status : ndarray of int8, shape (n,)
         A :class:`FrameStatus` per frame.
     """
@@ -117,21 +119,26 @@ class Observation:
 
 
 class Observer:
-    """The head, the bottom camera and the marker detector of one configuration.
+    """The head, the camera and the marker detector of one configuration and body.
 
     Parameters
     ----------
     config : ObservationConfig, optional
     tracking : TrackingConfig, optional
+        Bound to the body (:meth:`TrackingConfig.bind`): the stored attribute
+        is the bound configuration.
     frame_rate_hz : float
         Frames per second of the rows given to :meth:`observe`.
-    model : NaoModel, optional
-        The project's model by default.
+    body : nao_kin.body.Body, optional
+        The body whose camera watches; None is the Nao.
+    model : nao_kin.body.Body, optional
+        Deprecated spelling of ``body``.
 
     Raises
     ------
     ConfigError
-        On a configuration of the wrong type or a bad frame rate.
+        On a configuration of the wrong type, one that does not fit the body,
+        or a bad frame rate.
     """
 
     def __init__(
@@ -139,21 +146,22 @@ class Observer:
         config: ObservationConfig | None = None,
         tracking: TrackingConfig | None = None,
         frame_rate_hz: float = 30.0,
-        model: NaoModel | None = None,
+        body: Body | None = None,
+        *,
+        model: Body | None = None,
     ) -> None:
-        self.config = ObservationConfig() if config is None else config
-        self.tracking = TrackingConfig() if tracking is None else tracking
-        if not isinstance(self.config, ObservationConfig):
-            raise ConfigError(f"config must be an ObservationConfig, got {self.config!r}")
-        if not isinstance(self.tracking, TrackingConfig):
-            raise ConfigError(f"tracking must be a TrackingConfig, got {self.tracking!r}")
+        config = ObservationConfig() if config is None else config
+        tracking = TrackingConfig() if tracking is None else tracking
+        if not isinstance(config, ObservationConfig):
+            raise ConfigError(f"config must be an ObservationConfig, got {config!r}")
+        if not isinstance(tracking, TrackingConfig):
+            raise ConfigError(f"tracking must be a TrackingConfig, got {tracking!r}")
         self.frame_rate_hz = check_float(frame_rate_hz, "frame_rate_hz", 0, 1000)
-        self.model = default_model() if model is None else model
-        self.camera = PinholeCamera.nao_bottom(*self.config.resolution_px)
-        chain = self.model.chain(CAMERA_FRAME)
-        self.gaze = GazeGeometry.from_chain(chain, self.model.head_lower, self.model.head_upper)
-        self._end_R = np.ascontiguousarray(chain.end_R)
-        self._end_t = np.ascontiguousarray(chain.end_t)
+        self.body = _body.resolve(body, model)
+        self.config = config.bind(self.body)
+        self.tracking = tracking.bind(self.body)
+        self.camera = self.config.camera(self.body)
+        self.head = _tracking.HeadGeometry.of(self.body)
 
     @property
     def focal_px(self) -> float:
@@ -172,7 +180,8 @@ class Observer:
 
     def draw_noise(self, n_frames: int, rng: np.random.Generator) -> ObservationNoise:
         """All random draws for ``n_frames`` frames, in a fixed order."""
-        head = rng.standard_normal((n_frames, 2)) * self.config.head_encoder_noise_rad
+        head = rng.standard_normal((n_frames, self.body.n_head))
+        head *= self.config.head_encoder_noise_rad
         estimate = rng.standard_normal((n_frames, 3))
         dropout_u = rng.random(n_frames)
         return ObservationNoise(head, estimate, dropout_u)
@@ -181,6 +190,7 @@ class Observer:
         """The loop's scalars for this configuration."""
         c, tr, cam = self.config, self.tracking, self.camera
         dt = 1.0 / self.frame_rate_hz
+        search = (0.0, 0.0) if tr.search_posture_rad is None else tr.search_posture_rad
         return _tracking.TrackingParams(
             fx=cam.fx, fy=cam.fy, cx=cam.cx, cy=cam.cy,
             width=float(cam.width), height=float(cam.height),
@@ -191,20 +201,23 @@ class Observer:
             blur_scale_px=c.blur_scale_px, corner_noise_px=c.corner_noise_px,
             lateral_noise_factor=c.lateral_noise_factor,
             frame_rate_hz=self.frame_rate_hz,
-            max_step_yaw_rad=tr.max_speed_rad_s[0] * dt,
-            max_step_pitch_rad=tr.max_speed_rad_s[1] * dt,
+            max_step_pan_rad=tr.max_speed_rad_s[0] * dt,
+            max_step_tilt_rad=tr.max_speed_rad_s[1] * dt,
             on_lost=_tracking.SEARCH if tr.on_lost == "search" else _tracking.HOLD,
             search_delay_frames=int(round(tr.search_delay_s * self.frame_rate_hz)),
-            search_yaw_rad=tr.search_posture_rad[0],
-            search_pitch_rad=tr.search_posture_rad[1],
+            search_pan_rad=search[0],
+            search_tilt_rad=search[1],
             continuous=bool(continuous), tracking=tr.enabled, has_normal=bool(has_normal),
         )
 
-    def initial_head(self, p0_torso: np.ndarray) -> np.ndarray:
-        """Head angles at the first frame, shape (2,): configured, or looking at ``p0_torso``."""
+    def initial_head(self, p0_base: np.ndarray) -> np.ndarray:
+        """Head angles at the first frame, shape (n_head,): configured, or looking at ``p0_base``.
+        """
+        if not self.body.has_head:
+            return np.empty(0)
         if self.tracking.initial_posture_rad is not None:
             return np.array(self.tracking.initial_posture_rad)
-        return self.model.look_at(p0_torso)[0]
+        return self.body.look_at(p0_base)[0]
 
     def observe(
         self,
@@ -220,7 +233,7 @@ class Observer:
         Parameters
         ----------
         p_torso : array-like, shape (n, 3), m
-            The marker's centre in the torso frame, frame by frame.
+            The marker's centre in the body's base frame, frame by frame.
         normal_torso : array-like, shape (n, 3), optional
             Its unit normal (the side that must face the camera); None skips
             the viewing-angle gate (a marker that always faces the camera).
@@ -241,12 +254,13 @@ class Observer:
         DataError
             On wrong shapes, non-finite positions, or missing randomness.
         """
-        p = _points(p_torso, "p_torso")
+        p = np.ascontiguousarray(as_matrix(p_torso, "p_torso", 3, finite=True))
         n = p.shape[0]
         if normal_torso is None:
             normals = np.zeros((n, 3))
         else:
-            normals = _points(normal_torso, "normal_torso")
+            normals = np.ascontiguousarray(as_matrix(normal_torso, "normal_torso", 3,
+                                                     finite=True))
             if normals.shape != p.shape:
                 raise DataError(f"normal_torso has shape {normals.shape}, p_torso {p.shape}")
         if noise is None:
@@ -255,33 +269,20 @@ class Observer:
             noise = self.draw_noise(n, rng)
         elif len(noise) != n:
             raise DataError(f"noise holds {len(noise)} frames, p_torso {n}")
+        k = self.body.n_head
         out = Observation(
-            head_true_rad=np.empty((n, 2)), head_meas_rad=np.empty((n, 2)),
+            head_true_rad=np.empty((n, k)), head_meas_rad=np.empty((n, k)),
             uv_px=np.empty((n, 2)), depth_m=np.empty(n), p_est_torso_m=np.empty((n, 3)),
             status=np.empty(n, dtype=np.int8),
         )
         if n == 0:
             return out
-        g = self.gaze
         _tracking.track(
             p, normals, np.ascontiguousarray(noise.head_rad),
             np.ascontiguousarray(noise.estimate), np.ascontiguousarray(noise.dropout_u),
-            self.initial_head(p[0]), g.neck_torso, self._end_R, self._end_t,
-            g.center_head, g.axis_head, g.lower, g.upper,
+            np.ascontiguousarray(self.initial_head(p[0]), dtype=np.float64), self.head,
             self.params(continuous, normal_torso is not None),
             out.head_true_rad, out.head_meas_rad, out.uv_px, out.depth_m,
             out.p_est_torso_m, out.status,
         )
         return out
-
-
-def _points(x: object, name: str) -> np.ndarray:
-    try:
-        a = np.ascontiguousarray(x, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise DataError(f"{name} must be numeric, got {type(x).__name__}: {exc}") from None
-    if a.ndim != 2 or a.shape[1] != 3:
-        raise DataError(f"{name} must have shape (n, 3), got {a.shape}")
-    if not np.isfinite(a).all():
-        raise DataError(f"{name} holds NaN or inf; pass finite positions (m)")
-    return a

@@ -1,11 +1,13 @@
 """A person moving an object in front of the robot (the paper's pointing experiment, Sec. 4).
 
-The object travels through random waypoints around the left shoulder, some
-within the arm's reach and some beyond it, along minimum-jerk segments of
-random duration, so that its speed varies from still to fast, as a person
-moving it by hand for about 2.5 minutes. Waypoints are drawn in spherical
-coordinates about the shoulder: radius, azimuth (from +x towards +y, the
-robot's left) and elevation.
+The object travels through random waypoints around the body's shoulder (the
+root of its babbling arm), some within the arm's reach and some beyond it,
+along minimum-jerk segments of random duration, so that its speed varies from
+still to fast, as a person moving it by hand for about 2.5 minutes.
+Waypoints are drawn in spherical coordinates about the shoulder: radius,
+azimuth (from +x towards +y, the robot's left) and elevation. The default
+distances are the Nao's scale (its arm reaches 147 mm to 220 mm); scale
+``radius_m`` to another body's reach.
 """
 
 from __future__ import annotations
@@ -15,21 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from babbling._validate import check_float, check_int
-from babbling.config import Config, default_model
+from babbling import _body
+from babbling._validate import check_float, check_int, check_range
+from babbling.config import Config
 from babbling.errors import ConfigError
-
-
-def _check_range(value: object, name: str, low: float, high: float) -> tuple[float, float]:
-    try:
-        a, b = value  # type: ignore[misc]
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} must be a pair (low, high), got {value!r}") from None
-    a = check_float(a, f"{name}[0]", low, high, low_open=False)
-    b = check_float(b, f"{name}[1]", low, high, low_open=False)
-    if not a < b:
-        raise ConfigError(f"{name} must have low < high, got ({a}, {b})")
-    return (a, b)
+from nao_kin.body import Body
 
 
 @dataclass(frozen=True)
@@ -63,18 +55,12 @@ class PersonConfig(Config):
     segment_s: tuple[float, float] = (0.6, 3.0)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "duration_s", check_float(self.duration_s, "duration_s"))
-        object.__setattr__(self, "n_frames", check_int(self.n_frames, "n_frames", 2))
-        object.__setattr__(self, "radius_m", _check_range(self.radius_m, "radius_m", 0.0, 5.0))
-        object.__setattr__(
-            self, "azimuth_deg", _check_range(self.azimuth_deg, "azimuth_deg", -180, 180)
-        )
-        object.__setattr__(
-            self, "elevation_deg", _check_range(self.elevation_deg, "elevation_deg", -90, 90)
-        )
-        object.__setattr__(
-            self, "segment_s", _check_range(self.segment_s, "segment_s", 1e-3, 1e4)
-        )
+        self._set("duration_s", check_float(self.duration_s, "duration_s"))
+        self._set("n_frames", check_int(self.n_frames, "n_frames", 2))
+        self._set("radius_m", check_range(self.radius_m, "radius_m", 0.0, 5.0))
+        self._set("azimuth_deg", check_range(self.azimuth_deg, "azimuth_deg", -180, 180))
+        self._set("elevation_deg", check_range(self.elevation_deg, "elevation_deg", -90, 90))
+        self._set("segment_s", check_range(self.segment_s, "segment_s", 1e-3, 1e4))
 
     @property
     def rate_hz(self) -> float:
@@ -90,7 +76,7 @@ class PersonTrajectory:
     ----------
     t_s : ndarray, shape (n,)
     p_torso_m : ndarray, shape (n, 3)
-        Object centre in the torso frame.
+        Object centre in the body's base frame (the Nao's torso).
     speed_m_s : ndarray, shape (n,)
     """
 
@@ -99,26 +85,31 @@ class PersonTrajectory:
     speed_m_s: np.ndarray
 
 
-def _waypoints(cfg: PersonConfig, n: int, rng: np.random.Generator) -> np.ndarray:
+def _waypoints(cfg: PersonConfig, n: int, rng: np.random.Generator, shoulder: np.ndarray
+               ) -> np.ndarray:
     r = rng.uniform(*cfg.radius_m, n)
     az = np.radians(rng.uniform(*cfg.azimuth_deg, n))
     el = np.radians(rng.uniform(*cfg.elevation_deg, n))
     direction = np.stack(
         [np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=-1
     )
-    return default_model().shoulder_position + r[:, None] * direction
+    return shoulder + r[:, None] * direction
 
 
 def person_trajectory(
-    config: PersonConfig | None = None, seed: int | np.random.Generator = 0
+    config: PersonConfig | None = None, seed: int | np.random.Generator = 0,
+    body: Body | None = None,
 ) -> PersonTrajectory:
-    """Draw the object's trajectory.
+    """Draw the object's trajectory around ``body``'s shoulder.
 
     Parameters
     ----------
     config : PersonConfig, optional
     seed : int or numpy.random.Generator
         Same seed and config: the same trajectory.
+    body : nao_kin.body.Body, optional
+        Whose shoulder (``body.shoulder_position``) the waypoints surround;
+        None is the Nao.
 
     Returns
     -------
@@ -131,7 +122,7 @@ def person_trajectory(
     # enough segments to cover the duration even if every one is the shortest
     n_seg = int(math.ceil(cfg.duration_s / cfg.segment_s[0])) + 1
     durations = rng.uniform(*cfg.segment_s, n_seg)
-    points = _waypoints(cfg, n_seg + 1, rng)
+    points = _waypoints(cfg, n_seg + 1, rng, _body.resolve(body).shoulder_position)
     starts = np.concatenate([[0.0], np.cumsum(durations)])
     t = np.arange(cfg.n_frames) / cfg.rate_hz
     k = np.searchsorted(starts, t, side="right") - 1

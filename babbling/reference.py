@@ -4,9 +4,9 @@ This is the yardstick for :func:`babbling.babble`: fed the same draws
 (:class:`~babbling.session.SessionDraws`) it must give the same frames, and
 ``nao-pointing bench`` times the two side by side. Per frame it calls
 ``pinocchio.forwardKinematics`` and ``updateFramePlacement`` for the marker,
-hand and camera frames, projects with :class:`nao_kin.PinholeCamera`, and
-turns the head with :meth:`nao_kin.NaoModel.look_at`. It is slow (tens of
-microseconds per frame) and is not used to make datasets.
+hand and camera frames of the body, projects with its
+:class:`nao_kin.PinholeCamera`, and turns the head with ``body.look_at``. It
+is slow (tens of microseconds per frame) and is not used to make datasets.
 """
 
 from __future__ import annotations
@@ -17,11 +17,10 @@ import numpy as np
 import pinocchio as pin
 
 from babbling.config import BabblingConfig
-from babbling.frames import Frames
+from babbling.frames import BodyLayout, Frames
 from babbling.observation import FrameStatus, Observer
 from babbling.session import SessionDraws
-from nao_kin import NaoModel
-from nao_kin.model import CAMERA_FRAME, HAND_FRAME, MARKER_FRAME
+from nao_kin.body import Body
 
 
 def _q_index(model: pin.Model, names: tuple[str, ...]) -> list[int]:
@@ -32,7 +31,7 @@ def babble_frames_per_frame(
     draws: SessionDraws,
     config: BabblingConfig,
     continuous: bool,
-    model: NaoModel,
+    body: Body,
 ) -> Frames:
     """Run the session of ``draws`` frame by frame.
 
@@ -43,7 +42,7 @@ def babble_frames_per_frame(
     config : BabblingConfig
     continuous : bool
         The strategy's ``continuous`` flag (motion blur on or off).
-    model : NaoModel
+    body : nao_kin.body.Body
 
     Returns
     -------
@@ -51,22 +50,32 @@ def babble_frames_per_frame(
         As :func:`babbling.babble` makes them from the same draws.
     """
     obs_cfg, trk = config.observation, config.tracking
-    observer = Observer(obs_cfg, trk, config.frame_rate_hz, model)
+    observer = Observer(obs_cfg, trk, config.frame_rate_hz, body)
+    trk = observer.tracking
     cam = observer.camera
     f = observer.focal_px
-    pm = model.model
+    pm = body.model
     data = pm.createData()
-    arm_idx = _q_index(pm, model.arm_joints)
-    head_idx = _q_index(pm, model.head_joints)
-    fid = {name: pm.getFrameId(name) for name in (MARKER_FRAME, HAND_FRAME, CAMERA_FRAME)}
+    arm_idx = _q_index(pm, body.arm_joints)
+    head_idx = _q_index(pm, body.head_joints)
+    base_id = pm.getFrameId(body.base_frame)
+    fid = [pm.getFrameId(name) for name in (body.marker_frame, body.hand_frame,
+                                            body.camera_frame)]
     q = pin.neutral(pm)
+
+    def placements(q: np.ndarray) -> list[pin.SE3]:
+        """Marker, hand and camera in the base frame, at configuration ``q``."""
+        pin.forwardKinematics(pm, data, q)
+        base = pin.updateFramePlacement(pm, data, base_id)
+        return [base.actInv(pin.updateFramePlacement(pm, data, i)) for i in fid]
+
     n = draws.arm_cmd_rad.shape[0]
     dt = 1.0 / config.frame_rate_hz
     step = np.array(trk.max_speed_rad_s) * dt
     delay = int(round(trk.search_delay_s * config.frame_rate_hz))
     cos_max = math.cos(obs_cfg.max_view_angle_rad)
     noise = draws.observation
-    cols = Frames.empty_like_real(n)
+    cols = Frames.empty(n, BodyLayout.of(body))
     head = None
     target = None
     missing = 0
@@ -76,18 +85,13 @@ def babble_frames_per_frame(
         q[arm_idx] = q_arm
         if head is None:  # the first frame: look at the marker (or the configured posture)
             q[head_idx] = 0.0
-            pin.forwardKinematics(pm, data, q)
-            p0 = pin.updateFramePlacement(pm, data, fid[MARKER_FRAME]).translation
-            head = observer.initial_head(p0.copy())
+            head = observer.initial_head(placements(q)[0].translation.copy())
             target = head.copy()
         q[head_idx] = head
-        pin.forwardKinematics(pm, data, q)
-        marker = pin.updateFramePlacement(pm, data, fid[MARKER_FRAME])
-        hand = pin.updateFramePlacement(pm, data, fid[HAND_FRAME])
-        camera = pin.updateFramePlacement(pm, data, fid[CAMERA_FRAME])
+        marker, hand, camera = placements(q)
         p_cam = camera.actInv(marker.translation)
         n_cam = camera.rotation.T @ marker.rotation[:, 2]
-        head_meas = np.clip(head + noise.head_rad[k], model.head_lower, model.head_upper)
+        head_meas = np.clip(head + noise.head_rad[k], body.head_lower, body.head_upper)
         z = p_cam[2]
         uv = cam.project(p_cam)[0] if z > 0 else np.full(2, np.nan)
 
@@ -96,7 +100,8 @@ def babble_frames_per_frame(
         elif not cam.in_image(uv, obs_cfg.marker_side_m * math.sqrt(0.5) * f / z
                               + obs_cfg.margin_px):
             status = FrameStatus.OUT_OF_IMAGE
-        elif -float(n_cam @ p_cam) / float(np.linalg.norm(p_cam)) < cos_max:
+        elif body.marker_has_normal and (
+                -float(n_cam @ p_cam) / float(np.linalg.norm(p_cam)) < cos_max):
             status = FrameStatus.GRAZING
         else:
             moving = continuous and prev_uv is not None and not np.isnan(prev_uv).any()
@@ -109,8 +114,8 @@ def babble_frames_per_frame(
 
         cols["t_s"][k] = k * dt
         cols["arm_cmd_rad"][k] = draws.arm_cmd_rad[k]
-        cols["arm_meas_rad"][k] = np.clip(q_arm + draws.arm_noise_rad[k], model.arm_lower,
-                                          model.arm_upper)
+        cols["arm_meas_rad"][k] = np.clip(q_arm + draws.arm_noise_rad[k], body.arm_lower,
+                                          body.arm_upper)
         cols["head_true_rad"][k] = head
         cols["head_meas_rad"][k] = head_meas
         cols["hand_true_m"][k] = hand.translation
@@ -126,16 +131,15 @@ def babble_frames_per_frame(
             p_est_cam = p_cam * (1.0 + sigma_depth * e[2] / z)
             p_est_cam[:2] += sigma_lateral * e[:2]
             q[head_idx] = head_meas
-            pin.forwardKinematics(pm, data, q)
-            camera_meas = pin.updateFramePlacement(pm, data, fid[CAMERA_FRAME])
-            p_est = camera_meas.act(p_est_cam)
+            p_est = placements(q)[2].act(p_est_cam)
             cols["marker_est_m"][k] = p_est
-            target = model.look_at(p_est)[0]
+            target = body.look_at(p_est)[0] if body.has_head else head
             missing = 0
         else:
             missing += 1
             lost_long = trk.on_lost == "search" and missing > delay
-            target = np.array(trk.search_posture_rad) if lost_long else head.copy()
+            target = np.array(trk.search_posture_rad) if lost_long and body.has_head \
+                else head.copy()
         if trk.enabled:
             head = head + np.clip(target - head, -step, step)
     return Frames(**cols)

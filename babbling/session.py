@@ -1,30 +1,30 @@
 """A synthetic babbling session: strategy -> arm -> kinematics -> head and camera -> dataset.
 
-:func:`babble` is the whole pipeline. The random draws come from three
+:func:`babble` is the whole pipeline, the same for every body: the body's arm
+joints babble, its kinematics place the marker, its head (if it has one)
+tracks the marker and its camera detects it. The random draws come from three
 independent streams spawned from ``seed`` (strategy, arm encoders, camera and
 head), so changing the strategy does not change the sensor noise and the same
-``(minutes, seed, strategy, config)`` always gives the same bytes.
+``(minutes, seed, strategy, body, config)`` always gives the same bytes.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import math
-import numbers
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from babbling.config import BabblingConfig, default_model
+from babbling import _body
+from babbling._validate import check_float, check_int
+from babbling.config import BabblingConfig
 from babbling.dataset import BabblingDataset
 from babbling.errors import ConfigError
-from babbling.frames import Frames
+from babbling.frames import BodyLayout, Frames
 from babbling.observation import Observation, ObservationNoise, Observer
 from babbling.strategies import StrategyConfig, get_strategy
-from nao_kin import NaoModel
+from nao_kin.body import Body
 from nao_kin.errors import NaoKinError
-from nao_kin.model import MARKER_FRAME
 
 #: Stages reported to ``progress``, in order.
 STAGES = ("strategy", "kinematics", "camera", "dataset")
@@ -36,9 +36,9 @@ class SessionDraws:
 
     Attributes
     ----------
-    arm_cmd_rad : ndarray, shape (n, 4)
+    arm_cmd_rad : ndarray, shape (n, n_arm)
         Commanded arm postures.
-    arm_noise_rad : ndarray, shape (n, 4)
+    arm_noise_rad : ndarray, shape (n, n_arm)
         Arm encoder errors.
     observation : ObservationNoise
     """
@@ -59,21 +59,15 @@ def n_frames_for(minutes: float, frame_rate_hz: float) -> int:
 
 
 def check_session(minutes: object, seed: object) -> tuple[float, int]:
-    """Validate ``minutes`` (> 0, finite) and ``seed`` (int >= 0)."""
-    if isinstance(minutes, bool) or not isinstance(minutes, numbers.Real) or not (
-        math.isfinite(minutes) and 0 < minutes <= 24 * 60
-    ):
-        raise ConfigError(f"minutes must be a number in (0, 1440], got {minutes!r}")
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ConfigError(f"seed must be an integer >= 0, got {seed!r}")
-    return float(minutes), int(seed)
+    """Validate ``minutes`` (in (0, 1440]) and ``seed`` (int >= 0)."""
+    return check_float(minutes, "minutes", 0, 24 * 60), check_int(seed, "seed", 0)
 
 
 def draw_session(
     n_frames: int, seed: int, strategy: StrategyConfig, config: BabblingConfig,
-    observer: Observer, model: NaoModel,
+    observer: Observer, body: Body,
 ) -> SessionDraws:
-    """The strategy's commands and all sensor noise of a session.
+    """The strategy's commands and all sensor noise of a session of ``body``.
 
     Raises
     ------
@@ -82,32 +76,35 @@ def draw_session(
         outside the joint limits.
     """
     s_strategy, s_arm, s_obs = np.random.SeedSequence(seed).spawn(3)
-    q_cmd = strategy.trajectory(n_frames, config.frame_rate_hz, np.random.default_rng(s_strategy))
+    q_cmd = strategy.trajectory(n_frames, config.frame_rate_hz,
+                                np.random.default_rng(s_strategy), body)
     q_cmd = np.array(q_cmd, dtype=np.float64, order="C")  # ours: the dataset keeps it
-    if q_cmd.shape != (n_frames, 4):
+    if q_cmd.shape != (n_frames, body.n_arm):
         raise ConfigError(
-            f"strategy {strategy.name!r} returned shape {q_cmd.shape}, expected ({n_frames}, 4)"
+            f"strategy {strategy.name!r} returned shape {q_cmd.shape}, expected "
+            f"({n_frames}, {body.n_arm}) for body {body.name!r}"
         )
     try:
-        model.check_arm(q_cmd)
+        body.check_arm(q_cmd)
     except NaoKinError as exc:
         raise ConfigError(
-            f"strategy {strategy.name!r} commanded an invalid posture: {exc}"
+            f"strategy {strategy.name!r} commanded an invalid posture for body "
+            f"{body.name!r}: {exc}"
         ) from None
-    arm_noise = np.random.default_rng(s_arm).standard_normal((n_frames, 4))
+    arm_noise = np.random.default_rng(s_arm).standard_normal((n_frames, body.n_arm))
     arm_noise *= config.arm_encoder_noise_rad
     obs_noise = observer.draw_noise(n_frames, np.random.default_rng(s_obs))
     return SessionDraws(q_cmd, arm_noise, obs_noise)
 
 
 def arm_motion(
-    draws: SessionDraws, lag_frames: int, model: NaoModel
+    draws: SessionDraws, lag_frames: int, body: Body
 ) -> tuple[np.ndarray, np.ndarray]:
     """Real and measured arm postures: the command delayed, plus encoder noise.
 
     Returns
     -------
-    q_true, q_meas : ndarray, shape (n, 4), rad
+    q_true, q_meas : ndarray, shape (n, n_arm), rad
         The measured angles are clipped to the joint limits (encoders read
         within the mechanical range).
     """
@@ -117,8 +114,8 @@ def arm_motion(
     q_true[:lag] = q_cmd[0]
     q_true[lag:] = q_cmd[: q_cmd.shape[0] - lag]
     q_meas = q_true + draws.arm_noise_rad
-    np.maximum(q_meas, model.arm_lower, out=q_meas)
-    np.minimum(q_meas, model.arm_upper, out=q_meas)
+    np.maximum(q_meas, body.arm_lower, out=q_meas)
+    np.minimum(q_meas, body.arm_upper, out=q_meas)
     return q_true, q_meas
 
 
@@ -126,12 +123,13 @@ def babble(
     minutes: float = 40.0,
     seed: int = 0,
     strategy: str | StrategyConfig = "random_targets",
+    body: Body | None = None,
     config: BabblingConfig | None = None,
     *,
-    model: NaoModel | None = None,
     progress: Callable[[str], None] | None = None,
+    model: Body | None = None,
 ) -> BabblingDataset:
-    """Simulate a babbling session of the Nao's left arm, watched by its bottom camera.
+    """Simulate a babbling session of a body's arm, watched by its camera.
 
     Parameters
     ----------
@@ -140,71 +138,56 @@ def babble(
     seed : int
         Seeds every random draw (>= 0).
     strategy : str or StrategyConfig
-        A registered name (``random_targets``, ``uniform``, ``random_walk``, ...)
-        with its default parameters, or a configured strategy.
+        A registered name (``random_targets``, ``uniform``, ``random_walk``,
+        ``goal``, ...) with its default parameters, or a configured strategy;
+        bound to the body (:meth:`StrategyConfig.bind`).
+    body : nao_kin.body.Body, optional
+        The robot (``nao_kin.bodies.get_body(name)``); None is the Nao.
     config : BabblingConfig, optional
-        Frame rate, arm sensors, camera and head tracking; defaults if None.
-    model : NaoModel, optional
-        The body (the project's URDF by default).
+        Frame rate, arm sensors, camera and head tracking; defaults if None;
+        bound to the body (:meth:`BabblingConfig.bind`).
     progress : callable, optional
         Called with each stage's name (:data:`STAGES`) as it starts.
+    model : nao_kin.body.Body, optional
+        Deprecated spelling of ``body`` (kept for one release).
 
     Returns
     -------
     BabblingDataset
         Every frame, and ``X`` (estimated marker positions of the detections,
-        torso frame, m) with ``Y`` (the measured arm joints of the same frames).
+        the body's base frame, m) with ``Y`` (the measured arm joints of the
+        same frames); the bound strategy and configuration, and the body's names.
 
     Raises
     ------
     ConfigError
-        On an invalid duration, seed, strategy or configuration.
+        On an invalid duration, seed, body, strategy or configuration, or a
+        strategy or configuration that does not fit the body.
     """
     minutes, seed = check_session(minutes, seed)
-    strategy = get_strategy(strategy)
+    body = _body.resolve(body, model)
     config = BabblingConfig() if config is None else config
     if not isinstance(config, BabblingConfig):
         raise ConfigError(f"config must be a BabblingConfig, got {type(config).__name__}")
-    model = default_model() if model is None else model
+    config = config.bind(body)
+    strategy = get_strategy(strategy).bind(body)
     report = progress if progress is not None else (lambda stage: None)
     n = n_frames_for(minutes, config.frame_rate_hz)
-    observer = Observer(config.observation, config.tracking, config.frame_rate_hz, model)
+    observer = Observer(config.observation, config.tracking, config.frame_rate_hz, body)
 
     report("strategy")
-    draws = draw_session(n, seed, strategy, config, observer, model)
+    draws = draw_session(n, seed, strategy, config, observer, body)
     report("kinematics")
-    q_true, q_meas = arm_motion(draws, config.arm_lag_frames, model)
-    marker, normal = marker_points(model, q_true)
-    hand = model.hand_position(q_true)
+    q_true, q_meas = arm_motion(draws, config.arm_lag_frames, body)
+    marker, normal = body.marker_points(q_true)
+    hand = body.hand_position(q_true)
     report("camera")
-    obs = observer.observe(marker, normal, noise=draws.observation,
-                           continuous=strategy.continuous)
+    obs = observer.observe(marker, normal if body.marker_has_normal else None,
+                           noise=draws.observation, continuous=strategy.continuous)
     report("dataset")
     frames = session_frames(config.frame_rate_hz, draws, q_meas, hand, marker, obs)
-    return BabblingDataset(frames, config=config, strategy=strategy, seed=seed, minutes=minutes)
-
-
-def marker_points(model: NaoModel, q_arm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The marker's centre and normal in the torso frame for validated postures.
-
-    The normal is the marker frame's z axis, taken as the difference of two
-    points of that frame (its origin and the point 1 m along z), both from the
-    batched position kernel, which is several times faster than full poses.
-
-    Parameters
-    ----------
-    model : NaoModel
-    q_arm : ndarray, shape (n, 4), rad, within the limits
-
-    Returns
-    -------
-    p_torso : ndarray, shape (n, 3), m
-    normal_torso : ndarray, shape (n, 3), unit vectors
-    """
-    chain = model.chain(MARKER_FRAME)
-    tip = dataclasses.replace(chain, end_t=chain.end_t + chain.end_R[:, 2])
-    p = chain.positions(q_arm)
-    return p, tip.positions(q_arm) - p
+    return BabblingDataset(frames, layout=BodyLayout.of(body), config=config, strategy=strategy,
+                           seed=seed, minutes=minutes)
 
 
 def session_frames(

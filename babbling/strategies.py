@@ -2,12 +2,16 @@
 
 A strategy is a frozen configuration dataclass (a :class:`StrategyConfig`)
 whose :meth:`~StrategyConfig.trajectory` turns a number of frames, the frame
-rate and a ``numpy.random.Generator`` into the commanded postures
-``(n_frames, 4)`` (rad, :data:`nao_kin.ARM_JOINTS` order). Strategies are
-looked up by name in a small registry, so that new ones (e.g. goal babbling)
-plug in with :func:`register_strategy` and are then usable everywhere a name
-is accepted (``babble(strategy=...)``, ``nao-pointing babble --strategy``,
-dataset files).
+rate, a ``numpy.random.Generator`` and the body into the commanded postures
+``(n_frames, body.n_arm)`` (rad, in ``body.arm_joints`` order). A strategy
+holds no body: ``ranges_rad=None`` means the body's babbling ranges
+(``body.babbling_ranges_rad``), a single number in a per-joint field means the
+same for every joint, and :meth:`~StrategyConfig.bind` resolves both for one
+body, checking every value against its joints and limits (the bound strategy
+is what a dataset stores). Strategies are looked up by name in a small
+registry, so that new ones plug in with :func:`register_strategy` and are then
+usable everywhere a name is accepted (``babble(strategy=...)``,
+``nao-pointing babble --strategy``, dataset files).
 
 Built in:
 
@@ -33,14 +37,19 @@ from typing import ClassVar
 import numpy as np
 
 from babbling import _motion
-from babbling._validate import check_bool, check_float, check_posture, check_ranges, check_vector
-from babbling.config import Config, default_model
+from babbling._validate import (
+    check_bool,
+    check_float,
+    check_per_joint,
+    check_posture,
+    check_ranges,
+    per_joint_for_body,
+    posture_for_body,
+    ranges_for_body,
+)
+from babbling.config import Config
 from babbling.errors import ConfigError
-
-#: The default babbling ranges (rad), [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll]:
-#: the sub-ranges of the limits in which the back-of-hand marker stays visible to a
-#: tracking head for about 95% of uniformly drawn postures (see docs/babbling.md).
-DEFAULT_RANGES_RAD = ((-0.75, 0.50), (-0.30, 0.70), (0.55, 1.30), (-1.50, -0.10))
+from nao_kin.body import Body
 
 _REGISTRY: dict[str, type[StrategyConfig]] = {}
 
@@ -51,14 +60,18 @@ class StrategyConfig(Config):
     Subclasses are frozen dataclasses with a class attribute ``name`` (the
     registry key) and ``continuous`` (False when consecutive frames are not
     a continuous motion, which switches off motion blur), and implement
-    :meth:`trajectory`.
+    :meth:`trajectory`. The body-dependent fields they may have are handled
+    by :meth:`bind`: ``ranges_rad`` (None: the body's), ``start_rad`` and the
+    per-joint fields named in ``per_joint`` (a number or one per joint).
     """
 
     name: ClassVar[str] = ""
     continuous: ClassVar[bool] = True
+    #: Fields holding one number per arm joint (or one for all), with their upper bound.
+    per_joint: ClassVar[dict[str, float]] = {}
 
-    def trajectory(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator
-                   ) -> np.ndarray:
+    def trajectory(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator,
+                   body: Body) -> np.ndarray:
         """Commanded arm postures.
 
         Parameters
@@ -67,27 +80,69 @@ class StrategyConfig(Config):
         frame_rate_hz : float
         rng : numpy.random.Generator
             The only source of randomness.
+        body : nao_kin.body.Body
+            The body whose arm babbles.
 
         Returns
         -------
-        ndarray, shape (n_frames, 4), rad, within the arm's joint limits
+        ndarray, shape (n_frames, body.n_arm), rad, within the arm's joint limits
         """
         raise NotImplementedError
 
+    def bind(self, body: Body) -> StrategyConfig:
+        """This strategy for ``body``: ranges and per-joint values resolved and checked.
+
+        Raises
+        ------
+        ConfigError
+            Naming the body, the field and the joint that do not fit.
+        """
+        changes = {}
+        joints = body.arm_joints
+        if hasattr(self, "ranges_rad"):
+            ranges = self.ranges_rad
+            if ranges is None:
+                ranges = tuple(tuple(float(v) for v in r) for r in body.babbling_ranges_rad)
+                changes["ranges_rad"] = ranges
+            ranges_for_body(ranges, "ranges_rad", joints, body.arm_lower, body.arm_upper,
+                            body.name)
+        for name in self.per_joint:
+            value = getattr(self, name)
+            if value is not None:
+                full = per_joint_for_body(value, name, joints, body.name)
+                if full != value:
+                    changes[name] = full
+        if getattr(self, "start_rad", None) is not None:
+            low, high = zip(*changes.get("ranges_rad", self.ranges_rad), strict=True)
+            posture_for_body(self.start_rad, "start_rad", joints, low, high, body.name,
+                             bounds="ranges_rad")
+        return self.replace(**changes) if changes else self
+
     def _check_common(self) -> None:
-        m = default_model()
-        self._set("ranges_rad", check_ranges(self.ranges_rad, "ranges_rad", m.arm_joints,
-                                             m.arm_lower, m.arm_upper))
+        if self.ranges_rad is not None:
+            self._set("ranges_rad", check_ranges(self.ranges_rad, "ranges_rad"))
+        for name in self.per_joint:
+            if getattr(self, name) is not None:
+                self._set(name, check_per_joint(getattr(self, name), name, 0,
+                                                self.per_joint[name]))
+        if getattr(self, "start_rad", None) is not None:
+            self._set("start_rad", check_posture(self.start_rad, "start_rad"))
 
     @property
     def low(self) -> np.ndarray:
-        """Lower ends of the ranges, shape (4,), rad."""
-        return np.array([r[0] for r in self.ranges_rad])
+        """Lower ends of the ranges, shape (n_arm,), rad (of a bound strategy)."""
+        return np.array([r[0] for r in self._ranges()])
 
     @property
     def high(self) -> np.ndarray:
-        """Upper ends of the ranges, shape (4,), rad."""
-        return np.array([r[1] for r in self.ranges_rad])
+        """Upper ends of the ranges, shape (n_arm,), rad (of a bound strategy)."""
+        return np.array([r[1] for r in self._ranges()])
+
+    def _ranges(self) -> tuple[tuple[float, float], ...]:
+        if self.ranges_rad is None:
+            raise ConfigError(f"strategy {self.name!r} has ranges_rad=None (the body's ranges): "
+                              "bind it to a body first, strategy.bind(body)")
+        return self.ranges_rad
 
     def _start(self, start: tuple[float, ...] | None) -> np.ndarray:
         return 0.5 * (self.low + self.high) if start is None else np.array(start)
@@ -146,10 +201,6 @@ def strategy_from_dict(d: Mapping) -> StrategyConfig:
     return get_strategy(d["name"], **d["params"])
 
 
-def _check_speeds(cfg: StrategyConfig, name: str) -> None:
-    cfg._set(name, check_vector(getattr(cfg, name), name, 4, 0, 100))
-
-
 @register_strategy
 @dataclass(frozen=True)
 class RandomTargets(StrategyConfig):
@@ -157,27 +208,30 @@ class RandomTargets(StrategyConfig):
 
     Attributes
     ----------
-    ranges_rad : 4 (low, high) pairs, rad
-        Targets are uniform in these sub-ranges of the joint limits.
-    max_speed_rad_s : float or 4 floats
-        Per-joint speed limits (the motors allow about 7-8 rad/s).
-    max_accel_rad_s2 : float, 4 floats, or None
+    ranges_rad : n_arm (low, high) pairs, rad, or None
+        Targets are uniform in these sub-ranges of the joint limits; None: the
+        body's babbling ranges.
+    max_speed_rad_s : float or n_arm floats
+        Per-joint speed limits (the Nao's motors allow about 7-8 rad/s).
+    max_accel_rad_s2 : float, n_arm floats, or None
         Per-joint acceleration limits; None moves at full speed at once.
     synchronized : bool
-        True: one posture target for all four joints, which start and arrive
+        True: one posture target for all joints, which start and arrive
         together (the slowest joint sets the pace). False: each joint has its
         own target and draws a new one when it arrives.
     dwell_s : float
         Rest at each reached target before the next one (>= 0).
-    start_rad : 4 floats or None
+    start_rad : n_arm floats or None
         Initial posture; None starts in the middle of the ranges.
     """
 
     name: ClassVar[str] = "random_targets"
+    per_joint: ClassVar[dict[str, float]] = {"max_speed_rad_s": 100.0,
+                                             "max_accel_rad_s2": 1e4}
 
-    ranges_rad: tuple[tuple[float, float], ...] = DEFAULT_RANGES_RAD
-    max_speed_rad_s: tuple[float, ...] = (0.5, 0.5, 0.5, 0.5)
-    max_accel_rad_s2: tuple[float, ...] | None = (2.0, 2.0, 2.0, 2.0)
+    ranges_rad: tuple[tuple[float, float], ...] | None = None
+    max_speed_rad_s: float | tuple[float, ...] = 0.5
+    max_accel_rad_s2: float | tuple[float, ...] | None = 2.0
     synchronized: bool = True
     dwell_s: float = 0.0
     start_rad: tuple[float, ...] | None = None
@@ -187,31 +241,28 @@ class RandomTargets(StrategyConfig):
 
     def __post_init__(self) -> None:
         self._check_common()
-        _check_speeds(self, "max_speed_rad_s")
-        if self.max_accel_rad_s2 is not None:
-            self._set("max_accel_rad_s2",
-                      check_vector(self.max_accel_rad_s2, "max_accel_rad_s2", 4, 0, 1e4))
         self._set("synchronized", check_bool(self.synchronized, "synchronized"))
         self._set("dwell_s", check_float(self.dwell_s, "dwell_s", 0, 3600, low_open=False))
-        _check_start(self)
 
-    def trajectory(self, n_frames, frame_rate_hz, rng):
+    def trajectory(self, n_frames, frame_rate_hz, rng, body):
+        s = self.bind(body)
+        k_arm = body.n_arm
         t_s = np.arange(n_frames) / frame_rate_hz
-        v = np.array(self.max_speed_rad_s)
-        a = None if self.max_accel_rad_s2 is None else np.array(self.max_accel_rad_s2)
-        waypoints = self._start(self.start_rad)[None, :]
-        tracks = [slice(None)] if self.synchronized else [slice(k, k + 1) for k in range(4)]
+        v = np.array(s.max_speed_rad_s)
+        a = None if s.max_accel_rad_s2 is None else np.array(s.max_accel_rad_s2)
+        waypoints = s._start(s.start_rad)[None, :]
+        tracks = [slice(None)] if s.synchronized else [slice(k, k + 1) for k in range(k_arm)]
         need = t_s[-1]
-        out = np.empty((n_frames, 4))
+        out = np.empty((n_frames, k_arm))
         while True:
-            block = rng.uniform(self.low, self.high, (self._BLOCK, 4))
+            block = rng.uniform(s.low, s.high, (s._BLOCK, k_arm))
             waypoints = np.concatenate([waypoints, block])
             profiles = [_motion.segment_profiles(waypoints[:, k], v[k], a if a is None else a[k])
                         for k in tracks]
-            if all(np.sum(T + self.dwell_s) > need for _, _, T in profiles):
+            if all(np.sum(T + s.dwell_s) > need for _, _, T in profiles):
                 break
         for k, (V, A, T) in zip(tracks, profiles, strict=True):
-            out[:, k] = _motion.sample_segments(waypoints[:, k], V, A, T, self.dwell_s, t_s)
+            out[:, k] = _motion.sample_segments(waypoints[:, k], V, A, T, s.dwell_s, t_s)
         return out
 
 
@@ -226,19 +277,20 @@ class Uniform(StrategyConfig):
 
     Attributes
     ----------
-    ranges_rad : 4 (low, high) pairs, rad
+    ranges_rad : n_arm (low, high) pairs, rad, or None (the body's)
     """
 
     name: ClassVar[str] = "uniform"
     continuous: ClassVar[bool] = False
 
-    ranges_rad: tuple[tuple[float, float], ...] = DEFAULT_RANGES_RAD
+    ranges_rad: tuple[tuple[float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         self._check_common()
 
-    def trajectory(self, n_frames, frame_rate_hz, rng):
-        return rng.uniform(self.low, self.high, (n_frames, 4))
+    def trajectory(self, n_frames, frame_rate_hz, rng, body):
+        s = self.bind(body)
+        return rng.uniform(s.low, s.high, (n_frames, body.n_arm))
 
 
 @register_strategy
@@ -248,53 +300,43 @@ class RandomWalk(StrategyConfig):
 
     Attributes
     ----------
-    ranges_rad : 4 (low, high) pairs, rad
-    speed_sd_rad_s : float or 4 floats
+    ranges_rad : n_arm (low, high) pairs, rad, or None (the body's)
+    speed_sd_rad_s : float or n_arm floats
         Stationary standard deviation of each joint's velocity.
     correlation_time_s : float
         Time constant of the velocities (how long a direction persists).
-    max_speed_rad_s : float or 4 floats
+    max_speed_rad_s : float or n_arm floats
         Velocities are clipped to this.
-    start_rad : 4 floats or None
+    start_rad : n_arm floats or None
         Initial posture; None starts in the middle of the ranges.
     """
 
     name: ClassVar[str] = "random_walk"
+    per_joint: ClassVar[dict[str, float]] = {"speed_sd_rad_s": 100.0, "max_speed_rad_s": 100.0}
 
-    ranges_rad: tuple[tuple[float, float], ...] = DEFAULT_RANGES_RAD
-    speed_sd_rad_s: tuple[float, ...] = (0.3, 0.3, 0.3, 0.3)
+    ranges_rad: tuple[tuple[float, float], ...] | None = None
+    speed_sd_rad_s: float | tuple[float, ...] = 0.3
     correlation_time_s: float = 1.0
-    max_speed_rad_s: tuple[float, ...] = (0.5, 0.5, 0.5, 0.5)
+    max_speed_rad_s: float | tuple[float, ...] = 0.5
     start_rad: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         self._check_common()
-        _check_speeds(self, "speed_sd_rad_s")
-        _check_speeds(self, "max_speed_rad_s")
         self._set("correlation_time_s",
                   check_float(self.correlation_time_s, "correlation_time_s", 0, 3600))
-        _check_start(self)
 
-    def trajectory(self, n_frames, frame_rate_hz, rng):
-        noise = rng.standard_normal((n_frames, 4))
+    def trajectory(self, n_frames, frame_rate_hz, rng, body):
+        s = self.bind(body)
+        noise = rng.standard_normal((n_frames, body.n_arm))
         q = _motion.smooth_walk(
-            self._start(self.start_rad), n_frames, 1.0 / frame_rate_hz,
-            np.array(self.speed_sd_rad_s), self.correlation_time_s,
-            np.array(self.max_speed_rad_s), noise,
+            s._start(s.start_rad), n_frames, 1.0 / frame_rate_hz,
+            np.array(s.speed_sd_rad_s), s.correlation_time_s,
+            np.array(s.max_speed_rad_s), noise,
         )
-        return _motion.fold(q, self.low, self.high)
-
-
-def _check_start(cfg: StrategyConfig) -> None:
-    if cfg.start_rad is None:
-        return
-    start = check_posture(cfg.start_rad, "start_rad", default_model().arm_joints,
-                          cfg.low, cfg.high, bounds="ranges_rad")
-    cfg._set("start_rad", start)
+        return _motion.fold(q, s.low, s.high)
 
 
 __all__ = [
-    "DEFAULT_RANGES_RAD",
     "RandomTargets",
     "RandomWalk",
     "StrategyConfig",

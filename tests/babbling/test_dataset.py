@@ -3,16 +3,16 @@
 import numpy as np
 import pytest
 
-from babbling.config import TrackingConfig
+from babbling.config import TrackingConfig, middle_gaze
 from babbling.dataset import BabblingDataset
 from babbling.errors import DataError
-from babbling.frames import COLUMNS, Frames
-from babbling.strategies import DEFAULT_RANGES_RAD
+from babbling.frames import NAO_LAYOUT, BodyLayout, Frames
 from babbling.workspace import bounding_box, occupied_voxels
+from nao_kin.model import BABBLING_RANGES_RAD
 
 
 def real_columns(n=5):
-    cols = Frames.empty_like_real(n)
+    cols = Frames.empty(n, NAO_LAYOUT)
     cols["t_s"] = np.arange(n) * 0.1
     cols["marker_est_m"] = np.full((n, 3), 0.1)
     cols["arm_meas_rad"] = np.tile([0.0, 0.2, 0.8, -0.5], (n, 1))
@@ -40,6 +40,30 @@ def test_frames_check_shapes():
         Frames(**cols)
     with pytest.raises(DataError, match="exactly the arrays"):
         Frames.adopt(t_s=np.zeros(3))
+    cols = real_columns()
+    cols["arm_cmd_rad"] = np.zeros((5, 3))  # the two arm arrays disagree
+    with pytest.raises(DataError, match=r"arm_meas_rad must have shape \(n, 3\)"):
+        Frames(**cols)
+
+
+def test_frames_of_other_widths_and_their_layout():
+    layout = BodyLayout("arm7", tuple(f"j{k}" for k in range(7)), ())
+    cols = Frames.empty(4, layout)
+    assert cols["arm_meas_rad"].shape == (4, 7) and cols["head_meas_rad"].shape == (4, 0)
+    cols["t_s"] = np.arange(4.0)
+    cols["status"][:] = 5  # not detected (a real log's rows of unknown status)
+    f = Frames(**cols)
+    assert (f.n_arm, f.n_head) == (7, 0)
+    back = Frames.from_columns(f.columns(layout), layout)
+    assert back.digest() == f.digest()
+    assert "meas_j6_rad" in f.columns(layout)
+    with pytest.raises(DataError, match="arm joints"):
+        BabblingDataset(f)  # the Nao's layout does not fit
+    assert BabblingDataset(f, layout=layout).arm_joints == layout.arm_joints
+    with pytest.raises(DataError, match="both arm and head"):
+        BodyLayout("x", ("a", "b"), ("b", "c"))
+    with pytest.raises(DataError, match="distinct"):
+        BodyLayout("x", ("a", "a"), ())
 
 
 def test_no_nan_reaches_x_or_y():
@@ -79,6 +103,7 @@ def test_summary_and_repr(session10):
     lo, hi = np.array(s.bbox_min_m), np.array(s.bbox_max_m)
     assert (lo < hi).all() and (hi - lo < 0.4).all()
     assert "random_targets" in repr(session10) and "seed=1" in repr(session10)
+    assert "body='nao'" in repr(session10)
     assert session10.X.flags.writeable is False
 
 
@@ -95,10 +120,20 @@ def test_workspace_measures():
 
 
 def test_default_search_posture_looks_at_the_middle_of_the_default_ranges(nao):
-    centre = np.mean(DEFAULT_RANGES_RAD, axis=1)
+    centre = np.mean(BABBLING_RANGES_RAD, axis=1)
     want, _ = nao.look_at(nao.marker_pose(centre)[:3, 3])
-    np.testing.assert_allclose(TrackingConfig().search_posture_rad, want, atol=0.005)
+    got = TrackingConfig().bind(nao).search_posture_rad
+    assert got == middle_gaze(nao)
+    np.testing.assert_allclose(got, want, atol=0.005)
 
 
 def test_file_columns_cover_every_field():
-    assert set(COLUMNS) == {f for f in Frames.__dataclass_fields__}
+    assert set(NAO_LAYOUT.columns()) == {f for f in Frames.__dataclass_fields__}
+
+
+def test_the_dataset_names_its_body(session10):
+    assert session10.body_name == "nao"
+    assert session10.arm_joints == ("LShoulderPitch", "LShoulderRoll", "LElbowYaw",
+                                    "LElbowRoll")
+    assert session10.head_joints == ("HeadYaw", "HeadPitch")
+    assert session10.metadata()["body"] == NAO_LAYOUT.to_dict()

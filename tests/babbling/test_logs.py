@@ -5,9 +5,18 @@ import pytest
 
 from babbling.dataset import BabblingDataset
 from babbling.errors import DataError, DatasetFileError
-from babbling.logs import CSV_COLUMNS
+from babbling.frames import BodyLayout
+from babbling.logs import csv_columns
 from babbling.observation import FrameStatus
 from nao_kin import ARM_JOINTS
+
+CSV_COLUMNS = csv_columns(ARM_JOINTS)
+
+
+@pytest.fixture(scope="module")
+def limits(nao):
+    """The Nao's arm limits, (4, 2) rad."""
+    return np.column_stack([nao.arm_lower, nao.arm_upper])
 
 LOW = np.array([-0.5, 0.0, 0.6, -1.4])
 HIGH = np.array([0.3, 0.6, 1.2, -0.2])
@@ -23,6 +32,7 @@ def test_from_arrays_gives_x_and_y():
     ds = BabblingDataset.from_arrays(p, q)
     assert np.array_equal(ds.X, p) and np.array_equal(ds.Y, q)
     assert ds.source == "real" and ds.detection_rate == 1.0
+    assert ds.body_name == "nao" and ds.arm_joints == ARM_JOINTS
     assert ds.frames.t_s[1] == pytest.approx(1 / 30)
     assert np.isnan(ds.frames.marker_true_m).all()  # unknown, not invented
 
@@ -47,11 +57,36 @@ def test_units_are_converted():
     np.testing.assert_allclose(ds.Y, q, atol=1e-15)
 
 
-def test_angles_at_the_stops_are_clamped():
+def test_angles_at_the_stops_are_clamped(limits):
     p, q = log()
     q[0, 3] = -0.0349 + 0.01  # LElbowRoll a little past its limit (sensor round-off)
-    ds = BabblingDataset.from_arrays(p, q)
+    ds = BabblingDataset.from_arrays(p, q, limits_rad=limits)
     assert ds.Y[0, 3] == pytest.approx(-0.0349)
+    assert BabblingDataset.from_arrays(p, q).Y[0, 3] == q[0, 3]  # no limits, no clamping
+
+
+def test_another_body_s_log_is_named_by_its_layout(tmp_path):
+    layout = BodyLayout("arm5", ("a", "b", "c", "d", "e"), ("pan", "tilt"))
+    rng = np.random.default_rng(1)
+    p, q = rng.uniform(0.1, 0.5, (30, 3)), rng.uniform(-1, 1, (30, 5))
+    ds = BabblingDataset.from_arrays(p, q, layout=layout)
+    assert ds.body_name == "arm5" and ds.arm_joints == layout.arm_joints
+    assert ds.frames.head_meas_rad.shape == (30, 2)
+    header = [csv_columns(layout.arm_joints)[k] for k in ("marker_x", "marker_y", "marker_z",
+                                                           *layout.arm_joints)]
+    assert header[3:] == [f"meas_{j}_rad" for j in layout.arm_joints]
+    path = write_csv(tmp_path / "arm5.csv", header, np.column_stack([p, q]))
+    back = BabblingDataset.from_csv(path, layout=layout)
+    np.testing.assert_array_equal(back.Y, q)
+    assert back.layout == layout
+    with pytest.raises(DataError, match=r"shape \(n, 5\)"):
+        BabblingDataset.from_arrays(p, q[:, :4], layout=layout)
+
+
+def test_degrees_are_caught_without_limits():
+    p, q = log()
+    with pytest.raises(DataError, match="beyond 2 pi.*degrees"):
+        BabblingDataset.from_arrays(p, np.degrees(q))
 
 
 @pytest.mark.parametrize(
@@ -72,12 +107,12 @@ def test_angles_at_the_stops_are_clamped():
         (lambda p, q, t: ("abc", q, t), "numeric"),
     ],
 )
-def test_from_arrays_rejects_bad_logs(change, words):
+def test_from_arrays_rejects_bad_logs(change, words, limits):
     p, q = log()
     t = np.arange(40) / 30.0
     p2, q2, t2 = change(p, q, t)
     with pytest.raises(DataError, match=words):
-        BabblingDataset.from_arrays(p2, q2, t2)
+        BabblingDataset.from_arrays(p2, q2, t2, limits_rad=limits)
 
 
 def test_from_arrays_rejects_bad_options():
@@ -86,6 +121,8 @@ def test_from_arrays_rejects_bad_options():
         BabblingDataset.from_arrays(p, q, length_unit="cm")
     with pytest.raises(DataError, match="detected"):
         BabblingDataset.from_arrays(p, q, detected=np.full(40, 2))
+    with pytest.raises(DataError, match="limits_rad"):
+        BabblingDataset.from_arrays(p, q, limits_rad=np.zeros((3, 2)))
 
 
 def write_csv(path, header, rows):
@@ -109,7 +146,7 @@ def test_a_dataset_exported_to_csv_reads_back(tmp_path):
     from babbling.session import babble
 
     ds = babble(0.5, seed=2)
-    cols = ds.frames.columns()
+    cols = ds.columns()
     keys = ["t_s", "marker_est_x_m", "marker_est_y_m", "marker_est_z_m",
             *[f"meas_{j}_rad" for j in ARM_JOINTS], "detected"]
     rows = np.column_stack([cols[k].astype(float) for k in keys])

@@ -16,26 +16,28 @@ STILL = TrackingConfig(enabled=False)
 
 
 def test_loop_head_pose_matches_the_model(nao):
-    obs = Observer(model=nao)
+    obs = Observer(body=nao)
+    h = obs.head
+    assert h.kind == _tracking.CLOSED_FORM  # the Nao's head: the closed form
     rng = np.random.default_rng(0)
     q = rng.uniform(nao.head_lower, nao.head_upper, (300, 2))
     T = nao.camera_pose(q)
     R, t = np.empty((3, 3)), np.empty(3)
     for k in range(len(q)):
-        _tracking.head_pose(q[k, 0], q[k, 1], obs.gaze.neck_torso, obs._end_R, obs._end_t, R, t)
+        _tracking.head_pose(q[k, 0], q[k, 1], h.fixed_t[0], h.end_R, h.end_t, R, t)
         np.testing.assert_allclose(R, T[k, :3, :3], atol=1e-14)
         np.testing.assert_allclose(t, T[k, :3, 3], atol=1e-14)
 
 
 def test_loop_look_at_matches_the_model(nao):
-    obs = Observer(model=nao)
-    g = obs.gaze
+    obs = Observer(body=nao)
+    h = obs.head
     rng = np.random.default_rng(1)
     hands = nao.marker_pose(rng.uniform(nao.arm_lower, nao.arm_upper, (2000, 4)))[:, :3, 3]
     points = np.concatenate([hands, rng.uniform(-1, 1, (2000, 3))])
     want, _ = nao.look_at(points)
-    got = np.array([_tracking.look_at(*p, g.neck_torso, g.center_head, g.axis_head, g.lower,
-                                      g.upper) for p in points])
+    got = np.array([_tracking.look_at(*p, h.fixed_t[0], h.center, h.axis, h.lower, h.upper)
+                    for p in points])
     np.testing.assert_allclose(got, want, atol=1e-12)
 
 
@@ -62,9 +64,9 @@ def test_gating_removes_every_frame_that_fails_a_gate(nao, tracking):
     rng = np.random.default_rng(2)
     wide = tuple(zip(nao.arm_lower + 0.01, nao.arm_upper - 0.01, strict=True))
     walk = RandomWalk(ranges_rad=wide, speed_sd_rad_s=0.6, max_speed_rad_s=1.0)
-    q = walk.trajectory(6000, 30.0, rng)
+    q = walk.trajectory(6000, 30.0, rng, nao)
     T = nao.marker_pose(q)
-    obs = Observer(tracking=tracking, model=nao)
+    obs = Observer(tracking=tracking, body=nao)
     out = obs.observe(T[:, :3, 3], T[:, :3, 2], rng=rng)
     depth_ok, in_image, facing = gates(nao, obs, T[:, :3, 3], T[:, :3, 2], out.head_true_rad)
     expected = np.select(
@@ -206,6 +208,16 @@ def test_observer_checks_its_configuration():
         Observer(frame_rate_hz=0.0)
     with pytest.raises(ConfigError, match="TrackingConfig"):
         Observer(tracking={"enabled": False})
+
+
+def test_model_is_a_deprecated_alias_of_body(nao):
+    with pytest.warns(DeprecationWarning, match="body="):
+        obs = Observer(model=nao)
+    assert obs.body is nao
+    with pytest.warns(DeprecationWarning), pytest.raises(ConfigError, match="body= only"):
+        Observer(body=nao, model=nao)
+    with pytest.raises(ConfigError, match="nao_kin Body"):
+        Observer(body="nao")
 
 
 def test_other_resolutions_scale_the_camera():

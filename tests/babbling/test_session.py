@@ -151,11 +151,25 @@ def test_tracking_is_what_makes_the_hand_visible():
         ({"seed": 1.5}, "seed"),
         ({"strategy": "nope"}, "unknown strategy"),
         ({"config": {"frame_rate_hz": 30}}, "BabblingConfig"),
+        ({"body": BabblingConfig()}, "pass a configuration as config="),
+        ({"body": "nao"}, "nao_kin Body"),
     ],
 )
 def test_invalid_arguments(kwargs, words):
     with pytest.raises(ConfigError, match=words):
         babble(**{"minutes": 0.1, **kwargs})
+
+
+def test_model_is_a_deprecated_alias_of_body(nao):
+    with pytest.warns(DeprecationWarning, match="body="):
+        old = babble(0.2, seed=0, model=nao)
+    assert old.fingerprint() == babble(0.2, seed=0, body=nao).fingerprint()
+
+
+def test_the_nao_s_fingerprint_is_unchanged():
+    """The old code's fingerprint of babble(2, 0) (recorded before the one-pipeline change)."""
+    want = "7f3797feba04fec25c5de1f665097075a0690552755ceff5d69312a003f8270b"
+    assert babble(2.0, 0).fingerprint() == want
 
 
 def test_the_package_does_not_import_eval():

@@ -17,13 +17,15 @@ from babbling.strategies import (
     register_strategy,
 )
 from babbling.workspace import occupied_voxels
+from nao_kin import NaoModel
 
 FPS = 30.0
 DT = 1.0 / FPS
+NAO = NaoModel.load()
 
 
-def run(strategy, n=6000, seed=0):
-    return strategy.trajectory(n, FPS, np.random.default_rng(seed))
+def run(strategy, n=6000, seed=0, body=NAO):
+    return strategy.trajectory(n, FPS, np.random.default_rng(seed), body)
 
 
 @pytest.mark.parametrize("strategy", [RandomTargets(), Uniform(), RandomWalk(),
@@ -32,7 +34,15 @@ def test_postures_stay_in_the_ranges(strategy):
     q = run(strategy)
     assert q.shape == (6000, 4)
     assert np.isfinite(q).all()
-    assert (q >= strategy.low - 1e-12).all() and (q <= strategy.high + 1e-12).all()
+    bound = strategy.bind(NAO)
+    assert (q >= bound.low - 1e-12).all() and (q <= bound.high + 1e-12).all()
+    np.testing.assert_array_equal(bound.low, NAO.babbling_ranges_rad[:, 0])
+    assert np.array_equal(q, run(bound))  # binding first changes nothing
+
+
+def test_an_unbound_strategy_has_no_ranges_yet():
+    with pytest.raises(ConfigError, match="bind it to a body"):
+        _ = Uniform().low
 
 
 @pytest.mark.parametrize("synchronized", [True, False])
@@ -71,7 +81,7 @@ def test_random_targets_reach_their_targets_and_pause():
 
 
 def test_random_walk_speed_and_spread():
-    s = RandomWalk(max_speed_rad_s=0.4, speed_sd_rad_s=0.3)
+    s = RandomWalk(max_speed_rad_s=0.4, speed_sd_rad_s=0.3).bind(NAO)
     q = run(s, 20000, seed=2)
     assert (np.abs(np.diff(q, axis=0)) <= 0.4 * DT * (1 + 1e-9)).all()
     width = s.high - s.low
@@ -129,12 +139,12 @@ class _Sweep(StrategyConfig):
     name: ClassVar[str] = "test_sweep"
     period_s: float = 20.0
 
-    def trajectory(self, n_frames, frame_rate_hz, rng):
+    def trajectory(self, n_frames, frame_rate_hz, rng, body):
         t = np.arange(n_frames) / frame_rate_hz
         phase = 0.5 - 0.5 * np.cos(2 * np.pi * t / self.period_s)
-        low = np.array([-0.5, 0.0, 0.7, -1.2])
-        high = np.array([0.3, 0.5, 1.1, -0.4])
-        return low + phase[:, None] * (high - low)
+        mid = body.babbling_ranges_rad.mean(axis=1)
+        half = 0.3 * np.ptp(body.babbling_ranges_rad, axis=1)  # the middle 60% of each range
+        return mid - half + phase[:, None] * (2 * half)
 
 
 @register_strategy
@@ -142,8 +152,8 @@ class _Sweep(StrategyConfig):
 class _Broken(StrategyConfig):
     name: ClassVar[str] = "test_broken"
 
-    def trajectory(self, n_frames, frame_rate_hz, rng):
-        return np.full((n_frames, 4), 3.0)
+    def trajectory(self, n_frames, frame_rate_hz, rng, body):
+        return np.full((n_frames, body.n_arm), 3.0)
 
 
 def test_plug_in_strategy_by_name_and_round_trip(tmp_path):
