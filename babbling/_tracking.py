@@ -30,7 +30,7 @@ import numpy as np
 
 from babbling._jit import jit
 from nao_kin.errors import URDFError
-from nao_kin.gaze import GazeGeometry
+from nao_kin.gaze import GazeGeometry, head_pose_chain, look_at_chain
 
 #: Frame status codes, as stored (see :class:`babbling.observation.FrameStatus`).
 DETECTED, DEPTH, OUT_OF_IMAGE, GRAZING, DROPOUT = 0, 1, 2, 3, 4
@@ -192,6 +192,8 @@ def camera_pose(kind, pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t):
     """``T_base_cam`` of any kind of head at one posture, into ``R`` (3, 3) and ``t`` (3,)."""
     if kind == CLOSED_FORM:
         head_pose(pan, tilt, fixed_t[0], end_R, end_t, R, t)
+    elif kind == CHAIN:
+        head_pose_chain(pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t)
     else:  # FIXED: the chain has no joints, its end is the camera in the base frame
         R[:, :] = end_R
         t[:] = end_t
@@ -201,7 +203,11 @@ def camera_pose(kind, pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t):
 def gaze_target(kind, px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, center, axis, lower,
                 upper, pan, tilt):
     """The head angles centring ``p`` (from the current ``pan``, ``tilt``), within the limits."""
-    return look_at(px, py, pz, fixed_t[0], center, axis, lower, upper)
+    if kind == CLOSED_FORM:
+        return look_at(px, py, pz, fixed_t[0], center, axis, lower, upper)
+    yaw, pitch, _ = look_at_chain(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower,
+                                  upper, pan, tilt)
+    return yaw, pitch
 
 
 @jit
