@@ -18,10 +18,10 @@ from nao_kin.body import Body
 
 @functools.lru_cache(maxsize=1)
 def _nao() -> Body:
-    """The project's Nao (loaded once per process)."""
-    from nao_kin import NaoModel
+    """The registry's Nao (built once per process)."""
+    from nao_kin.bodies import get_body
 
-    return NaoModel.load()
+    return get_body("nao")
 
 
 def resolve(body: object = None, model: object = None, *, stacklevel: int = 3) -> Body:
