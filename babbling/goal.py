@@ -120,7 +120,7 @@ class GoalBabbling(StrategyConfig):
     start_rad: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
-        self._check_common()
+        self.check_common()
         if (self.goal_low_m is None) != (self.goal_high_m is None):
             raise ConfigError("give both goal_low_m and goal_high_m (the goal box), or neither "
                               "(the body's box)")

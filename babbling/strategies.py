@@ -118,8 +118,12 @@ class StrategyConfig(Config):
                              bounds="ranges_rad")
         return self.replace(**changes) if changes else self
 
-    def _check_common(self) -> None:
-        if self.ranges_rad is not None:
+    def check_common(self) -> None:
+        """Check and canonicalize ``ranges_rad``, ``start_rad`` and the :attr:`per_joint` fields.
+
+        Call it from ``__post_init__``; fields a strategy does not have are skipped.
+        """
+        if getattr(self, "ranges_rad", None) is not None:
             self._set("ranges_rad", check_ranges(self.ranges_rad, "ranges_rad"))
         for name in self.per_joint:
             if getattr(self, name) is not None:
@@ -240,7 +244,7 @@ class RandomTargets(StrategyConfig):
     _BLOCK: ClassVar[int] = 256
 
     def __post_init__(self) -> None:
-        self._check_common()
+        self.check_common()
         self._set("synchronized", check_bool(self.synchronized, "synchronized"))
         self._set("dwell_s", check_float(self.dwell_s, "dwell_s", 0, 3600, low_open=False))
 
@@ -286,7 +290,7 @@ class Uniform(StrategyConfig):
     ranges_rad: tuple[tuple[float, float], ...] | None = None
 
     def __post_init__(self) -> None:
-        self._check_common()
+        self.check_common()
 
     def trajectory(self, n_frames, frame_rate_hz, rng, body):
         s = self.bind(body)
@@ -321,7 +325,7 @@ class RandomWalk(StrategyConfig):
     start_rad: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
-        self._check_common()
+        self.check_common()
         self._set("correlation_time_s",
                   check_float(self.correlation_time_s, "correlation_time_s", 0, 3600))
 

@@ -10,8 +10,9 @@ from babbling.config import BabblingConfig, ObservationConfig, TrackingConfig
 from babbling.dataset import BabblingDataset
 from babbling.errors import ConfigError
 from babbling.observation import Observer
-from babbling.session import babble
-from babbling.strategies import RandomTargets, strategy_names
+from babbling.reference import babble_frames_per_frame
+from babbling.session import babble, draw_session
+from babbling.strategies import RandomTargets, get_strategy, strategy_names
 from nao_kin.bodies import available_bodies, get_body
 from nao_kin.chain import SerialChain
 
@@ -128,6 +129,24 @@ def test_the_generic_head_kernel_agrees_with_the_closed_form_on_the_nao(nao):
     np.testing.assert_allclose(b.head_true_rad, a.head_true_rad, atol=1e-6)
     det = a.detected & b.detected
     np.testing.assert_allclose(b.p_est_torso_m[det], a.p_est_torso_m[det], atol=1e-6)
+
+
+@pytest.mark.parametrize("name", OTHERS)
+def test_the_fast_pipeline_equals_the_per_frame_pinocchio_pipeline(name):
+    """The numba loop with the generic head, against Pinocchio frame by frame and body.look_at."""
+    body = get_body(name)
+    config = BabblingConfig().bind(body)
+    strategy = get_strategy("random_targets").bind(body)
+    observer = Observer(config.observation, config.tracking, config.frame_rate_hz, body)
+    n = 400
+    draws = draw_session(n, 9, strategy, config, observer, body)
+    ref = babble_frames_per_frame(draws, config, strategy.continuous, body)
+    fast = babble(n / 1800, seed=9, strategy=strategy, body=body, config=config).frames
+    assert np.array_equal(fast.status, ref.status)
+    for field in ("head_true_rad", "head_meas_rad", "hand_true_m", "marker_true_m",
+                  "marker_est_m", "uv_px", "depth_m"):
+        np.testing.assert_allclose(getattr(fast, field), getattr(ref, field), atol=1e-6,
+                                   err_msg=field)
 
 
 def fixed_camera(nao):
