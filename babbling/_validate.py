@@ -71,6 +71,20 @@ def check_option(value: object, name: str, valid: Sequence[str],
     return value
 
 
+def check_instance(value: object, name: str, cls: type) -> object:
+    """``value`` if it is a ``cls``."""
+    if not isinstance(value, cls):
+        raise ConfigError(f"{name} must be a {cls.__name__}, got {type(value).__name__}")
+    return value
+
+
+def check_pair(value: object, name: str) -> tuple:
+    """``value`` as a tuple of two items (a list or tuple of length 2)."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, (tuple, list)) or len(value) != 2:
+        raise ConfigError(f"{name} must be a pair of numbers, got {value!r}")
+    return tuple(value)
+
+
 def check_names(value: object, name: str, allow_empty: bool = True) -> tuple[str, ...]:
     """A tuple of distinct non-empty strings (joint names)."""
     if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or not all(

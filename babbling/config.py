@@ -29,8 +29,10 @@ import numpy as np
 from babbling._validate import (
     check_bool,
     check_float,
+    check_instance,
     check_int,
     check_option,
+    check_pair,
     check_posture,
     check_vector,
     posture_for_body,
@@ -113,11 +115,6 @@ class Config:
         self.bind(body)
 
 
-def _check_sub(value: object, name: str, cls: type) -> None:
-    if not isinstance(value, cls):
-        raise ConfigError(f"{name} must be a {cls.__name__}, got {type(value).__name__}")
-
-
 @dataclass(frozen=True)
 class ObservationConfig(Config):
     """The camera, the marker detector's gates and noise, the head encoders.
@@ -171,8 +168,8 @@ class ObservationConfig(Config):
     head_encoder_noise_rad: float = 0.0017
 
     def __post_init__(self) -> None:
-        pair = _pair(self.resolution_px, "resolution_px")
-        self._set("resolution_px", tuple(check_int(v, "resolution_px", 1) for v in pair))
+        self._set("resolution_px", tuple(check_int(v, "resolution_px", 1)
+                                         for v in check_pair(self.resolution_px, "resolution_px")))
         self._set("marker_side_m", check_float(self.marker_side_m, "marker_side_m", 0, 1))
         self._set("margin_px", check_float(self.margin_px, "margin_px", 0, 1e4, low_open=False))
         self._set("depth_min_m", check_float(self.depth_min_m, "depth_min_m", 0, 100))
@@ -333,8 +330,8 @@ class BabblingConfig(Config):
         self._set("arm_encoder_noise_rad", check_float(
             self.arm_encoder_noise_rad, "arm_encoder_noise_rad", 0, 1, low_open=False))
         self._set("arm_lag_frames", check_int(self.arm_lag_frames, "arm_lag_frames", 0))
-        _check_sub(self.observation, "observation", ObservationConfig)
-        _check_sub(self.tracking, "tracking", TrackingConfig)
+        check_instance(self.observation, "observation", ObservationConfig)
+        check_instance(self.tracking, "tracking", TrackingConfig)
 
     def bind(self, body: Body) -> BabblingConfig:
         """The observation and tracking configurations bound to ``body``."""
@@ -342,9 +339,3 @@ class BabblingConfig(Config):
         if observation is self.observation and tracking is self.tracking:
             return self
         return self.replace(observation=observation, tracking=tracking)
-
-
-def _pair(value: object, name: str) -> tuple:
-    if isinstance(value, (str, bytes)) or not isinstance(value, (tuple, list)) or len(value) != 2:
-        raise ConfigError(f"{name} must be a pair of numbers, got {value!r}")
-    return tuple(value)

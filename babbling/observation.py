@@ -38,9 +38,9 @@ from enum import IntEnum
 import numpy as np
 
 from babbling import _body, _tracking
-from babbling._validate import as_matrix, check_float
+from babbling._validate import as_matrix, check_float, check_instance
 from babbling.config import ObservationConfig, TrackingConfig
-from babbling.errors import ConfigError, DataError
+from babbling.errors import DataError
 from nao_kin.body import Body
 
 
@@ -152,10 +152,8 @@ class Observer:
     ) -> None:
         config = ObservationConfig() if config is None else config
         tracking = TrackingConfig() if tracking is None else tracking
-        if not isinstance(config, ObservationConfig):
-            raise ConfigError(f"config must be an ObservationConfig, got {config!r}")
-        if not isinstance(tracking, TrackingConfig):
-            raise ConfigError(f"tracking must be a TrackingConfig, got {tracking!r}")
+        check_instance(config, "config", ObservationConfig)
+        check_instance(tracking, "tracking", TrackingConfig)
         self.frame_rate_hz = check_float(frame_rate_hz, "frame_rate_hz", 0, 1000)
         self.body = _body.resolve(body, model)
         self.config = config.bind(self.body)

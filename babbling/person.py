@@ -18,9 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from babbling import _body
-from babbling._validate import check_float, check_int, check_range
+from babbling._validate import check_float, check_instance, check_int, check_range
 from babbling.config import Config
-from babbling.errors import ConfigError
 from nao_kin.body import Body
 
 
@@ -116,8 +115,7 @@ def person_trajectory(
     PersonTrajectory
     """
     cfg = PersonConfig() if config is None else config
-    if not isinstance(cfg, PersonConfig):
-        raise ConfigError(f"config must be a PersonConfig, got {type(cfg).__name__}")
+    check_instance(cfg, "config", PersonConfig)
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     # enough segments to cover the duration even if every one is the shortest
     n_seg = int(math.ceil(cfg.duration_s / cfg.segment_s[0])) + 1

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from babbling import _body
-from babbling._validate import check_float, check_int
+from babbling._validate import check_float, check_instance, check_int
 from babbling.config import BabblingConfig
 from babbling.dataset import BabblingDataset
 from babbling.errors import ConfigError
@@ -167,9 +167,7 @@ def babble(
     minutes, seed = check_session(minutes, seed)
     body = _body.resolve(body, model)
     config = BabblingConfig() if config is None else config
-    if not isinstance(config, BabblingConfig):
-        raise ConfigError(f"config must be a BabblingConfig, got {type(config).__name__}")
-    config = config.bind(body)
+    config = check_instance(config, "config", BabblingConfig).bind(body)
     strategy = get_strategy(strategy).bind(body)
     report = progress if progress is not None else (lambda stage: None)
     n = n_frames_for(minutes, config.frame_rate_hz)
