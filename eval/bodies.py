@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
 from babbling.bodies import babble_body
+
 from eval.readouts import LocalLinearReadout, readout_postures
 from eval.stats import Summary
 from eval.training import child_seeds, train_pair
