@@ -1,6 +1,9 @@
 """One pipeline for every body: the registry's robots babble, track, save and load like the Nao."""
 
 import dataclasses
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +19,7 @@ from babbling.strategies import RandomTargets, get_strategy, strategy_names
 from nao_kin.bodies import available_bodies, get_body
 from nao_kin.chain import SerialChain
 
+REPO = Path(__file__).resolve().parents[2]
 OTHERS = ("pr2", "romeo", "talos", "tiago")
 STRATEGIES = ("goal", "random_targets", "random_walk", "uniform")
 
@@ -71,6 +75,14 @@ def test_same_seed_same_bytes_for_every_body(name):
     a = babble(0.5, 7, body=body, config=config_for(name))
     assert babble(0.5, 7, body=body, config=config_for(name)).fingerprint() == a.fingerprint()
     assert babble(0.5, 8, body=body, config=config_for(name)).fingerprint() != a.fingerprint()
+
+
+def test_same_bytes_in_another_process_with_the_generic_head():
+    code = ("from babbling.session import babble\nfrom nao_kin.bodies import get_body\n"
+            "print(babble(0.5, 7, 'random_walk', body=get_body('talos')).fingerprint())")
+    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True,
+                         check=True, timeout=120).stdout.strip()
+    assert out == babble(0.5, 7, "random_walk", body=get_body("talos")).fingerprint()
 
 
 def test_bodies_have_distinct_fingerprints():
