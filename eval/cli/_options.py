@@ -7,6 +7,9 @@ import sys
 
 from som import MapSize
 
+#: The body when ``--robot`` is not given: the paper's robot.
+DEFAULT_ROBOT = "nao"
+
 
 class DeprecatedAlias(argparse.Action):
     """An old spelling of a flag: stores into the new flag's ``dest`` and says so on stderr.
@@ -59,6 +62,28 @@ def add_map_option(parser: argparse.ArgumentParser, default, *, many: bool,
                             new="--map", help="deprecated spelling of --map")
 
 
+def add_robot_option(parser: argparse.ArgumentParser, *, unset: bool = False) -> None:
+    """Add ``--robot NAME``: a body of the registry (:func:`nao_kin.bodies.available_bodies`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+    unset : bool
+        Leave ``args.robot`` None when the flag is not given, for commands
+        whose input already names its body (a dataset, a model); the command
+        then takes the body from there, and an explicit ``--robot`` that
+        disagrees is an error.
+    """
+    from nao_kin.bodies import available_bodies
+
+    names = available_bodies()
+    parser.add_argument("--robot", default=None if unset else DEFAULT_ROBOT, choices=names,
+                        metavar="NAME",
+                        help=f"the body: one of {', '.join(names)} (default "
+                        f"{'the one its input names' if unset else DEFAULT_ROBOT}; "
+                        "see docs/bodies.md)")
+
+
 def add_dataset_option(parser: argparse.ArgumentParser) -> None:
     """Add ``--dataset F``: a babbling dataset written by ``nao-pointing babble``."""
     parser.add_argument("--dataset", required=True, metavar="F",
@@ -71,4 +96,11 @@ def default_help(text: str, value: object, note: str = "") -> str:
     return f"{text} (default {shown}{', ' + note if note else ''})"
 
 
-__all__ = ["DeprecatedAlias", "add_dataset_option", "add_map_option", "default_help"]
+__all__ = [
+    "DEFAULT_ROBOT",
+    "DeprecatedAlias",
+    "add_dataset_option",
+    "add_map_option",
+    "add_robot_option",
+    "default_help",
+]

@@ -13,9 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from babbling.bodies import babble_body
 
 import eval.experiments.paper as paper
-from babbling.bodies import babble_body
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_size, train_pair
 from nao_kin.bodies import ArmBody

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from babbling.bodies import babble_body
+
 from eval.experiments.bodies import BODY_READOUTS, NUMERICAL_IK, body_comparison
 from nao_kin import URDFError
 from nao_kin.bodies import load_body, romeo_left_arm
