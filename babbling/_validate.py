@@ -36,16 +36,18 @@ def check_float(
     error: type[BabblingError] = ConfigError,
 ) -> float:
     """``value`` as a finite ``float`` in the interval (``(low, high]`` by default)."""
+    v = float(value) if isinstance(value, numbers.Real) and not isinstance(value, bool) else None
+    if v is not None and math.isfinite(v) and _inside(v, low, high, low_open, high_open):
+        return v
     lo, hi = "(" if low_open else "[", ")" if high_open else "]"
-    interval = f"{lo}{low:g}, {high:g}{hi}"
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise error(f"{name} must be a number in {interval}, got {value!r}")
-    v = float(value)
-    below = v <= low if low_open else v < low
-    above = v >= high if high_open else v > high
-    if not math.isfinite(v) or below or above:
-        raise error(f"{name} must be a number in {interval}, got {v!r}")
-    return v
+    raise error(f"{name} must be a number in {lo}{low:g}, {high:g}{hi}, got {value!r}")
+
+
+def _inside(v: float, low: float, high: float, low_open: bool, high_open: bool) -> bool:
+    """Whether ``v`` lies in the interval with the given open ends."""
+    above_low = v > low if low_open else v >= low
+    below_high = v < high if high_open else v <= high
+    return above_low and below_high
 
 
 def check_int(value: object, name: str, minimum: int = 0,
