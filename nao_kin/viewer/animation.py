@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from nao_kin._checks import check_count, check_number
 from nao_kin.body import Body
 from nao_kin.errors import InputError
 from nao_kin.viewer import scene as vs
@@ -65,13 +66,8 @@ def check_sequences(
 
 def check_playback(fps: object, repetitions: object) -> tuple[float, int]:
     """``fps`` (positive) and ``repetitions`` (integer >= 1), checked."""
-    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not (
-        math.isfinite(fps) and fps > 0
-    ):
-        raise InputError(f"fps must be a positive number, got {fps!r}")
-    if isinstance(repetitions, bool) or not isinstance(repetitions, int) or repetitions < 1:
-        raise InputError(f"repetitions must be an integer >= 1, got {repetitions!r}")
-    return float(fps), repetitions
+    return check_number(fps, "fps", 0.0, math.inf, low_open=True), check_count(repetitions,
+                                                                               "repetitions")
 
 
 def build_animation(

@@ -14,7 +14,7 @@ import re
 
 import numpy as np
 
-from nao_kin._checks import as_array
+from nao_kin._checks import as_array, check_number
 from nao_kin.camera import PinholeCamera
 from nao_kin.errors import InputError
 
@@ -231,9 +231,7 @@ def frustum_segments(camera: PinholeCamera, depth_m: float) -> np.ndarray:
 
 def check_positive(x: object, name: str) -> float:
     """``x`` as a positive finite float (sizes, radii, depths)."""
-    if isinstance(x, bool) or not isinstance(x, (int, float)) or not (math.isfinite(x) and x > 0):
-        raise InputError(f"{name} must be a positive number, got {x!r}")
-    return float(x)
+    return check_number(x, name, 0.0, math.inf, low_open=True)
 
 
 def translation(p: object) -> np.ndarray:
