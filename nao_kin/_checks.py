@@ -52,6 +52,15 @@ def as_array(
     return a
 
 
+def rows(a: np.ndarray) -> np.ndarray:
+    """``a`` (..., k) as rows ``(m, k)``, ``m`` the product of the leading axes.
+
+    Unlike ``reshape(-1, k)`` this also holds for ``k == 0`` (a body without
+    head joints has head angles of shape ``(..., 0)``).
+    """
+    return a.reshape(math.prod(a.shape[:-1]), a.shape[-1])
+
+
 def check_limits(
     q: np.ndarray,
     lower: np.ndarray,
@@ -70,7 +79,7 @@ def check_limits(
     JointLimitError
         Naming the first offending joint, its value and its limits.
     """
-    flat = q.reshape(-1, q.shape[-1])
+    flat = rows(q)
     if clip:
         if not np.isfinite(flat).all():
             raise InputError("joint angles hold NaN or inf; pass finite numbers")
@@ -92,7 +101,7 @@ def transposed_within_limits(
     InputError, JointLimitError
         As :func:`check_limits`.
     """
-    flat = np.ascontiguousarray(q).reshape(-1, q.shape[-1])
+    flat = rows(np.ascontiguousarray(q))
     qT = np.empty((flat.shape[1], flat.shape[0]))
     if _kernels.transpose_count_outside(flat, lower, upper, LIMIT_TOLERANCE_RAD, qT):
         raise_if_outside(flat, lower, upper, names)

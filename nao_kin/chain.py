@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 import nao_kin._kernels as _kernels
+from nao_kin._checks import rows
 from nao_kin.errors import URDFError
 
 _AXIS_OF = {
@@ -148,7 +149,7 @@ class SerialChain:
         -------
         ndarray, shape (..., 3), m
         """
-        flat = np.asarray(q, dtype=np.float64).reshape(-1, self.n_joints)
+        flat = rows(np.asarray(q, dtype=np.float64))
         return self.positions_transposed(np.ascontiguousarray(flat.T)).reshape(
             q.shape[:-1] + (3,)
         )
@@ -181,7 +182,7 @@ class SerialChain:
         -------
         ndarray, shape (..., 4, 4)
         """
-        flat = np.asarray(q, dtype=np.float64).reshape(-1, self.n_joints)
+        flat = rows(np.asarray(q, dtype=np.float64))
         n = flat.shape[0]
         R = np.broadcast_to(self.end_R, (n, 3, 3))
         p = np.broadcast_to(self.end_t, (n, 3))

@@ -1,9 +1,12 @@
 """Bad input raises nao_kin's own exceptions with messages that say what to fix."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from nao_kin import InputError, JointLimitError, NaoKinError, NaoModel, URDFError
+from nao_kin.chain import SerialChain
 
 
 def test_wrong_shape(nao):
@@ -45,6 +48,28 @@ def test_joint_limits_named(nao):
 def test_limit_boundaries_accepted(nao):
     nao.hand_position(np.stack([nao.arm_lower, nao.arm_upper]))
     nao.camera_pose(np.stack([nao.head_lower, nao.head_upper]))
+
+
+def fixed_camera(nao):
+    """The Nao with its head welded at 0: a body with a fixed camera (no head joints)."""
+    camera = SerialChain.from_model(nao.model, (), nao.camera_frame)
+    return dataclasses.replace(nao, name="nao_fixed_head", head_joints=(),
+                               head_lower=np.empty(0), head_upper=np.empty(0),
+                               _chains={**nao._chains, nao.camera_frame: camera})
+
+
+@pytest.mark.parametrize("clip", [False, True])
+def test_a_fixed_camera_takes_empty_head_angles(nao, clip):
+    body = fixed_camera(nao)
+    assert body.n_head == 0
+    for lead in [(), (3,), (2, 5)]:
+        q = body.check_head(np.zeros(lead + (0,)), clip=clip)
+        assert q.shape == lead + (0,)
+        T = body.camera_pose(np.zeros(lead + (0,)), clip=clip)
+        assert T.shape == lead + (4, 4)
+        np.testing.assert_array_equal(T, np.broadcast_to(nao.camera_pose([0.0, 0.0]), T.shape))
+    with pytest.raises(InputError, match=r"\(\.\.\., 0\)"):
+        body.camera_pose([0.0, 0.0])
 
 
 def test_missing_urdf(tmp_path):
