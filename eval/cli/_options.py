@@ -1,9 +1,10 @@
-"""Flags shared by several commands: the map size(s), and old spellings kept for one release."""
+"""Flags shared by several commands: map sizes, the body, old spellings kept for one release."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Mapping
 
 from som import MapSize
 
@@ -62,7 +63,8 @@ def add_map_option(parser: argparse.ArgumentParser, default, *, many: bool,
                             new="--map", help="deprecated spelling of --map")
 
 
-def add_robot_option(parser: argparse.ArgumentParser, *, unset: bool = False) -> None:
+def add_robot_option(parser: argparse.ArgumentParser, *, unset: bool = False,
+                     unset_default: str = "the body its input names") -> None:
     """Add ``--robot NAME``: a body of the registry (:func:`nao_kin.bodies.available_bodies`).
 
     Parameters
@@ -71,17 +73,54 @@ def add_robot_option(parser: argparse.ArgumentParser, *, unset: bool = False) ->
     unset : bool
         Leave ``args.robot`` None when the flag is not given, for commands
         whose input already names its body (a dataset, a model); the command
-        then takes the body from there, and an explicit ``--robot`` that
-        disagrees is an error.
+        then takes the body from there (:func:`resolve_robot`), and an
+        explicit ``--robot`` that disagrees is an error.
+    unset_default : str
+        With ``unset``, the help text's default (e.g. "the body the dataset names").
     """
     from nao_kin.bodies import available_bodies
 
     names = available_bodies()
+    default = unset_default if unset else DEFAULT_ROBOT
     parser.add_argument("--robot", default=None if unset else DEFAULT_ROBOT, choices=names,
                         metavar="NAME",
-                        help=f"the body: one of {', '.join(names)} (default "
-                        f"{'the one its input names' if unset else DEFAULT_ROBOT}; "
+                        help=f"the body: one of {', '.join(names)} (default {default}; "
                         "see docs/bodies.md)")
+
+
+def resolve_robot(robot: str | None, named: Mapping[str, str | None],
+                  default: str | None = None) -> str:
+    """The body's name: ``--robot``, or the one the inputs name; all must agree.
+
+    Parameters
+    ----------
+    robot : str or None
+        ``args.robot`` (None when ``--robot`` was not given).
+    named : mapping
+        What names a body (e.g. ``"dataset 'a.parquet'"``) -> the name it
+        gives (None for an input that names none).
+    default : str, optional
+        The name when neither ``--robot`` nor an input names one.
+
+    Raises
+    ------
+    EvalInputError
+        If two of them name different bodies, or none names one and there
+        is no ``default``; one line saying which.
+    """
+    from eval.errors import EvalInputError
+
+    given = {"--robot": robot, **named}
+    given = {source: name for source, name in given.items() if name is not None}
+    if len(set(given.values())) > 1:
+        said = ", ".join(f"{source} says {name!r}" for source, name in given.items())
+        raise EvalInputError(f"the inputs name different bodies: {said}; pass inputs of one "
+                             "body (--robot can only confirm theirs)")
+    if given:
+        return next(iter(given.values()))
+    if default is None:
+        raise EvalInputError("no input names a body; pass --robot NAME")
+    return default
 
 
 def add_dataset_option(parser: argparse.ArgumentParser) -> None:
@@ -103,4 +142,5 @@ __all__ = [
     "add_map_option",
     "add_robot_option",
     "default_help",
+    "resolve_robot",
 ]

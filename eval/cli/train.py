@@ -6,7 +6,13 @@ import argparse
 from pathlib import Path
 
 import eval.experiments.paper as paper
-from eval.cli._options import add_dataset_option, add_map_option, default_help
+from eval.cli._options import (
+    add_dataset_option,
+    add_map_option,
+    add_robot_option,
+    default_help,
+    resolve_robot,
+)
 from som import PAPER_TRAINING
 
 
@@ -16,12 +22,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser(
         "train",
-        help="train a pair of maps with Hebbian links on a dataset and save the model",
+        help="train a pair of maps with Hebbian links on a body's dataset and save the model",
         description="Trains the paper's model (input map of marker positions, output map of "
         "arm postures, Hebbian links) on a dataset written by `nao-pointing babble` and "
-        "saves it as .npz with JSON metadata.",
+        "saves it as .npz with JSON metadata, which names the dataset's body and its joints.",
     )
     add_dataset_option(p)
+    add_robot_option(p, unset=True, unset_default="the body the dataset names")
     p.add_argument("--out", required=True, help="model file to write (.npz)")
     add_map_option(p, paper.MAP_SIZES[-1], many=False, what=" of both maps")
     p.add_argument("--fraction", type=float, default=1.0,
@@ -38,16 +45,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Load, train, save, print a one-line summary."""
     from babbling import BabblingDataset
-    from eval.experiments.training import map_size, train_pair
+    from eval.experiments.training import map_size, save_model, train_pair
     from som import TrainingConfig
 
     size = map_size(args.map, "--map")
     data = BabblingDataset.load(args.dataset).first_fraction(args.fraction)
+    body = resolve_robot(args.robot, {f"dataset {args.dataset!r}": data.body_name})
     model = train_pair(data.X, data.Y, size, seed=args.seed,
                        training=TrainingConfig(n_iterations=args.iterations),
                        association_options={"readout": args.readout})
-    path = model.save(Path(args.out))
+    path = save_model(model, Path(args.out), data.layout)
     qe_mm = 1000.0 * float(model.input_distance(data.X).mean())
-    print(f"trained {size.label} on {data.n_detections:,} samples; "
+    print(f"trained {size.label} for body {body} on {data.n_detections:,} samples; "
           f"training quantization error {qe_mm:.2f} mm; wrote {path}")
     return 0

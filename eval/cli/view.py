@@ -1,10 +1,11 @@
-"""``nao-pointing view``: the Nao, a babbling dataset, a trained model and a pointing run in 3-D.
+"""``nao-pointing view``: a body, a babbling dataset, a trained model and a pointing run in 3-D.
 
-Live (the default) it prints the viewer's URL on stdout and serves until
-interrupted; SIGINT, SIGTERM and SIGHUP close the viewer, which stops its
-meshcat server, and exit with 128 + the signal number. With ``--static`` it
-writes one self-contained HTML file, prints its path and exits. What each
-input draws: :mod:`eval.report.scene`.
+The body is ``--robot``, or the one the dataset and the model name (they
+must agree), or the Nao when nothing names one. Live (the default) it prints
+the viewer's URL on stdout and serves until interrupted; SIGINT, SIGTERM and
+SIGHUP close the viewer, which stops its meshcat server, and exit with 128 +
+the signal number. With ``--static`` it writes one self-contained HTML file,
+prints its path and exits. What each input draws: :mod:`eval.report.scene`.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import signal
 import time
 from pathlib import Path
 
+from eval.cli._options import DEFAULT_ROBOT, add_robot_option, resolve_robot
 from eval.progress import status
 
 _STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP")
@@ -24,15 +26,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``view`` sub-command."""
     p = sub.add_parser(
         "view",
-        help="show the Nao, a dataset, a model and a pointing run in 3-D (meshcat)",
-        description="Draws the Nao model and, on request, a babbling dataset, a trained "
-        "model's maps and a pointing run in a meshcat scene. Live, prints the URL and "
-        "serves until interrupted; with --static, writes a self-contained HTML file.",
+        help="show a body, a dataset, a model and a pointing run in 3-D (meshcat)",
+        description="Draws a body (the one the dataset or the model names, or --robot; the "
+        f"{DEFAULT_ROBOT} when none does) and, on request, a babbling dataset, a trained "
+        "model's maps and a pointing run in a meshcat scene, with a legend. Live, prints the "
+        "URL and serves until interrupted; with --static, writes a self-contained HTML file.",
     )
+    add_robot_option(p, unset=True, unset_default="the body the dataset or the model "
+                     f"names, else {DEFAULT_ROBOT}")
     p.add_argument("--dataset", type=Path, default=None, metavar="F",
                    help="a babbling dataset (Parquet) to draw")
     p.add_argument("--model", type=Path, default=None, metavar="F",
                    help="a trained model (HebbianAssociation .npz) whose maps to draw")
+    p.add_argument("--trajectories", action="store_true",
+                   help="join the dataset's samples by lines in time order")
     p.add_argument("--pointing", type=Path, default=None, metavar="DIR",
                    help="a folder with the pointing.csv of `nao-pointing reproduce`")
     p.add_argument("--static", type=Path, default=None, metavar="OUT.html",
@@ -55,6 +62,35 @@ def _on_signal(signum: int, frame: object) -> None:
     raise _Stopped(signum)
 
 
+def load_inputs(args: argparse.Namespace):
+    """The body, the dataset and the model (None where not given) of the command line.
+
+    Raises
+    ------
+    EvalInputError
+        If ``--robot``, the dataset and the model name different bodies, or a
+        file's joints are not its body's.
+    """
+    from babbling import BabblingDataset
+    from eval.experiments.training import check_layout, load_model
+    from nao_kin.bodies import get_body
+
+    layouts = {}
+    dataset = model = None
+    if args.dataset is not None:
+        dataset = BabblingDataset.load(args.dataset)
+        layouts[f"dataset {str(args.dataset)!r}"] = dataset.layout
+    if args.model is not None:
+        model, layout = load_model(args.model)
+        if layout is not None:
+            layouts[f"model {str(args.model)!r}"] = layout
+    named = {source: layout.name for source, layout in layouts.items()}
+    body = get_body(resolve_robot(args.robot, named, DEFAULT_ROBOT))
+    for source, layout in layouts.items():
+        check_layout(layout, body, source)
+    return body, dataset, model
+
+
 def run(args: argparse.Namespace) -> int:
     """Build the scene; write it (``--static``) or serve it until a signal comes."""
     previous = {s: signal.signal(s, _on_signal) for s in _STOP_SIGNALS}
@@ -63,9 +99,10 @@ def run(args: argparse.Namespace) -> int:
         from eval.report.scene import build_scene
         from nao_kin.viewer import ArmViewer
 
-        status("nao-pointing view: starting the meshcat server ...")
-        viewer = ArmViewer(open=args.open and args.static is None)
-        build_scene(viewer, args.dataset, args.model, args.pointing)
+        body, dataset, model = load_inputs(args)
+        status(f"nao-pointing view: starting the meshcat server for {body.name} ...")
+        viewer = ArmViewer(body, open=args.open and args.static is None)
+        build_scene(viewer, dataset, model, args.pointing, trajectories=args.trajectories)
         if args.static is not None:
             print(viewer.save_static(args.static), flush=True)
             return 0
