@@ -41,7 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every sub-command of :func:`command_names`."""
     parser = argparse.ArgumentParser(
         prog="nao-pointing",
-        description="Pointing from motor babbling on a Nao robot: babble, train, "
+        description="Pointing from motor babbling on a body with an arm and a head camera "
+        "(the Nao of the paper, or another of the registry: --robot): babble, train, "
         "evaluate, reproduce the paper, benchmark and view.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

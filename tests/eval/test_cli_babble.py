@@ -1,7 +1,11 @@
 """``nao-pointing babble``: summary on stdout, progress on stderr, errors as exit status 2."""
 
+import numpy as np
+import pytest
+
 from babbling.dataset import BabblingDataset
 from eval.cli import main
+from nao_kin.bodies import available_bodies, get_body
 
 
 def test_babble_writes_a_dataset_and_a_summary(tmp_path, capsys):
@@ -32,3 +36,38 @@ def test_babble_errors_exit_2(capsys, tmp_path):
     missing = tmp_path / "no" / "x.parquet"
     assert main(["babble", "--minutes", "0.1", "--out", str(missing), "--quiet"]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_babble_any_body_saves_and_names_it(tmp_path, capsys):
+    out = tmp_path / "romeo.parquet"
+    assert main(["babble", "--robot", "romeo", "--minutes", "0.5", "--out", str(out),
+                 "--quiet"]) == 0
+    text = capsys.readouterr().out
+    ds = BabblingDataset.load(out)
+    romeo = get_body("romeo")
+    assert ds.body_name == "romeo" and ds.arm_joints == romeo.arm_joints
+    assert ds.head_joints == romeo.head_joints == ("NeckYaw", "NeckPitch")
+    assert text.startswith("babbling session  body romeo, strategy random_targets")
+    assert f"arm joints        {', '.join(romeo.arm_joints)}" in text
+    # the head's measured range is printed per joint, and the neck did move to track
+    head = [line for line in text.splitlines() if "NeckYaw" in line or "NeckPitch" in line]
+    assert len(head) == 2 and head[0].startswith("head (deg)")
+    lo, hi = np.degrees(np.nanmin(ds.frames.head_meas_rad, axis=0)), \
+        np.degrees(np.nanmax(ds.frames.head_meas_rad, axis=0))
+    assert all(h > lo_ + 5.0 for lo_, h in zip(lo, hi, strict=True))
+    for line, a, b in zip(head, lo, hi, strict=True):
+        assert line.split()[-3:] == [f"{a:.1f}", "..", f"{b:.1f}"]
+
+
+def test_babble_the_nao_by_default(capsys):
+    assert main(["babble", "--minutes", "0.2", "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "body nao," in text and "HeadYaw" in text and "HeadPitch" in text
+
+
+def test_babble_unknown_robot_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["babble", "--robot", "r2d2", "--quiet"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert "r2d2" in err and all(name in err for name in available_bodies())

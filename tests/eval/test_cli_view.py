@@ -16,8 +16,10 @@ import pytest
 pytest.importorskip("meshcat", reason="the viewer needs meshcat: pip install 'meshcat>=0.3.2'")
 
 from eval.cli import main  # noqa: E402
-from nao_kin import NaoModel  # noqa: E402
+from eval.report.scene import LABELS  # noqa: E402
+from nao_kin import NaoModel, get_body  # noqa: E402
 from nao_kin.viewer import scene_commands  # noqa: E402
+from nao_kin.viewer.legend import LEGEND_PATH  # noqa: E402
 
 #: Model tags of pointing.csv: as the first release wrote them, and as reproduce writes
 #: them now (map labels, the driving model first).
@@ -30,9 +32,20 @@ def objects(html_path: Path) -> dict[str, dict]:
     return {c["path"]: c for c in cmds if c["type"] == "set_object"}
 
 
-def n_points(cmd: dict) -> int:
+def positions(cmd: dict) -> np.ndarray:
+    """The points of a drawn cloud, (n, 3) float32."""
     array = cmd["object"]["geometries"][0]["data"]["attributes"]["position"]["array"]
-    return len(array.data) // 12  # float32 x, y, z
+    return np.frombuffer(array.data, np.float32).reshape(-1, 3)
+
+
+def n_points(cmd: dict) -> int:
+    return len(positions(cmd))
+
+
+def legend_labels(html_path: Path) -> list[str]:
+    cmds = scene_commands(html_path.read_text())
+    entries = [c for c in cmds if c["type"] == "set_property" and c["path"] == LEGEND_PATH]
+    return [e["label"] for e in entries[-1]["value"]]
 
 
 def animation(html_path: Path) -> dict[str, dict]:
@@ -84,6 +97,7 @@ def test_pointing_run_is_animated_with_target_and_ray(tmp_path, tags):
     assert main(["view", "--pointing", str(tmp_path), "--static", str(out)]) == 0
     objs = objects(out)
     assert n_points(objs["/meshcat/overlays/target_path/cloud"]) == len(q)
+    assert LABELS["target_path"] in legend_labels(out)
     assert {"/meshcat/overlays/target/sphere", "/meshcat/overlays/ray/line"} <= set(objs)
     clips = animation(out)
     hand = {t["name"]: t["keys"] for t in clips["/meshcat/nao/visuals/LHand_0"]["tracks"]}
@@ -120,6 +134,8 @@ def test_dataset_is_drawn(tmp_path):
     if missed:
         assert "/meshcat/overlays/missed/cloud" in objs
     assert "/meshcat/nao/visuals/LHand_0" in animation(out)
+    assert "/meshcat/overlays/babbling/path" not in objs  # trajectories are asked for
+    assert legend_labels(out)[:3] == ["robot (nao)", "camera's view", LABELS["babbling"]]
 
 
 def test_model_lattices_are_drawn(tmp_path):
@@ -141,6 +157,67 @@ def test_model_lattices_are_drawn(tmp_path):
     assert n_points(objs["/meshcat/overlays/input_map/units"]) == 12
     assert n_points(objs["/meshcat/overlays/output_map/units"]) == 10
     assert n_points(objs["/meshcat/overlays/input_map/edges"]) == 2 * (3 * 3 + 2 * 4)
+    # the output map's postures are drawn where they put the marker: in the input map's space
+    np.testing.assert_allclose(positions(objs["/meshcat/overlays/output_map/units"]),
+                               nao.marker_position(model.output_weights_, clip=True), atol=1e-6)
+    assert {LABELS["input_map"], LABELS["output_map"]} <= set(legend_labels(out))
+
+
+# ------------------------------------------------------------------ bodies
+@pytest.fixture(scope="module")
+def tiago_files(tmp_path_factory):
+    """A TIAGo dataset and a model trained on it, and a Nao model."""
+    import babbling
+    from eval.experiments.training import save_model, train_pair
+    from som import TrainingConfig
+
+    d = tmp_path_factory.mktemp("tiago")
+    files = {}
+    for name in ("tiago", "nao"):
+        ds = babbling.babble(0.2, 1, body=get_body(name))
+        files[f"{name}_data"] = ds.save(d / f"{name}.parquet")
+        model = train_pair(ds.X, ds.Y, "3x3", seed=0, training=TrainingConfig(n_iterations=300))
+        files[f"{name}_model"] = save_model(model, d / f"{name}.npz", ds.layout)
+    return files
+
+
+def test_the_files_body_is_drawn_with_trajectories(tmp_path, tiago_files):
+    out = tmp_path / "tiago.html"
+    assert main(["view", "--dataset", str(tiago_files["tiago_data"]), "--model",
+                 str(tiago_files["tiago_model"]), "--trajectories", "--static", str(out)]) == 0
+    objs = objects(out)
+    assert any(p.startswith("/meshcat/tiago/visuals/") for p in objs)
+    assert not any(p.startswith("/meshcat/nao/") for p in objs)
+    cloud = positions(objs["/meshcat/overlays/babbling/cloud"])
+    path = positions(objs["/meshcat/overlays/babbling/path"])  # a line through the samples
+    np.testing.assert_array_equal(path, cloud)
+    labels = legend_labels(out)
+    assert labels[0] == "robot (tiago)"
+    assert [LABELS[k] for k in ("babbling", "input_map", "output_map")] == \
+        [x for x in labels if x in (LABELS["babbling"], LABELS["input_map"], LABELS["output_map"])]
+    clips = animation(out)
+    assert any(p.startswith("/meshcat/tiago/visuals/") for p in clips)
+    assert "/meshcat/overlays/frustum" in clips  # the camera follows TIAGo's head
+
+
+def test_robot_alone_draws_that_body(tmp_path):
+    out = tmp_path / "pr2.html"
+    assert main(["view", "--robot", "pr2", "--static", str(out)]) == 0
+    assert any(p.startswith("/meshcat/pr2/visuals/") for p in objects(out))
+
+
+@pytest.mark.parametrize("args, match", [
+    (["--dataset", "tiago_data", "--model", "nao_model"], "different bodies"),
+    (["--dataset", "tiago_data", "--robot", "romeo"], "--robot says 'romeo'"),
+    (["--model", "nao_model", "--robot", "talos"], "'nao'"),
+])
+def test_files_of_different_bodies_exit_2(tmp_path, tiago_files, capsys, args, match):
+    argv = [str(tiago_files.get(a, a)) for a in args]
+    out = tmp_path / "x.html"
+    assert main(["view", *argv, "--static", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert match in err and err.count("\n") == 1
+    assert not out.exists()
 
 
 # ------------------------------------------------------------------ signals
