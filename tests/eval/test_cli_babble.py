@@ -3,8 +3,10 @@
 import numpy as np
 import pytest
 
+from babbling import BodyLayout
 from babbling.dataset import BabblingDataset
 from eval.cli import main
+from eval.cli.babble import head_lines
 from nao_kin.bodies import available_bodies, get_body
 
 
@@ -71,3 +73,12 @@ def test_babble_unknown_robot_is_a_usage_error(capsys):
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert "r2d2" in err and all(name in err for name in available_bodies())
+
+
+def test_head_lines_of_a_fixed_camera_and_of_a_log_without_head_angles():
+    rng = np.random.default_rng(0)
+    X, Y = rng.uniform(0.1, 0.2, (30, 3)), rng.uniform(-0.1, 0.1, (30, 2))
+    fixed = BabblingDataset.from_arrays(X, Y, layout=BodyLayout("arm2", ("a", "b"), ()))
+    assert head_lines(fixed) == ["head              none (fixed camera)"]
+    logged = BabblingDataset.from_arrays(X, Y, layout=BodyLayout("arm2", ("a", "b"), ("p", "t")))
+    assert head_lines(logged) == ["head (deg)        no finite measurement"]

@@ -12,6 +12,7 @@ from eval.errors import EvalInputError
 from eval.experiments.training import BODY_KEY, check_layout, load_model, save_model, train_pair
 from nao_kin.bodies import get_body
 from som import HebbianAssociation, TrainingConfig
+from som.errors import SomError
 from som.io import read_model, write_model
 
 
@@ -136,3 +137,11 @@ def test_check_layout_names_what_differs():
     swapped = BodyLayout("nao", nao.arm_joints[::-1], nao.head_joints)
     with pytest.raises(EvalInputError, match="arm joints"):
         check_layout(swapped, nao, "model m")
+
+
+def test_save_model_into_a_missing_folder_leaves_nothing(tmp_path):
+    data = babbling.babble(0.1, 0)
+    model = train_pair(data.X, data.Y, "2x2", seed=0, training=TrainingConfig(n_iterations=100))
+    with pytest.raises(SomError, match="cannot write"):
+        save_model(model, tmp_path / "missing" / "m.npz", data.layout)
+    assert list(tmp_path.iterdir()) == []
