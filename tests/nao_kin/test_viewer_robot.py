@@ -51,6 +51,9 @@ class DrawnBody(Body):
     def solve_ik(self, p_base, q_preferred=None, frame=None):
         raise NotImplementedError("a body made to be drawn has no IK")
 
+    def reachable(self, p_base, frame=None):
+        raise NotImplementedError("a body made to be drawn has no IK")
+
 
 def in_base(chain: SerialChain, T_base_root: np.ndarray) -> SerialChain:
     """``chain`` (from the model's root) expressed in the base frame."""
