@@ -1,10 +1,10 @@
-"""``nao-pointing study``: readouts, growth, goal babbling and Romeo, measured and written up."""
+"""``nao-pointing study``: readouts, growth, goal babbling and other bodies, measured, written up."""
 
 from __future__ import annotations
 
 import argparse
 
-from eval.cli._options import add_map_option, default_help
+from eval.cli._options import add_map_option, add_robot_option, default_help
 from eval.experiments.study import GROWTH_FROM, StudyConfig
 
 _DEFAULT = StudyConfig()
@@ -14,18 +14,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``study`` sub-command."""
     p = sub.add_parser(
         "study",
-        help="compare readouts, map growth, goal vs random babbling, and Romeo's arm",
+        help="compare readouts, map growth, goal vs random babbling, and other bodies",
         description="Runs the comparisons beyond the paper (docs/beyond.md) for each map "
-        f"size: every readout of one trained pair, a {GROWTH_FROM.label} pair grown to the "
-        "size against one trained from scratch, goal vs random babbling at equal numbers of "
-        "samples, and Romeo's left arm against a numerical IK. Writes tables, figures, "
-        "results.json and README.md.",
+        f"size, on the body of --robot: every readout of one trained pair, a "
+        f"{GROWTH_FROM.label} pair grown to the size against one trained from scratch, goal "
+        "vs random babbling at equal numbers of samples; and on each body of --bodies, the "
+        "readouts against that body's own IK. Writes tables, figures, results.json and "
+        "README.md.",
     )
     p.add_argument("--out", default="study", help="output folder (default: study/)")
     p.add_argument("--seed", type=int, default=_DEFAULT.seed,
                    help=default_help("the one seed", _DEFAULT.seed))
+    add_robot_option(p)
+    p.add_argument("--bodies", default=None, metavar="NAME[,NAME...]",
+                   help="the other bodies compared with their own IK (default: every "
+                   "registered body but --robot)")
     p.add_argument("--minutes", type=float, default=_DEFAULT.train_minutes,
-                   help=default_help("training session length, Nao and Romeo",
+                   help=default_help("training session length, every body",
                                      _DEFAULT.train_minutes, "the paper's"))
     add_map_option(p, _DEFAULT.maps, many=True, aliases=("--size",),
                    what=f", each at least {GROWTH_FROM.label}")
@@ -41,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     from eval.experiments.study import run_study, stdout_text
     from eval.experiments.training import map_sizes
 
-    cfg = StudyConfig(seed=args.seed, train_minutes=args.minutes,
-                      maps=map_sizes(args.map, "--map"), n_iterations=args.iterations)
+    cfg = StudyConfig(seed=args.seed, robot=args.robot, bodies=args.bodies,
+                      train_minutes=args.minutes, maps=map_sizes(args.map, "--map"),
+                      n_iterations=args.iterations)
     print(stdout_text(run_study(cfg, args.out, progress=not args.quiet)), end="")
     return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from eval.cli._options import add_map_option
+from eval.cli._options import add_map_option, add_robot_option
 from eval.sweep.grid import SweepGrid
 
 _DEFAULT = SweepGrid()
@@ -37,6 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "TOML file, and the axes given on the command line replace the file's.",
     )
     p.add_argument("--grid", default=None, help="TOML file with the grid (see docs/sweep.md)")
+    add_robot_option(p, unset=True)
     add_map_option(p, _DEFAULT.maps, many=True, aliases=("--maps",), what=" of both maps",
                    unset=True)
     for flag, (field, text) in AXIS_FLAGS.items():
@@ -73,6 +74,8 @@ def grid_from_args(args: argparse.Namespace) -> SweepGrid:
                if getattr(args, flag) is not None}
     if args.map is not None:
         changes["maps"] = args.map
+    if args.robot is not None:
+        changes["robots"] = args.robot
     for name in ("test_minutes", "test_strategy"):
         if getattr(args, name) is not None:
             changes[name] = getattr(args, name)

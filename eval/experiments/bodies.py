@@ -1,29 +1,30 @@
-"""Evaluation on another robot's arm: the maps and readouts against a numerical IK.
+"""Evaluation on any body of the registry: the maps and readouts against the body's own IK.
 
-:func:`body_comparison` babbles a training and a test session on an
-:class:`nao_kin.bodies.ArmBody` (:func:`babbling.bodies.babble_body`), trains
-a pair, and measures the reach error (distance from the target to the end
-frame at the predicted posture) of the readouts of :mod:`som.readouts` and of
-the numerical IK baseline (:meth:`~nao_kin.bodies.ArmBody.solve_ik`; the
-Nao's analytic IK does not carry over to other arms).
+:func:`body_comparison` babbles a training and a test session on a body
+(:func:`babbling.babble` with ``body=``), trains a pair, and measures the
+reach error (distance from the target to the marker at the predicted
+posture) of the readouts of :mod:`som.readouts` and of the body's IK
+(:meth:`nao_kin.body.Body.solve_ik`: the closed form on the Nao, the
+numerical IK on the other bodies; named by
+:func:`eval.experiments.robots.ik_label`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-from babbling.bodies import babble_body
-
 import eval.experiments.paper as paper
+from babbling import babble, occupied_voxels
+from eval.experiments.metrics import ik_errors
+from eval.experiments.readouts import readout_errors
+from eval.experiments.robots import ik_label
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_size, train_pair
-from nao_kin.bodies import ArmBody
+from nao_kin.body import Body, as_body
 from som import PAPER_TRAINING, TrainingConfig
-from som.readouts import LocalLinearReadout, readout_postures
 
+#: The readouts compared on a body (the weighted one, poor on any body, is left out).
 BODY_READOUTS = ("winner", "body", "local_linear")
-NUMERICAL_IK = "numerical IK"
 
 
 @dataclass(frozen=True)
@@ -33,13 +34,16 @@ class BodyResult:
     Attributes
     ----------
     body : str
+        The body's registry name.
     map_size : str
     n_train, n_test : int
-        Detections in the sessions.
+        Detections used for training, test targets.
     n_voxels : int
         Occupied 1 cm voxels of the training detections.
+    baseline : str
+        The IK's name in :attr:`reach_mm` (``"analytic IK"`` or ``"numerical IK"``).
     reach_mm : dict
-        Readout name (and :data:`NUMERICAL_IK`) -> per-target errors (mm). The IK
+        Readout name (and :attr:`baseline`) -> per-target errors (mm). The IK
         runs on the first ``n_ik`` test targets.
     """
 
@@ -48,6 +52,7 @@ class BodyResult:
     n_train: int
     n_test: int
     n_voxels: int
+    baseline: str
     reach_mm: dict
 
     def summaries(self) -> dict[str, Summary]:
@@ -56,18 +61,19 @@ class BodyResult:
 
 
 def body_comparison(
-    body: ArmBody, *, train_minutes: float = paper.TRAIN_MINUTES,
+    body: Body, *, train_minutes: float = paper.TRAIN_MINUTES,
     test_minutes: float = paper.SHORT_TEST_MINUTES, size: object = paper.MAP_SIZES[-1],
     training: TrainingConfig = PAPER_TRAINING, seed: int = 0, n_test: int = 5000,
     n_ik: int = 200,
 ) -> BodyResult:
-    """Babble, train and measure each readout and the numerical IK on ``body``.
+    """Babble, train and measure each readout and the body's IK on ``body``.
 
     Parameters
     ----------
-    body : ArmBody
+    body : nao_kin.body.Body
+        Any body (``nao_kin.bodies.get_body(name)``).
     train_minutes, test_minutes : float
-        Default training length: the paper's.
+        Session lengths (default training length: the paper's).
     size : som.MapSize (or any spelling of one)
         Both maps' size (default: the paper's large map, 15x15).
     training : som.TrainingConfig
@@ -77,30 +83,25 @@ def body_comparison(
     n_test : int
         Test targets used (the first of the test session's detections).
     n_ik : int
-        Test targets given to the (slow, per-target) IK baseline.
+        Test targets given to the IK baseline (the numerical one costs about
+        a millisecond per target in a batch).
 
     Returns
     -------
     BodyResult
     """
+    body = as_body(body)
     size = map_size(size)
     s_train, s_test, s_map = child_seeds(seed, 3)
-    train = babble_body(body, train_minutes, s_train)
-    X_test = babble_body(body, test_minutes, s_test).X[:n_test]
+    train = babble(train_minutes, s_train, body=body)
+    X_test = babble(test_minutes, s_test, body=body).X[:n_test]
     model = train_pair(train.X, train.Y, size, seed=s_map, training=training)
-
-    def forward(q):
-        return body.positions(q, clip=True)
-
-    llm = LocalLinearReadout().fit(model, train.X, train.Y)
-    reach = {}
-    for name in BODY_READOUTS:
-        q = readout_postures(model, X_test, name, forward=forward, local_linear=llm)
-        reach[name] = 1000.0 * np.linalg.norm(forward(q) - X_test, axis=1)
-    q_ik, _ = body.solve_ik(X_test[:n_ik], seed=seed)
-    reach[NUMERICAL_IK] = 1000.0 * np.linalg.norm(forward(q_ik) - X_test[:n_ik], axis=1)
+    errors = readout_errors(body, model, X_test, train.X, train.Y, readouts=BODY_READOUTS)
+    reach = {name: e.reach_mm for name, e in errors.items()}
+    baseline = ik_label(body)
+    reach[baseline] = ik_errors(body, X_test[:n_ik], frame=body.marker_frame)[0].reach_mm
     return BodyResult(body.name, size.label, int(train.X.shape[0]), int(X_test.shape[0]),
-                      train.n_voxels(), reach)
+                      occupied_voxels(train.X), baseline, reach)
 
 
-__all__ = ["BODY_READOUTS", "NUMERICAL_IK", "BodyResult", "body_comparison"]
+__all__ = ["BODY_READOUTS", "BodyResult", "body_comparison"]

@@ -12,19 +12,21 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from eval.experiments.metrics import REACH_FRAME, Errors, reach_errors
+from eval.experiments.metrics import Errors, reach_errors
+from nao_kin.body import Body
 from som.readouts import READOUTS, postures_by_readout
 
 
 def readout_errors(
-    nao, model, X_test: np.ndarray, X_train: np.ndarray, Y_train: np.ndarray,
-    readouts: Sequence[str] = READOUTS, frame: str = REACH_FRAME,
+    body: Body, model, X_test: np.ndarray, X_train: np.ndarray, Y_train: np.ndarray,
+    readouts: Sequence[str] = READOUTS, frame: str | None = None,
 ) -> dict[str, Errors]:
-    """Errors of each readout of one trained Nao pair on the same test targets.
+    """Errors of each readout of one trained pair on the same test targets.
 
     Parameters
     ----------
-    nao : nao_kin.NaoModel
+    body : nao_kin.body.Body
+        The body the pair was trained on (``get_body(name)``).
     model : som.HebbianAssociation
         Fitted on ``(X_train, Y_train)``.
     X_test : ndarray, shape (n, 3), m
@@ -32,8 +34,9 @@ def readout_errors(
         The training pairs (the local linear maps are fitted on them).
     readouts : sequence of str
         Names of :data:`som.readouts.READOUTS`.
-    frame : str
-        The judged point (the marker).
+    frame : str, optional
+        The judged point: the body's marker frame (the point babbling taught
+        the maps) by default.
 
     Returns
     -------
@@ -41,17 +44,18 @@ def readout_errors(
         Readout name -> :class:`eval.experiments.metrics.Errors` (with the map's
         quantization error, the same for every readout).
     """
-    chain = nao.chain(frame)
+    frame = body.marker_frame if frame is None else frame
+    chain = body.chain(frame)
 
     def forward(q):
-        return chain.positions(nao.check_arm(q, clip=True))
+        return chain.positions(body.check_arm(q, clip=True))
 
     postures = postures_by_readout(model, X_test, readouts, forward=forward,
                                    X_train=X_train, Y_train=Y_train)
     quant = 1000.0 * model.input_distance(X_test)
     out = {}
     for name, q in postures.items():
-        _, reach_mm, angle = reach_errors(nao, q, X_test, frame)
+        _, reach_mm, angle = reach_errors(body, q, X_test, frame)
         out[name] = Errors(reach_mm=reach_mm, pointing_deg=angle, quantization_mm=quant)
     return out
 

@@ -13,10 +13,12 @@ SeedSequence):
   detections of each session), coverage (occupied 1 cm voxels) and the reach
   error of a pair trained on them, on a test session of ``uniform`` postures
   (neutral between the two);
-- **other bodies**: Romeo's left arm (:mod:`eval.experiments.bodies`),
-  readouts against the numerical IK.
+- **other bodies**: each body of :attr:`StudyConfig.bodies` (any names of
+  the registry, :func:`nao_kin.bodies.available_bodies`), readouts against
+  the body's own IK (:mod:`eval.experiments.bodies`).
 
-The babbling sessions are shared by every size. The comparisons run directly
+The first three run on the study's body (:attr:`StudyConfig.robot`, the Nao
+by default). The babbling sessions are shared by every size. The comparisons run directly
 here, not through the sweep machinery (:mod:`eval.sweep`), whose cells vary
 map size, data and readout of the ``som`` package but not growth,
 equal-sample strategy comparisons or bodies. The write-up (tables, figures,
@@ -33,15 +35,15 @@ import numpy as np
 import eval.experiments.paper as paper
 from babbling import babble, occupied_voxels
 from eval.errors import EvalInputError
-from eval.experiments.bodies import NUMERICAL_IK, body_comparison
+from eval.experiments.bodies import body_comparison
 from eval.experiments.readouts import readout_errors
+from eval.experiments.robots import NAO, robot_name, robot_names
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_sizes, train_pair
 from eval.io import write_json, write_text
 from eval.progress import Progress
 from eval.report.study_page import findings, render, tables_markdown, write_figures
-from nao_kin import NaoModel
-from nao_kin.bodies import romeo_left_arm
+from nao_kin.bodies import available_bodies, get_body
 from som import PAPER_TRAINING, MapSize, TrainingConfig
 from som.growth import grow_association
 
@@ -58,8 +60,15 @@ class StudyConfig:
     Attributes
     ----------
     seed : int
+    robot : str
+        The body the readouts, growth and goal comparisons run on (a name of
+        :func:`nao_kin.bodies.available_bodies`; default the Nao).
+    bodies : tuple of str
+        The bodies whose readouts are compared with their own IK; a comma
+        list or a sequence of registry names (default: every registered body
+        but :attr:`robot`).
     train_minutes, test_minutes : float
-        Sessions (training: readouts, growth, goal vs random, Romeo; test).
+        Sessions (training: readouts, growth, goal vs random, other bodies; test).
     maps : tuple of som.MapSize
         The sizes compared, each at least :data:`GROWTH_FROM` (growth starts
         there); any spelling of :func:`~eval.experiments.training.map_sizes`.
@@ -71,10 +80,12 @@ class StudyConfig:
     n_test : int
         Test targets used (the first of the test session).
     n_ik : int
-        Test targets given to Romeo's numerical IK.
+        Test targets given to each other body's IK.
     """
 
     seed: int = 0
+    robot: str = NAO
+    bodies: tuple[str, ...] | None = None
     train_minutes: float = paper.TRAIN_MINUTES
     test_minutes: float = paper.SHORT_TEST_MINUTES
     maps: tuple[MapSize, ...] = paper.MAP_SIZES[-1:]
@@ -86,6 +97,10 @@ class StudyConfig:
     def __post_init__(self) -> None:
         if int(self.seed) < 0:
             raise EvalInputError("seed must be >= 0")
+        robot_name(self.robot)
+        bodies = (tuple(n for n in available_bodies() if n != self.robot)
+                  if self.bodies is None else robot_names(self.bodies, "bodies"))
+        object.__setattr__(self, "bodies", bodies)
         for name in ("train_minutes", "test_minutes"):
             if not float(getattr(self, name)) > 0:
                 raise EvalInputError(f"{name} must be > 0, got {getattr(self, name)!r}")
@@ -110,22 +125,22 @@ class StudyConfig:
 
     def to_dict(self) -> dict:
         """Plain dict (for results.json); map sizes as labels."""
-        return {**asdict(self), "maps": [m.label for m in self.maps]}
+        return {**asdict(self), "bodies": list(self.bodies), "maps": [m.label for m in self.maps]}
 
 
 def _mean(values: np.ndarray) -> float:
     return float(np.mean(values))
 
 
-def compare_readouts(nao, train, X_test, cfg: StudyConfig, size: MapSize, seed: int) -> dict:
+def compare_readouts(body, train, X_test, cfg: StudyConfig, size: MapSize, seed: int) -> dict:
     """Reach error (mm) of every readout of one pair of ``size`` on the same targets."""
     model = train_pair(train.X, train.Y, size, seed=seed, training=cfg.training)
-    errors = readout_errors(nao, model, X_test, train.X, train.Y)
+    errors = readout_errors(body, model, X_test, train.X, train.Y)
     return {"reach_mm": {k: Summary.of(v.reach_mm).to_dict() for k, v in errors.items()},
             "quantization_mm": Summary.of(errors["winner"].quantization_mm).to_dict()}
 
 
-def compare_growth(nao, train, X_test, cfg: StudyConfig, size: MapSize, seed: int) -> dict:
+def compare_growth(body, train, X_test, cfg: StudyConfig, size: MapSize, seed: int) -> dict:
     """Grown (:data:`GROWTH_FROM` for half the iterations, then ``size``) against scratch."""
     s_scratch, s_small, s_draws = child_seeds(seed, 3)
     half = cfg.n_iterations // 2
@@ -137,7 +152,7 @@ def compare_growth(nao, train, X_test, cfg: StudyConfig, size: MapSize, seed: in
     grown.partial_fit(train.X[idx], train.Y[idx])
     out = {}
     for label, model in (("grown", grown), ("scratch", scratch)):
-        e = readout_errors(nao, model, X_test, train.X, train.Y,
+        e = readout_errors(body, model, X_test, train.X, train.Y,
                            readouts=("winner", "local_linear"))
         out[label] = {"winner": _mean(e["winner"].reach_mm),
                       "local_linear": _mean(e["local_linear"].reach_mm),
@@ -145,7 +160,7 @@ def compare_growth(nao, train, X_test, cfg: StudyConfig, size: MapSize, seed: in
     return out
 
 
-def compare_goal(nao, sessions: dict, X_test, cfg: StudyConfig, size: MapSize,
+def compare_goal(body, sessions: dict, X_test, cfg: StudyConfig, size: MapSize,
                  seed: int) -> dict:
     """Coverage and reach error against the number of samples, per babbling strategy."""
     n_max = min(s.X.shape[0] for s in sessions.values())
@@ -156,7 +171,7 @@ def compare_goal(nao, sessions: dict, X_test, cfg: StudyConfig, size: MapSize,
         for n in counts:
             X, Y = s.X[:n], s.Y[:n]
             model = train_pair(X, Y, size, seed=seed, training=cfg.training)
-            e = readout_errors(nao, model, X_test, X, Y, readouts=("winner", "local_linear"))
+            e = readout_errors(body, model, X_test, X, Y, readouts=("winner", "local_linear"))
             rows.append({"n": n, "voxels": occupied_voxels(X),
                          "winner": _mean(e["winner"].reach_mm),
                          "local_linear": _mean(e["local_linear"].reach_mm)})
@@ -164,13 +179,13 @@ def compare_goal(nao, sessions: dict, X_test, cfg: StudyConfig, size: MapSize,
     return out
 
 
-def compare_romeo(cfg: StudyConfig, size: MapSize, seed: int) -> dict:
-    """Romeo's left arm: the readouts of a pair of ``size`` against the numerical IK."""
-    romeo = body_comparison(romeo_left_arm(), train_minutes=cfg.train_minutes,
-                            test_minutes=cfg.test_minutes, size=size, training=cfg.training,
-                            seed=seed, n_test=cfg.n_test, n_ik=cfg.n_ik)
-    return {"n_train": romeo.n_train, "n_voxels": romeo.n_voxels, "baseline": NUMERICAL_IK,
-            "reach_mm": {k: v.to_dict() for k, v in romeo.summaries().items()}}
+def compare_body(name: str, cfg: StudyConfig, size: MapSize, seed: int) -> dict:
+    """Body ``name``: the readouts of a pair of ``size`` against the body's own IK."""
+    r = body_comparison(get_body(name), train_minutes=cfg.train_minutes,
+                        test_minutes=cfg.test_minutes, size=size, training=cfg.training,
+                        seed=seed, n_test=cfg.n_test, n_ik=cfg.n_ik)
+    return {"n_train": r.n_train, "n_voxels": r.n_voxels, "baseline": r.baseline,
+            "reach_mm": {k: v.to_dict() for k, v in r.summaries().items()}}
 
 
 def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True) -> dict:
@@ -179,39 +194,42 @@ def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True) -> d
     Returns
     -------
     dict
-        The results (also written to ``results.json``): ``config``, ``goal_mm``,
-        ``growth_from``, ``nao_voxels`` and, by map label, ``maps[label]`` with ``readouts``,
-        ``growth``, ``goal`` and ``romeo``.
+        The results (also written to ``results.json``): ``config`` (with
+        ``robot`` and ``bodies``), ``goal_mm``, ``growth_from``, ``voxels`` (the
+        study body's training coverage) and, by map label, ``maps[label]`` with
+        ``readouts``, ``growth``, ``goal`` and ``bodies[name]``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    s_train, s_goal, s_test, s_uniform, s_models, s_romeo = child_seeds(cfg.seed, 6)
-    nao = NaoModel.load()
+    s_train, s_goal, s_test, s_uniform, s_models, s_bodies = child_seeds(cfg.seed, 6)
+    body = get_body(cfg.robot)
     results: dict = {"config": cfg.to_dict(), "goal_mm": GOAL_MM,
                      "growth_from": GROWTH_FROM.label}
-    with Progress(2 + 4 * len(cfg.maps), "study", enabled=progress) as bar:
+    with Progress(2 + (3 + len(cfg.bodies)) * len(cfg.maps), "study", enabled=progress) as bar:
         bar.label = "study: babbling   "
-        train = babble(cfg.train_minutes, s_train, "random_targets")
-        results["nao_voxels"] = occupied_voxels(train.X)
-        X_test = babble(cfg.test_minutes, s_test, "random_targets").X[:cfg.n_test]
+        train = babble(cfg.train_minutes, s_train, "random_targets", body=body)
+        results["voxels"] = occupied_voxels(train.X)
+        X_test = babble(cfg.test_minutes, s_test, "random_targets", body=body).X[:cfg.n_test]
         sessions = {"random_targets": train,
-                    "goal": babble(cfg.train_minutes, s_goal, "goal")}
-        X_uniform = babble(cfg.test_minutes, s_uniform, "uniform").X[:cfg.n_test]
+                    "goal": babble(cfg.train_minutes, s_goal, "goal", body=body)}
+        X_uniform = babble(cfg.test_minutes, s_uniform, "uniform", body=body).X[:cfg.n_test]
         bar.update(2)
         results["maps"] = {}
         for size in cfg.maps:
-            steps = (
-                ("readouts", lambda s=size: compare_readouts(nao, train, X_test, cfg, s,
-                                                             s_models)),
-                ("growth", lambda s=size: compare_growth(nao, train, X_test, cfg, s, s_models)),
-                ("goal", lambda s=size: compare_goal(nao, sessions, X_uniform, cfg, s,
-                                                     s_models)),
-                ("romeo", lambda s=size: compare_romeo(cfg, s, s_romeo)),
-            )
             part = results["maps"][size.label] = {}
-            for name, step in steps:
+            found = part["bodies"] = {}
+            steps = [
+                (part, "readouts", lambda s=size: compare_readouts(body, train, X_test, cfg, s,
+                                                                   s_models)),
+                (part, "growth", lambda s=size: compare_growth(body, train, X_test, cfg, s,
+                                                               s_models)),
+                (part, "goal", lambda s=size: compare_goal(body, sessions, X_uniform, cfg, s,
+                                                           s_models)),
+            ] + [(found, name, lambda s=size, n=name: compare_body(n, cfg, s, s_bodies))
+                 for name in cfg.bodies]
+            for where, name, step in steps:
                 bar.label = f"study: {size.label} {name:<8}"
-                part[name] = step()
+                where[name] = step()
                 bar.update(1)
     figures = write_figures(results, out)
     write_json(out / "results.json", results)

@@ -1,9 +1,11 @@
 """The write-up of ``nao-pointing study``: tables, figures and findings, from the results dict.
 
 The results are those of :func:`eval.experiments.study.run_study`: the
-``config``, the readouts' goal (``goal_mm``), the size growth starts from
-(``growth_from``), the Nao's coverage (``nao_voxels``) and, per map label,
-``maps[label]`` with the four comparisons. Every sentence is built from the
+``config`` (its ``robot``, the body of the first three comparisons, and the
+other ``bodies``), the readouts' goal (``goal_mm``), the size growth starts
+from (``growth_from``), the study body's coverage (``voxels``) and, per map
+label, ``maps[label]`` with the comparisons (``bodies[name]`` for each other
+body). Every sentence is built from the
 numbers it states, including whether the finding holds.
 """
 
@@ -12,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from eval.report.figures import pyplot, save_figure
+from eval.report.names import body_title, possessive
 
 #: The babbling strategies compared, in table order.
 STRATEGIES = ("random_targets", "goal")
@@ -43,9 +46,11 @@ def tables_markdown(r: dict) -> str:
             for row in part["goal"][name]:
                 lines.append(f"| {name} | {row['n']} | {row['voxels']} | {row['winner']:.2f} "
                              f"| {row['local_linear']:.2f} |")
-        lines += ["", f"## {label}: Romeo's left arm (reach error, mm)", "",
-                  "| method | mean | SD | n |", "| --- | ---: | ---: | ---: |"]
-        lines += [_summary_row(k, s) for k, s in part["romeo"]["reach_mm"].items()]
+        for name, b in part["bodies"].items():
+            lines += ["", f"## {label}: {possessive(name)} arm against its {b['baseline']} "
+                      "(reach error, mm)", "",
+                      "| method | mean | SD | n |", "| --- | ---: | ---: | ---: |"]
+            lines += [_summary_row(k, s) for k, s in b["reach_mm"].items()]
         lines.append("")
     return "\n".join(lines)
 
@@ -95,7 +100,8 @@ def _readout_finding(r: dict, label: str, ro: dict) -> str:
     goal = r["goal_mm"]
     return (
         f"**Readouts, {label}.** One {label} pair trained on {r['config']['train_minutes']:g} "
-        f"minutes of random-targets babbling reaches the test targets to {m['winner']:.1f} mm "
+        f"minutes of {possessive(r['config']['robot'])} random-targets babbling reaches the "
+        f"test targets to {m['winner']:.1f} mm "
         f"with the paper's winner readout, {m['weighted']:.1f} mm weighted, {m['body']:.1f} mm "
         f"body-aware and {m['local_linear']:.1f} mm with local linear maps "
         f"(quantization error {ro['quantization_mm']['mean']:.1f} mm). The best is "
@@ -141,16 +147,23 @@ def _goal_finding(label: str, gr: dict) -> str:
     )
 
 
-def _romeo_finding(r: dict, label: str, rr: dict) -> str:
-    reach, ik = rr["reach_mm"], rr["reach_mm"][rr["baseline"]]
+def _body_finding(r: dict, label: str, name: str, part: dict) -> str:
+    b = part["bodies"][name]
+    reach, ik = b["reach_mm"], b["reach_mm"][b["baseline"]]
+    robot = r["config"]["robot"]
+    ratio = b["n_voxels"] / max(r["voxels"], 1)
+    here, there = reach["winner"]["mean"], part["readouts"]["reach_mm"]["winner"]["mean"]
+    title = body_title(name)
     return (
-        f"**Romeo, {label}.** On Romeo's left arm ({rr['n_train']:,} detections, "
-        f"{rr['n_voxels']:,} voxels, {rr['n_voxels'] / max(r['nao_voxels'], 1):.0f} times the "
-        f"Nao's {r['nao_voxels']:,} in as long a session), the {label} pair reaches to "
-        f"{reach['winner']['mean']:.1f} mm (winner), {reach['body']['mean']:.1f} mm "
-        f"(body-aware) and {reach['local_linear']['mean']:.1f} mm (local linear); the "
-        f"numerical IK baseline to {ik['mean']:.3f} mm on {ik['n']} targets. The same map "
-        "size spreads its units over a larger space, so the errors grow with the body."
+        f"**{title[0].upper() + title[1:]}, {label}.** On {possessive(name)} arm "
+        f"({b['n_train']:,} detections, {b['n_voxels']:,} voxels, {ratio:.2g} times "
+        f"{possessive(robot)} {r['voxels']:,} in as long a session), the {label} pair reaches "
+        f"to {here:.1f} mm (winner), {reach['body']['mean']:.1f} mm (body-aware) and "
+        f"{reach['local_linear']['mean']:.1f} mm (local linear); the {b['baseline']} baseline "
+        f"to {ik['mean']:.3f} mm on {ik['n']} targets. The same map size spreads its units "
+        f"over {'more' if ratio > 1 else 'no more'} space than on {body_title(robot)}, and "
+        f"the winner readout's error is {'larger' if here > there else 'not larger'} than "
+        f"there ({there:.1f} mm)."
     )
 
 
@@ -160,8 +173,8 @@ def findings(r: dict) -> list[str]:
     for label, part in r["maps"].items():
         out += [_readout_finding(r, label, part["readouts"]),
                 _growth_finding(r, label, part["growth"]),
-                _goal_finding(label, part["goal"]),
-                _romeo_finding(r, label, part["romeo"])]
+                _goal_finding(label, part["goal"])]
+        out += [_body_finding(r, label, name, part) for name in part["bodies"]]
     return out
 
 
@@ -180,9 +193,11 @@ def render(r: dict, figures: dict[str, str]) -> str:
     for label in r["maps"]:
         pictures += [f"![readouts {label}]({figures[f'readouts_{label}']})", "",
                      f"![goal vs random {label}]({figures[f'goal_{label}']})", ""]
+    others = ", ".join(c["bodies"]) or "none"
     parts = [
-        "# Beyond the paper: readouts, growth, goal babbling, another body", "",
-        f"Generated by `nao-pointing study` (seed {c['seed']}, {c['train_minutes']:g}-minute "
+        "# Beyond the paper: readouts, growth, goal babbling, other bodies", "",
+        f"Generated by `nao-pointing study --robot {c['robot']}` (body {c['robot']}, other "
+        f"bodies: {others}; seed {c['seed']}, {c['train_minutes']:g}-minute "
         f"training sessions, maps {', '.join(c['maps'])}, {c['n_iterations']:,} iterations). "
         "Every sentence below is built from the numbers of this run. What each comparison "
         "does: docs/beyond.md.", "",

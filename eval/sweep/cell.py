@@ -1,6 +1,6 @@
 """Running one cell of a sweep, in whatever process the engine chose: babble, train, evaluate.
 
-The worker builds what it needs itself (the Nao's model, the sessions) and
+The worker builds what it needs itself (the body, the sessions) and
 keeps it between cells: nothing but the :class:`~eval.sweep.grid.Cell` (plain values) goes
 in and nothing but a dict of plain values comes out. The sessions are cached
 per process (a few training sessions, every test session seen); the cache
@@ -27,7 +27,8 @@ from eval.errors import EvalError
 from eval.experiments.metrics import METRICS, model_errors
 from eval.experiments.training import child_seeds, train_pair
 from eval.sweep.grid import Cell
-from nao_kin import NaoModel
+from nao_kin.bodies import get_body
+from nao_kin.body import Body
 from nao_kin.files import package_version
 from som import TrainingConfig
 from som.readouts import MODEL_READOUTS
@@ -37,15 +38,16 @@ class CellError(EvalError):
     """A cell failed; the message names the cell and the original error."""
 
 
-@functools.lru_cache(maxsize=1)
-def worker_model() -> NaoModel:
-    """The Nao's model, loaded once per worker process (the forward kinematics of the measures)."""
-    return NaoModel.load()
+def worker_body(name: str) -> Body:
+    """The body of a cell (built once per worker process by the registry, then shared)."""
+    return get_body(name)
 
 
-def _babble(minutes: float, seed: int, strategy: str, noise_px: float) -> BabblingDataset:
+def _babble(robot: str, minutes: float, seed: int, strategy: str,
+            noise_px: float) -> BabblingDataset:
     config = BabblingConfig(observation=ObservationConfig(corner_noise_px=noise_px))
-    return babble(minutes, seed=seed, strategy=strategy, config=config)
+    return babble(minutes, seed=seed, strategy=strategy, body=worker_body(robot),
+                  config=config)
 
 
 #: Training sessions: neighbouring cells (other maps, readouts, fractions) share one.
@@ -98,9 +100,11 @@ def run_cell(cell: Cell) -> dict:
 def _run(cell: Cell) -> dict:
     t0 = time.perf_counter()
     s_train, s_test, s_model = cell_seeds(cell.seed)
-    session = _train_session(cell.minutes, s_train, cell.strategy, cell.noise_px)
+    body = worker_body(cell.robot)
+    session = _train_session(cell.robot, cell.minutes, s_train, cell.strategy, cell.noise_px)
     train = session if cell.fraction == 1.0 else session.first_fraction(cell.fraction)
-    test = _test_session(cell.test_minutes, s_test, cell.test_strategy, cell.noise_px)
+    test = _test_session(cell.robot, cell.test_minutes, s_test, cell.test_strategy,
+                         cell.noise_px)
     X, Y, X_test = train.X, train.Y, test.X
     t1 = time.perf_counter()
     size = cell.size
@@ -108,7 +112,7 @@ def _run(cell: Cell) -> dict:
                        training=TrainingConfig(n_iterations=cell.iterations),
                        association_options={"readout": cell.readout})
     t2 = time.perf_counter()
-    summaries = model_errors(worker_model(), model, X_test).summaries()
+    summaries = model_errors(body, model, X_test, frame=body.marker_frame).summaries()
     t3 = time.perf_counter()
     row = {"key": cell.key, **cell.to_dict(), "rows": size.rows, "cols": size.cols,
            "n_train": int(X.shape[0]), "n_test": int(X_test.shape[0])}
@@ -132,7 +136,7 @@ def run_cells(cells: list[Cell]) -> list[dict]:
 
 def session_key(cell: Cell) -> tuple:
     """What a cell's training session depends on: cells with equal keys share it."""
-    return cell.seed, cell.strategy, cell.noise_px, cell.minutes
+    return cell.robot, cell.seed, cell.strategy, cell.noise_px, cell.minutes
 
 
 def warm_up() -> dict:

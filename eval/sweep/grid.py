@@ -5,7 +5,10 @@ A :class:`SweepGrid` lists the values of each axis; its cells
 experiment, fully described by plain values; its :attr:`Cell.key` is the
 SHA-256 of its canonical JSON (sorted keys, no spaces, numbers in canonical
 type), so the same experiment has the same key however the grid was spelled,
-in any process, on any machine.
+in any process, on any machine. The body is an axis too (``robots``, names
+of :func:`nao_kin.bodies.available_bodies`); a Nao cell's canonical JSON
+leaves its robot out, so the Nao's cells keep the keys they had before the
+axis existed and stores written then stay valid.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from pathlib import Path
 import eval.experiments.paper as paper
 from babbling import ObservationConfig
 from eval.errors import EvalInputError
+from eval.experiments.robots import NAO, robot_name
 from eval.experiments.training import comma_list, map_size
 from som import PAPER_TRAINING, MapSize
 
@@ -92,6 +96,7 @@ def _seeds(value: object, name: str) -> list[int]:
 
 #: Each axis: (the Cell field it fills, the parser of one item).
 AXES: dict[str, tuple[str, Callable[[object, str], object]]] = {
+    "robots": ("robot", robot_name),
     "maps": ("map", _map),
     "minutes": ("minutes", lambda v, n: _number(v, n, 0.0, 1440.0)),
     "fractions": ("fraction", lambda v, n: _number(v, n, 0.0, 1.0)),
@@ -155,6 +160,8 @@ class Cell:
         Length of the test session.
     test_strategy : str
         Babbling strategy of the test session.
+    robot : str
+        The body babbling, trained and measured (a registry name; default the Nao).
     """
 
     map: str
@@ -167,15 +174,23 @@ class Cell:
     iterations: int
     test_minutes: float
     test_strategy: str
+    robot: str = NAO
 
     def to_dict(self) -> dict:
-        """The plain values, with :data:`SWEEP_VERSION` (what the key hashes)."""
+        """The plain values, with :data:`SWEEP_VERSION` (the store's config columns)."""
         return {"sweep_version": SWEEP_VERSION, **dataclasses.asdict(self)}
 
     def canonical_json(self) -> str:
-        """Sorted keys, no spaces, ASCII: the same text for the same cell everywhere."""
-        return json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"),
-                          ensure_ascii=True, allow_nan=False)
+        """Sorted keys, no spaces, ASCII: the same text for the same cell everywhere.
+
+        What the key hashes: :meth:`to_dict`, without ``robot`` when it is
+        the Nao (the keys from before the robot axis).
+        """
+        d = self.to_dict()
+        if d["robot"] == NAO:
+            del d["robot"]
+        return json.dumps(d, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
+                          allow_nan=False)
 
     @property
     def key(self) -> str:
@@ -189,9 +204,9 @@ class Cell:
 
     def label(self) -> str:
         """A short description for messages."""
-        return (f"map={self.map} minutes={self.minutes:g} fraction={self.fraction:g} "
-                f"strategy={self.strategy} readout={self.readout} noise_px={self.noise_px:g} "
-                f"seed={self.seed} iterations={self.iterations}")
+        return (f"robot={self.robot} map={self.map} minutes={self.minutes:g} "
+                f"fraction={self.fraction:g} strategy={self.strategy} readout={self.readout} "
+                f"noise_px={self.noise_px:g} seed={self.seed} iterations={self.iterations}")
 
 
 @dataclass(frozen=True)
@@ -204,6 +219,9 @@ class SweepGrid:
 
     Attributes
     ----------
+    robots : tuple of str
+        Bodies, names of :func:`nao_kin.bodies.available_bodies` (default the
+        Nao, the paper's robot).
     maps : tuple of str
         Map sizes, any spelling of :meth:`som.MapSize.parse`, kept as their
         labels ``"ROWSxCOLS"`` (default the paper's, 5x5 and 15x15).
@@ -233,6 +251,7 @@ class SweepGrid:
         the same targets.
     """
 
+    robots: tuple = (NAO,)
     maps: tuple = tuple(m.label for m in paper.MAP_SIZES)
     minutes: tuple = (paper.TRAIN_MINUTES,)
     fractions: tuple = (1.0,)
@@ -304,12 +323,12 @@ class SweepGrid:
     def cells(self) -> list[Cell]:
         """Every combination of the axes.
 
-        Ordered so that neighbours share sessions (seed, strategy and noise
-        outermost, then minutes and fraction, then map, readout, iterations),
-        which helps the workers' session caches.
+        Ordered so that neighbours share sessions (robot, seed, strategy and
+        noise outermost, then minutes and fraction, then map, readout,
+        iterations), which helps the workers' session caches.
         """
-        order = ("seeds", "strategies", "noise_px", "minutes", "fractions", "maps",
-                 "readouts", "iterations")
+        order = ("robots", "seeds", "strategies", "noise_px", "minutes", "fractions",
+                 "maps", "readouts", "iterations")
         out = []
         for values in itertools.product(*(getattr(self, name) for name in order)):
             v = {AXES[name][0]: value for name, value in zip(order, values, strict=True)}

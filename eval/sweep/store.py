@@ -23,19 +23,22 @@ from collections.abc import Iterable
 from pathlib import Path
 
 import pyarrow as pa
+import pyarrow.compute as pc
 import pyarrow.dataset as ds
 import pyarrow.parquet as pq
 
 from eval.errors import EvalError, EvalInputError
 from eval.experiments.metrics import METRICS
+from eval.experiments.robots import NAO
 from eval.io import atomic_write
 
-#: Version of the file layout and schema below (in each file's metadata).
-STORE_SCHEMA_VERSION = 1
+#: Version of the file layout and schema below (in each file's metadata); 2 added ``robot``
+#: (rows of version 1 are the Nao's and read as such).
+STORE_SCHEMA_VERSION = 2
 _FILE = re.compile(r"^cell-([0-9a-f]{64})\.parquet$")
 
 _CONFIG = [
-    ("key", pa.string()), ("sweep_version", pa.int32()),
+    ("key", pa.string()), ("sweep_version", pa.int32()), ("robot", pa.string()),
     ("map", pa.string()), ("rows", pa.int32()), ("cols", pa.int32()),
     ("minutes", pa.float64()), ("fraction", pa.float64()),
     ("strategy", pa.string()), ("readout", pa.string()), ("noise_px", pa.float64()),
@@ -117,11 +120,14 @@ class ResultsStore:
         Returns
         -------
         pyarrow.Table
-            Columns :data:`SCHEMA`, rows sorted by key (empty if none).
+            Columns :data:`SCHEMA`, rows sorted by key (empty if none); rows
+            written before the ``robot`` column (store schema 1) read as the Nao's.
         """
         done = self.keys() if keys is None else set(keys) & self.keys()
         files = [str(self.file_for(k)) for k in sorted(done)]
         if not files:
             return SCHEMA.empty_table()
-        return ds.dataset(files, schema=SCHEMA, format="parquet").to_table().sort_by("key")
+        table = ds.dataset(files, schema=SCHEMA, format="parquet").to_table().sort_by("key")
+        column = SCHEMA.get_field_index("robot")
+        return table.set_column(column, "robot", pc.fill_null(table["robot"], NAO))
 

@@ -1,71 +1,91 @@
-"""Romeo's left arm: chain FK against Pinocchio, babbling under its camera, numerical IK."""
+"""The readouts against each body's own IK, on every body of the registry."""
 
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
-from babbling.bodies import babble_body
 
-from eval.experiments.bodies import BODY_READOUTS, NUMERICAL_IK, body_comparison
-from nao_kin import URDFError
-from nao_kin.bodies import load_body, romeo_left_arm
+from babbling import babble
+from eval.errors import EvalInputError
+from eval.experiments.bodies import BODY_READOUTS, body_comparison
+from eval.experiments.readouts import readout_errors
+from eval.experiments.robots import (
+    ANALYTIC_IK,
+    NUMERICAL_IK,
+    ik_label,
+    rest_posture,
+    robot_name,
+    robot_names,
+)
+from eval.experiments.training import train_pair
+from nao_kin import NaoKinError
+from nao_kin.bodies import available_bodies, get_body
 from som import TrainingConfig
 
-
-@pytest.fixture(scope="module")
-def romeo():
-    return romeo_left_arm()
+TINY = dict(train_minutes=1.0, test_minutes=0.3, size="4x4",
+            training=TrainingConfig(n_iterations=1500), n_test=300, n_ik=20)
 
 
-def test_chain_fk_agrees_with_pinocchio(romeo):
-    rng = np.random.default_rng(0)
-    q = rng.uniform(romeo.lower, romeo.upper, (20, romeo.n_joints))
-    ours = romeo.positions(q)
-    data = romeo.model.createData()
-    fid, bid = romeo.model.getFrameId(romeo.end_frame), romeo.model.getFrameId(romeo.base_frame)
-    for k in range(q.shape[0]):
-        pin.framesForwardKinematics(romeo.model, data, romeo.configuration(q[k]))
-        want = data.oMf[bid].actInv(data.oMf[fid]).translation
-        np.testing.assert_allclose(ours[k], want, atol=1e-12)
+@pytest.fixture(scope="module", params=available_bodies())
+def comparison(request):
+    body = get_body(request.param)
+    return body, body_comparison(body, seed=3, **TINY)
 
 
-def test_numerical_ik_reaches_reachable_targets(romeo):
-    rng = np.random.default_rng(1)
-    lo, hi = romeo.ranges_rad.T
-    p = romeo.positions(rng.uniform(lo, hi, (10, romeo.n_joints)))
-    q, reached = romeo.solve_ik(p)
-    assert reached.all()
-    np.testing.assert_allclose(romeo.positions(q), p, atol=1e-5)
-    assert (q >= romeo.lower).all() and (q <= romeo.upper).all()
-
-
-def test_babbling_is_seeded_and_mostly_seen(romeo):
-    a, b = babble_body(romeo, 0.5, 3), babble_body(romeo, 0.5, 3)
-    np.testing.assert_array_equal(a.X, b.X)
-    assert a.detection_rate > 0.8
-    assert a.n_voxels() > 100
-    err = np.linalg.norm(a.X - a.p_true_m[a.detected], axis=1)
-    assert np.median(err) < 0.01  # the camera's noise, millimetres
-
-
-def test_comparison_runs_every_readout_and_the_ik(romeo):
-    res = body_comparison(romeo, train_minutes=2, test_minutes=0.5, size="6x6",
-                          training=TrainingConfig(n_iterations=2000), n_test=300, n_ik=5)
-    assert set(res.reach_mm) == set(BODY_READOUTS) | {NUMERICAL_IK}
+def test_every_readout_and_the_bodys_own_ik(comparison):
+    body, res = comparison
+    assert res.body == body.name and res.map_size == "4x4"
+    assert res.baseline == ik_label(body)
+    assert list(res.reach_mm) == [*BODY_READOUTS, res.baseline]
+    assert res.reach_mm[res.baseline].shape == (20,)
+    assert all(v.shape == (res.n_test,) for k, v in res.reach_mm.items() if k != res.baseline)
     s = res.summaries()
+    # the body-aware readout picks, among the winner's linked units, the one landing nearest
     assert s["body"].mean <= s["winner"].mean
-    assert s[NUMERICAL_IK].mean < 1.0
-    assert res.reach_mm[NUMERICAL_IK].shape == (5,)
+    # the IK places the marker on the observed targets within reach (most of them)
+    assert np.median(res.reach_mm[res.baseline]) < 1e-3
+    assert 0 < res.n_voxels <= res.n_train
 
 
-def test_unknown_robot():
-    with pytest.raises(URDFError, match="romeo"):
-        load_body("asimo")
+def test_same_seed_same_numbers():
+    romeo = get_body("romeo")
+    a, b = (body_comparison(romeo, seed=5, **TINY) for _ in range(2))
+    for name in a.reach_mm:
+        np.testing.assert_array_equal(a.reach_mm[name], b.reach_mm[name])
+    c = body_comparison(romeo, seed=6, **TINY)
+    assert not np.array_equal(a.reach_mm["winner"], c.reach_mm["winner"])
 
 
-def test_babble_command_on_romeo(capsys):
-    from eval.cli import main
+def test_readout_errors_judge_the_bodys_marker():
+    """On a body other than the Nao, the reach error is measured at that body's marker."""
+    tiago = get_body("tiago")
+    data = babble(0.5, 2, body=tiago)
+    model = train_pair(data.X, data.Y, "3x3", seed=0, training=TrainingConfig(n_iterations=500))
+    X = data.X[:100]
+    errors = readout_errors(tiago, model, X, data.X, data.Y, readouts=("winner",))
+    q = tiago.check_arm(model.predict(X), clip=True)
+    want = 1000.0 * np.linalg.norm(tiago.marker_position(q) - X, axis=1)
+    np.testing.assert_allclose(errors["winner"].reach_mm, want, rtol=0, atol=1e-9)
 
-    assert main(["babble", "--robot", "romeo", "--minutes", "0.2", "--quiet"]) == 0
-    assert "robot romeo" in capsys.readouterr().out
+
+def test_ik_labels_and_rest_postures():
+    for name in available_bodies():
+        body = get_body(name)
+        assert ik_label(body) == (ANALYTIC_IK if name == "nao" else NUMERICAL_IK)
+        q = rest_posture(body)
+        assert q.shape == (body.n_arm,)
+        body.check_arm(q)  # within the limits: raises otherwise
+
+
+def test_robot_names_are_checked_against_the_registry():
+    assert robot_names("romeo, nao,romeo") == ("romeo", "nao")
+    assert robot_name("tiago") == "tiago"
+    with pytest.raises(EvalInputError, match="unknown body 'asimo'.*romeo"):
+        robot_name("asimo")
+    with pytest.raises(EvalInputError, match="bodies: unknown body"):
+        robot_names(["nao", "asimo"], "bodies")
+
+
+def test_comparison_takes_a_body():
+    with pytest.raises(NaoKinError, match="nao_kin Body"):
+        body_comparison("romeo", **TINY)

@@ -14,7 +14,7 @@ from som import MapSize
 
 def test_study_writes_its_files(tmp_path):
     cfg = StudyConfig(train_minutes=1.0, test_minutes=0.3, maps="6x6", n_iterations=600,
-                      sample_counts=(200, 600), n_test=200, n_ik=3)
+                      sample_counts=(200, 600), n_test=200, n_ik=3, bodies="romeo")
     results = run_study(cfg, tmp_path, progress=False)
     for name in ("README.md", "tables.md", "results.json", "readouts_6x6.png",
                  "goal_vs_random_6x6.png"):
@@ -26,6 +26,10 @@ def test_study_writes_its_files(tmp_path):
     winner = results["maps"]["6x6"]["readouts"]["reach_mm"]["winner"]["mean"]
     assert f"{winner:.1f} mm with the paper's winner readout" in readme
     assert "One 6x6 pair" in readme and "15x15" not in readme
+    assert stored["config"]["robot"] == "nao" and stored["config"]["bodies"] == ["romeo"]
+    romeo = stored["maps"]["6x6"]["bodies"]["romeo"]
+    assert romeo["baseline"] == "numerical IK" and romeo["reach_mm"]["numerical IK"]["n"] == 3
+    assert "On romeo's arm" in readme and "the Nao's" in readme
     # a finding states whether it holds, from the numbers
     flipped = json.loads(json.dumps(results))
     reach = flipped["maps"]["6x6"]["readouts"]["reach_mm"]
@@ -33,6 +37,20 @@ def test_study_writes_its_files(tmp_path):
     assert "goal is not met" in findings(flipped)[0]
     reach["local_linear"]["mean"] = 1.0
     assert "goal is met" in findings(flipped)[0]
+
+
+def test_study_on_another_body(tmp_path):
+    """``robot`` moves the first three comparisons to that body; the Nao can be an other body."""
+    cfg = StudyConfig(robot="talos", bodies="nao", train_minutes=0.5, test_minutes=0.2,
+                      maps="5x5", n_iterations=400, sample_counts=(100, 300), n_test=100,
+                      n_ik=3)
+    results = run_study(cfg, tmp_path, progress=False)
+    readme = (tmp_path / "README.md").read_text()
+    assert "`nao-pointing study --robot talos`" in readme
+    nao = results["maps"]["5x5"]["bodies"]["nao"]
+    assert nao["baseline"] == "analytic IK" and "analytic IK" in nao["reach_mm"]
+    assert "On the Nao's arm" in readme and "talos's" in readme
+    assert "Romeo" not in readme and "romeo" not in readme
 
 
 @pytest.fixture
@@ -68,6 +86,17 @@ def test_old_size_flag_is_an_alias(tmp_path, capsys, seen_config):
     assert "--size is deprecated" in err and "use --map" in err and "stop here" in err
 
 
+def test_command_line_robot_and_bodies(tmp_path, capsys, seen_config):
+    from eval.cli import main
+
+    assert main(["study", "--out", str(tmp_path), "--robot", "romeo", "--bodies",
+                 "nao,tiago", "--quiet"]) == 2
+    assert seen_config["cfg"].robot == "romeo"
+    assert seen_config["cfg"].bodies == ("nao", "tiago")
+    assert main(["study", "--out", str(tmp_path), "--robot", "pr2", "--quiet"]) == 2
+    assert seen_config["cfg"].bodies == ("nao", "romeo", "talos", "tiago")
+
+
 def test_config_checks():
     with pytest.raises(EvalInputError, match="sample_counts"):
         StudyConfig(sample_counts=(100, 50))
@@ -76,3 +105,9 @@ def test_config_checks():
     with pytest.raises(EvalInputError, match="map size"):
         StudyConfig(maps="axb")
     assert StudyConfig().maps == (MapSize(15, 15),)
+    with pytest.raises(EvalInputError, match="robot: unknown body 'asimo'"):
+        StudyConfig(robot="asimo")
+    with pytest.raises(EvalInputError, match="bodies: unknown body 'asimo'"):
+        StudyConfig(bodies="romeo,asimo")
+    assert StudyConfig().robot == "nao"
+    assert StudyConfig().to_dict()["bodies"] == ["pr2", "romeo", "talos", "tiago"]

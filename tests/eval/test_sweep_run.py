@@ -103,14 +103,14 @@ def test_a_failing_cell_names_itself_and_keeps_the_finished_ones(tmp_path, monke
     grid = SweepGrid(**SMALL)
     bad = grid.cells()[2]
 
-    def flaky(minutes, seed, strategy, noise_px):
+    def flaky(robot, minutes, seed, strategy, noise_px):
         if minutes == bad.minutes and seed == sweep_cell.cell_seeds(bad.seed)[0]:
             raise RuntimeError("disk on fire")
-        return sweep_cell._babble(minutes, seed, strategy, noise_px)
+        return sweep_cell._babble(robot, minutes, seed, strategy, noise_px)
 
     monkeypatch.setattr(sweep_cell, "_train_session", flaky)
     store = ResultsStore(tmp_path / "s")
-    with pytest.raises(EvalError, match=r"map=3x3 minutes=1 .*RuntimeError: disk on fire"):
+    with pytest.raises(EvalError, match=r"robot=nao map=3x3 minutes=1 .*RuntimeError: disk on"):
         run_sweep(grid, store, progress=False)
     assert len(store) == 2
 
