@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from eval.cli._options import add_map_option, default_help
+from eval.cli._options import add_map_option, add_robot_option, default_help
 from eval.experiments.reproduce import ReproduceConfig
 
 _DEFAULT = ReproduceConfig()
@@ -20,11 +20,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         + ", ".join(f"{f:.0%}" for f in _DEFAULT.fractions)
         + " of the data, writes Table 1, runs the pointing experiment (the largest map "
         "drives the arm, the smallest is logged beside it), draws the figures and writes "
-        "a report page. The defaults are the paper's.",
+        "a report page, on the body of --robot. The defaults are the paper's; on a body "
+        "other than the Nao its own IK is the baseline, the person's distances scale with "
+        "its arm, and there are no paper figures to compare with.",
     )
     p.add_argument("--out", default="report", help="output folder (default: report/)")
     p.add_argument("--seed", type=int, default=_DEFAULT.seed,
                    help=default_help("the one seed", _DEFAULT.seed))
+    add_robot_option(p)
     add_map_option(p, _DEFAULT.maps, many=True, what=", at least two different ones")
     p.add_argument("--train-minutes", type=float, default=_DEFAULT.train_minutes,
                    help=default_help("training session length", _DEFAULT.train_minutes,
@@ -35,6 +38,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--iterations", type=int, default=_DEFAULT.n_iterations,
                    help=default_help("online training iterations per model",
                                      _DEFAULT.n_iterations, "the paper's"))
+    p.add_argument("--pointing-frames", type=int, default=_DEFAULT.person.n_frames,
+                   help=default_help("frames the pointing experiment logs over its "
+                                     f"{_DEFAULT.person.duration_s:g} s",
+                                     _DEFAULT.person.n_frames, "the paper's t(1400)"))
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
@@ -44,9 +51,10 @@ def run(args: argparse.Namespace) -> int:
     from eval.experiments.reproduce import reproduce, stdout_text
     from eval.experiments.training import map_sizes
 
-    config = ReproduceConfig(seed=args.seed, train_minutes=args.train_minutes,
+    config = ReproduceConfig(seed=args.seed, robot=args.robot, train_minutes=args.train_minutes,
                              test_minutes=args.test_minutes, n_iterations=args.iterations,
-                             maps=map_sizes(args.map, "--map"))
+                             maps=map_sizes(args.map, "--map"),
+                             person=_DEFAULT.person.replace(n_frames=args.pointing_frames))
     result = reproduce(config, args.out, progress=not args.quiet)
     print(stdout_text(result), end="")
     return 0

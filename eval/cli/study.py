@@ -1,4 +1,4 @@
-"""``nao-pointing study``: readouts, growth, goal babbling and other bodies, measured, written up."""
+"""``nao-pointing study``: readouts, growth, goal babbling, other bodies: measured, written up."""
 
 from __future__ import annotations
 

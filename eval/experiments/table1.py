@@ -1,11 +1,13 @@
 """The paper's Table 1: pointing precision of each map size trained on shares of a session.
 
 Models are trained on the first fraction (in time order) of one babbling
-session and tested on an independent session; the analytic IK is added as a
-row of its own. Each cell reports the metrics of
-:mod:`eval.experiments.metrics` as mean and SD, beside the paper's figure.
-The defaults are the paper's sizes and shares (5x5 and 15x15 on 1%, 10% and
-100%, :mod:`eval.experiments.paper`).
+session of a body and tested on an independent session; the body's own IK
+(the Nao's analytic IK, another body's numerical one) is added as a row of
+its own. Each cell reports the metrics of :mod:`eval.experiments.metrics`
+(at the body's marker) as mean and SD, beside the paper's figure, which
+exists only for the Nao (the paper's robot). The defaults are the paper's
+sizes and shares (5x5 and 15x15 on 1%, 10% and 100%,
+:mod:`eval.experiments.paper`).
 """
 
 from __future__ import annotations
@@ -19,10 +21,12 @@ import numpy as np
 
 import eval.experiments.paper as paper
 from eval.experiments.metrics import IK_LABEL, METRICS, Errors, ik_errors, model_errors
+from eval.experiments.robots import NAO, ik_label
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_size, train_pair
 from eval.io import write_text
 from eval.report.tables import table1_markdown
+from nao_kin.ik import REACHED
 from som import PAPER_TRAINING, TrainingConfig
 
 CSV_COLUMNS = (
@@ -36,9 +40,11 @@ CSV_COLUMNS = (
 class Table1Row:
     """One row of Table 1: a model (or the IK) and its test metrics.
 
-    ``fraction`` is the share of the training session used; the IK row uses
-    no training data (``n_train`` 0) and is tested on the whole test session
-    (``fraction`` 1.0). Its ``quantization_mm`` is None: it has no map.
+    ``fraction`` is the share of the training session used; the IK row
+    (``map`` :data:`~eval.experiments.metrics.IK_LABEL`) uses no training data
+    (``n_train`` 0) and is tested on the whole test session (``fraction``
+    1.0). Its ``quantization_mm`` is None: it has no map; ``baseline`` names
+    it (``"analytic IK"``) and ``reached`` says which targets it reached.
     """
 
     map: str
@@ -48,11 +54,18 @@ class Table1Row:
     metrics: dict[str, Summary | None]
     paper: tuple[float, float] | None
     errors: Errors = field(repr=False, compare=False)
+    baseline: str | None = None
+    reached: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @property
     def is_ik(self) -> bool:
-        """Whether this is the analytic IK's row (no map, no training data)."""
+        """Whether this is the IK's row (no map, no training data)."""
         return self.map == IK_LABEL
+
+    @property
+    def name(self) -> str:
+        """How tables name the row: the map's label, or the IK's (``"analytic IK"``)."""
+        return self.baseline if self.is_ik and self.baseline else self.map
 
     def to_record(self) -> dict:
         """The CSV row (NaN where a value is not defined)."""
@@ -67,7 +80,7 @@ class Table1Row:
 
 
 def run_table1(
-    nao,
+    body,
     train,
     test,
     *,
@@ -77,11 +90,12 @@ def run_table1(
     training: TrainingConfig = PAPER_TRAINING,
     on_step=None,
 ) -> tuple[list[Table1Row], dict]:
-    """Train every map size on every fraction, test all on ``test``, add the IK.
+    """Train every map size on every fraction, test all on ``test``, add the body's IK.
 
     Parameters
     ----------
-    nao : NaoModel
+    body : nao_kin.body.Body
+        The body the sessions were babbled on (the reach is judged at its marker).
     train, test : babbling.BabblingDataset
     maps : tuple of som.MapSize (or any spelling of one)
         Default: the paper's, 5x5 and 15x15.
@@ -97,27 +111,32 @@ def run_table1(
     Returns
     -------
     rows : list of Table1Row
-        Maps by size then fraction, then the IK row.
+        Maps by size then fraction, then the IK row (the paper's figures only
+        on the Nao, :data:`~nao_kin.bodies.registry.NAO`).
     models : dict
         ``(som.MapSize, fraction) -> fitted HebbianAssociation``.
     """
     X_test = test.X
+    frame = body.marker_frame
+    figures = paper.TABLE1 if body.name == NAO else {}
     seeds = iter(child_seeds(seed, len(maps) * len(fractions)))
     rows, models = [], {}
     for size in (map_size(m) for m in maps):
         for fraction in fractions:
             part = train.first_fraction(fraction)
             model = train_pair(part.X, part.Y, size, seed=next(seeds), training=training)
-            errors = model_errors(nao, model, X_test)
+            errors = model_errors(body, model, X_test, frame=frame)
             models[(size, fraction)] = model
             rows.append(Table1Row(size.label, fraction, part.n_detections, len(X_test),
-                                  errors.summaries(), paper.TABLE1.get((size, fraction)), errors))
+                                  errors.summaries(), figures.get((size, fraction)), errors))
             if on_step is not None:
                 on_step(f"{size.label} on {fraction:.0%}")
-    errors, _ = ik_errors(nao, X_test)
-    rows.append(Table1Row(IK_LABEL, 1.0, 0, len(X_test), errors.summaries(), None, errors))
+    errors, status = ik_errors(body, X_test, frame=frame)
+    label = ik_label(body)
+    rows.append(Table1Row(IK_LABEL, 1.0, 0, len(X_test), errors.summaries(), None, errors,
+                          label, status == REACHED))
     if on_step is not None:
-        on_step("analytic IK")
+        on_step(label)
     return rows, models
 
 
@@ -143,6 +162,6 @@ def write(rows: list[Table1Row], out_dir) -> None:
 def reach_by_model(rows: list[Table1Row]) -> dict[str, np.ndarray]:
     """Per-target reach errors of every row, keyed ``"15x15 100%"`` etc. (for the figures)."""
     return {
-        (r.map if r.is_ik else f"{r.map} {r.fraction:.0%}"): r.errors.reach_mm
+        (r.name if r.is_ik else f"{r.map} {r.fraction:.0%}"): r.errors.reach_mm
         for r in rows
     }

@@ -73,7 +73,7 @@ def trajectory_figure(result, path: Path) -> Path:
     result : eval.experiments.pointing.PointingResult
         Its ``maps`` (the maps' tags, largest first) are drawn in
         :data:`MAP_COLORS` and labelled ``"<tag> SOM"``; the remaining track
-        is the analytic IK.
+        is the body's IK, labelled by its ``baseline_label``.
     path : Path
     """
     plt = pyplot()
@@ -85,7 +85,7 @@ def trajectory_figure(result, path: Path) -> Path:
              for k, tag in enumerate(result.maps)}
     lines = [*reversed(result.maps), *(tag for tag in result.tracks if tag not in style)]
     for tag in lines:
-        color, label = style.get(tag, (BASELINE_COLOR, "analytic IK"))
+        color, label = style.get(tag, (BASELINE_COLOR, result.baseline_label))
         ax.plot(t, 1000 * result.tracks[tag].reached_m[:, 1], color=color, lw=1.0, label=label)
     missed = ~result.detected
     if missed.any():
@@ -93,7 +93,8 @@ def trajectory_figure(result, path: Path) -> Path:
                    color="red", label="object not detected")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("y, horizontal left (mm)")
-    ax.set_title("Pointing experiment: object and reached hand marker, horizontal axis")
+    ax.set_title(f"Pointing experiment on {result.robot}: object and reached hand marker, "
+                 "horizontal axis")
     ax.legend(fontsize=8, ncol=3, loc="upper right")
     ax.grid(alpha=0.3)
     return save_figure(fig, path)

@@ -2,14 +2,20 @@
 
 Every sentence that states a finding is built from the results it states,
 including whether the finding holds; nothing is copied from an earlier run.
-Models are named by their map sizes' labels as the results carry them; the
-paper's figures come with the rows (Table 1) or as an argument (the pointing
-experiment), and a size the paper did not use is said to be "not in the paper".
+Models are named by their map sizes' labels as the results carry them, the
+IK by its label (``"analytic IK"``, ``"numerical IK"``); the paper's figures
+come with the rows (Table 1) or as an argument (the pointing experiment), and
+a size the paper did not use is said to be "not in the paper". On a body
+other than the Nao there are no paper figures, and the page says so.
 """
 
 from __future__ import annotations
 
+from eval.report.names import body_title, is_paper_robot, no_paper_figures, possessive
 from eval.report.tables import table1_markdown
+
+#: An IK reach error below this (mm) counts as placing the marker on the target.
+PLACED_MM = 1e-3
 
 
 def _find(rows: list, label: str, fraction: float) -> object:
@@ -20,8 +26,16 @@ def _m(row, metric: str) -> float:
     return row.metrics[metric].mean
 
 
-def table1_findings(rows: list) -> list[str]:
-    """Paragraphs on Table 1: data amount, map size, reach against quantization, the IK."""
+def _sentence(text: str) -> str:
+    return text[:1].upper() + text[1:]
+
+
+def table1_findings(rows: list, robot: str) -> list[str]:
+    """Paragraphs on Table 1: data amount, map size, reach against quantization, the IK.
+
+    ``robot`` is the body's registry name: the paper's figures are compared
+    only on the Nao.
+    """
     maps = [r.map for r in rows if not r.is_ik]
     labels = list(dict.fromkeys(maps))
     fractions = sorted({r.fraction for r in rows if not r.is_ik})
@@ -57,24 +71,26 @@ def table1_findings(rows: list) -> list[str]:
             f"{_m(small, 'reach_mm'):.1f} mm for {labels[0]}"
             + (" (better, as in the paper)." if better else " (not better, unlike the paper).")
         )
-        out.append(_against_the_paper(large, small, hi))
+        out.append(_against_the_paper(large, small, hi) if is_paper_robot(robot) else
+                   f"**Against the paper.** {_sentence(no_paper_figures(robot))}.")
     ik = next((r for r in rows if r.is_ik), None)
     if ik is not None and len(labels):
         best = _find(rows, labels[-1], hi)
-        n_off = int((ik.errors.reach_mm > 1e-6).sum())
+        n_off = int((ik.errors.reach_mm > PLACED_MM).sum())
         out.append(
             f"**What the robot would do.** Run through forward kinematics, the "
             f"{labels[-1]} model's postures put the marker {_m(best, 'reach_mm'):.1f} mm from "
             f"the target on average, against a quantization error of "
             f"{_m(best, 'quantization_mm'):.1f} mm: the map's error is only part of the "
-            f"story, the readout (one linked output unit) adds the rest. The analytic IK "
+            f"story, the readout (one linked output unit) adds the rest. The {ik.name} "
             f"reaches to {_m(ik, 'reach_mm'):.3g} mm on average: "
             + (f"every one of the {ik.n_test:,} observed test targets lies within reach, "
-               "and it places the marker on each up to round-off."
+               f"and it places the marker on each to within {PLACED_MM * 1000:g} µm."
                if n_off == 0 else
                f"all but {n_off:,} of the {ik.n_test:,} observed test targets lie within "
-               "reach and get the marker placed on them up to round-off; the others are "
-               "noisy observations just outside the workspace, which it points at.")
+               f"reach and get the marker placed on them to within {PLACED_MM * 1000:g} µm; "
+               "the others are noisy observations just outside the workspace, which it "
+               "points at.")
         )
     return out
 
@@ -105,6 +121,8 @@ def _against_the_paper(large, small, fraction: float) -> str:
 
 def _paper_errors(paper: dict, small: str, large: str) -> str:
     """``(the paper: 99.93 ± 32.1 and 80.32 ± 33.41 mm)``, or which sizes it lacks."""
+    if paper is None:
+        return ""
     given = {tag: paper["models"].get(tag) for tag in (small, large)}
     if all(v is not None for v in given.values()):
         return "(the paper: " + " and ".join(f"{v[0]} ± {v[1]}" for v in given.values()) + " mm)"
@@ -122,13 +140,23 @@ def pointing_findings(summary: dict, paper: dict) -> list[str]:
         :meth:`eval.experiments.pointing.PointingResult.summary`: the models
         by tag, the IK's tag (``baseline``) and the t-test between the
         smaller map (``a``) and the larger (``b``).
-    paper : dict
-        The paper's figures: ``models`` (label -> (mean, SD) mm), ``t``, ``df``.
+        Its ``robot`` names the body and ``baseline_label`` the IK.
+    paper : dict or None
+        The paper's figures: ``models`` (label -> (mean, SD) mm), ``t``, ``df``;
+        None on a body other than the Nao.
     """
     m = summary["models"]
     t = summary["ttest"]
     small, large, ik = t["a"], t["b"], summary["baseline"]
-    in_paper = small in paper["models"] and large in paper["models"]
+    name = summary["baseline_label"]
+    if paper is None:
+        against = f" ({no_paper_figures(summary['robot'])})"
+        t_paper = ""
+    else:
+        against = " " + _paper_errors(paper, small, large)
+        t_paper = (f" (the paper: t({paper['df']}) = {paper['t']})"
+                   if small in paper["models"] and large in paper["models"] else
+                   f" (the paper's t-test compared other sizes than {small} and {large})")
 
     def mean(tag: str, group: str = "all") -> float:
         return m[tag][group]["error_mm"]["mean"]
@@ -137,15 +165,14 @@ def pointing_findings(summary: dict, paper: dict) -> list[str]:
         return m[tag][group]["error_mm"]["sd"]
 
     better = mean(large) < mean(small)
+    beyond = mean(large, "beyond_reach") > mean(large, "within_reach")
     return [
         f"**Pointing at a moving object.** Over {summary['n_detected']} detected frames "
         f"({summary['n_within_reach']} within reach), the mean precision error is "
         f"{mean(small):.1f} ± {sd(small):.1f} mm for {small} and {mean(large):.1f} ± "
-        f"{sd(large):.1f} mm for {large} {_paper_errors(paper, small, large)}; the analytic "
-        f"IK: {mean(ik):.1f} ± {sd(ik):.1f} mm. The paired t-test gives t({t['df']}) = "
-        f"{t['t']:.2f}, p = {t['p']:.3g} "
-        + (f"(the paper: t({paper['df']}) = {paper['t']})" if in_paper else
-           f"(the paper's t-test compared other sizes than {small} and {large})")
+        f"{sd(large):.1f} mm for {large}{against}; the {name}: {mean(ik):.1f} ± "
+        f"{sd(ik):.1f} mm. The paired t-test gives t({t['df']}) = {t['t']:.2f}, "
+        f"p = {t['p']:.3g}{t_paper}"
         + (f", the {large} model being the more precise." if better else
            f", the {large} model not being the more precise."),
         "**Within reach and beyond.** Within reach the errors are "
@@ -156,9 +183,24 @@ def pointing_findings(summary: dict, paper: dict) -> list[str]:
         f"{mean(ik, 'beyond_reach'):.1f} mm, where no posture can close the gap and the "
         f"pointing angle is the fairer measure "
         f"({m[large]['beyond_reach']['pointing_deg']['mean']:.1f} deg for {large}, "
-        f"{m[ik]['beyond_reach']['pointing_deg']['mean']:.1f} deg for the IK). As in the "
-        "paper, objects beyond the arm's reach dominate the error.",
+        f"{m[ik]['beyond_reach']['pointing_deg']['mean']:.1f} deg for the IK). "
+        + ("As in the paper, objects beyond the arm's reach dominate the error." if beyond
+           else "Unlike the paper, objects beyond the arm's reach do not dominate the error."),
     ]
+
+
+def _body_paragraph(body: dict) -> str:
+    """Which body ran, its baseline, and how far the person moved the object."""
+    robot = body["robot"]
+    r_lo, r_hi = body["person"]["radius_m"]
+    text = (f"Body: {body_title(robot)}; baseline: its {body['baseline']}. The "
+            f"marker gets up to {body['arm_reach_m']:.3f} m from the shoulder; in the pointing "
+            f"experiment the person moves the object {r_lo:.2f} to {r_hi:.2f} m from "
+            f"{possessive(robot)} shoulder")
+    if is_paper_robot(robot):
+        return text + "."
+    return (text + f" (the Nao's distances scaled by {body['person_scale']:.2f}, the ratio of "
+            f"the arms' reach). {_sentence(no_paper_figures(robot))}.")
 
 
 def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict, paper: dict,
@@ -174,22 +216,28 @@ def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict, pape
         Figure key -> file name: ``lattice_<label>`` per map size,
         ``errors``, ``trajectory``.
     meta : dict
-        ``seed``, ``versions``, ``train`` and ``test`` (minutes, detections).
-    paper : dict
+        ``seed``, ``versions``, ``train`` and ``test`` (minutes, detections),
+        ``body`` (``robot``, ``baseline``, ``arm_reach_m``, ``person_scale``, ``person``).
+    paper : dict or None
         The paper's pointing figures (see :func:`pointing_findings`).
     command : str
         The command line that made the run.
     """
     lattices = " ".join(f"![lattice {key.removeprefix('lattice_')}]({name})"
                         for key, name in figures.items() if key.startswith("lattice_"))
+    body = meta["body"]
+    robot = body["robot"]
     lines = [
-        "# nao-pointing: the paper, reproduced",
+        "# nao-pointing: the paper, reproduced" if is_paper_robot(robot) else
+        f"# nao-pointing: the paper's protocol on {robot}",
         "",
         f"Generated by `{command}` "
         f"(nao-pointing {meta['versions']['nao-pointing']}). Training session: "
         f"{meta['train']['minutes']:g} min, {meta['train']['n_detections']:,} detections; "
         f"test session: {meta['test']['minutes']:g} min, "
         f"{meta['test']['n_detections']:,} detections. All figures in `summary.json`.",
+        "",
+        _body_paragraph(body),
         "",
         "## Table 1",
         "",
@@ -201,7 +249,7 @@ def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict, pape
         "",
         table1_markdown(rows),
     ]
-    lines += [p + "\n" for p in table1_findings(rows)]
+    lines += [p + "\n" for p in table1_findings(rows, robot)]
     lines += [
         lattices,
         "",

@@ -15,7 +15,8 @@ def table1_markdown(rows: list) -> str:
     Parameters
     ----------
     rows : list of eval.experiments.table1.Table1Row
-        Models by size then fraction, then the IK row.
+        Models by size then fraction, then the IK row (named by its
+        ``baseline``, e.g. ``"analytic IK"``).
     """
     lines = [
         "| map | data | n train | paper (mm) | quantization (mm) | reach (mm) | pointing (deg) |",
@@ -23,11 +24,11 @@ def table1_markdown(rows: list) -> str:
     ]
     for r in rows:
         paper = "-" if r.paper is None else f"{r.paper[0]:.2f} ± {r.paper[1]:.2f}"
-        data = "none (closed form)" if r.is_ik else f"first {r.fraction:.0%}"
+        data = "none" if r.is_ik else f"first {r.fraction:.0%}"
         quant = "n/a (no map)" if r.metrics["quantization_mm"] is None else _cell(
             r.metrics["quantization_mm"])
         lines.append(
-            f"| {r.map} | {data} | {r.n_train:,} | {paper} | {quant} | "
+            f"| {r.name} | {data} | {r.n_train:,} | {paper} | {quant} | "
             f"{_cell(r.metrics['reach_mm'])} | {_cell(r.metrics['pointing_deg'])} |"
         )
     return "\n".join(lines) + "\n"

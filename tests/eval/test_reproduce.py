@@ -158,14 +158,15 @@ def test_pointing_findings_say_which_sizes_the_paper_lacks():
         return {"all": group, "within_reach": group, "beyond_reach": group}
 
     def summary(small, large):
-        return {"n_detected": 10, "n_within_reach": 4, "baseline": "ik",
+        return {"n_detected": 10, "n_within_reach": 4, "baseline": "ik", "robot": "nao",
+                "baseline_label": "analytic IK",
                 "models": {large: model(20.0), small: model(30.0), "ik": model(5.0)},
                 "ttest": {"a": small, "b": large, "t": 3.0, "df": 9, "p": 0.01}}
 
-    both = pointing_findings(summary("5x5", "15x15"), paper_pointing())[0]
+    both = pointing_findings(summary("5x5", "15x15"), paper_pointing("nao"))[0]
     assert "(the paper: 99.93 ± 32.1 and 80.32 ± 33.41 mm)" in both
     assert "(the paper: t(1400) = 76.47)" in both and "the 15x15 model being the more" in both
-    mixed = pointing_findings(summary("5x5", "12x12"), paper_pointing())[0]
+    mixed = pointing_findings(summary("5x5", "12x12"), paper_pointing("nao"))[0]
     assert "(the paper: 99.93 ± 32.1 mm for 5x5; 12x12: not in the paper)" in mixed
     assert "t(1400)" not in mixed and "the 12x12 model being the more precise" in mixed
 
