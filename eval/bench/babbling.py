@@ -12,6 +12,7 @@ from babbling.session import babble, draw_session, n_frames_for
 from babbling.strategies import get_strategy
 from eval.bench._core import BenchRow, best_time_s
 from nao_kin.bodies import get_body
+from nao_kin.bodies.registry import NAO
 from nao_kin.body import Body
 
 NAME = "babbling"
@@ -33,7 +34,7 @@ def run(quick: bool = False, body: Body | None = None) -> list[BenchRow]:
     checked against ours.
     """
     minutes, n_loop = (2.0, 300) if quick else (paper.TRAIN_MINUTES, 3_000)
-    body = get_body("nao") if body is None else body
+    body = get_body(NAO) if body is None else body
     config = BabblingConfig().bind(body)
     strategy = get_strategy(paper.STRATEGY).bind(body)
     babble(0.1, seed=0, body=body)  # load the numba cache outside the timing

@@ -1,4 +1,4 @@
-"""Hand forward kinematics: batched closed form against a per-sample Pinocchio loop."""
+"""The Nao's hand forward kinematics: batched closed form against a per-sample Pinocchio loop."""
 
 from __future__ import annotations
 
@@ -6,7 +6,9 @@ import numpy as np
 import pinocchio as pin
 
 from eval.bench._core import BenchRow, best_time_s
-from nao_kin import NaoModel
+from nao_kin.bodies import get_body
+from nao_kin.bodies.registry import NAO
+from nao_kin.model import NaoModel
 
 NAME = "fk"
 GOAL_RATE = 10_000_000
@@ -17,7 +19,7 @@ def pinocchio_loop(nao: NaoModel, q_full: np.ndarray) -> np.ndarray:
     """The obvious alternative: ``forwardKinematics`` + ``updateFramePlacement`` per sample."""
     model = nao.model
     data = model.createData()
-    fid = model.getFrameId("LHand")
+    fid = model.getFrameId(nao.hand_frame)
     out = np.empty((len(q_full), 3))
     for i, q in enumerate(q_full):
         pin.forwardKinematics(model, data, q)
@@ -27,9 +29,9 @@ def pinocchio_loop(nao: NaoModel, q_full: np.ndarray) -> np.ndarray:
 
 def run(quick: bool = False) -> list[BenchRow]:
     """Time hand FK for 1,000,000 random configurations (batched) and a loop subset."""
-    nao = NaoModel.load()
+    nao = get_body(NAO)
     n, n_loop = (100_000, 2_000) if quick else (1_000_000, 20_000)
-    q = np.random.default_rng(0).uniform(nao.arm_lower, nao.arm_upper, (n, 4))
+    q = np.random.default_rng(0).uniform(nao.arm_lower, nao.arm_upper, (n, nao.n_arm))
     q_full = nao.full_configuration(q[:n_loop])
     nao.hand_position(q[:10])  # compile / load the numba cache outside the timing
     t_ours = best_time_s(lambda: nao.hand_position(q), repeat=5)

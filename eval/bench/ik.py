@@ -1,4 +1,4 @@
-"""Arm IK: the batched closed form against damped least squares on Pinocchio with restarts."""
+"""The Nao's arm IK: the batched closed form against damped least squares on Pinocchio."""
 
 from __future__ import annotations
 
@@ -7,6 +7,8 @@ import pinocchio as pin
 
 from eval.bench._core import BenchRow, best_time_s
 from nao_kin import NaoModel, solve_ik
+from nao_kin.bodies import get_body
+from nao_kin.bodies.registry import NAO
 
 NAME = "ik"
 GOAL_RATE = 100_000
@@ -33,7 +35,7 @@ class DampedLeastSquares:
         self.nao = nao
         self.model = nao.model
         self.data = nao.model.createData()
-        self.fid = self.model.getFrameId("LHand")
+        self.fid = self.model.getFrameId(nao.hand_frame)
         joints = [self.model.joints[self.model.getJointId(n)] for n in nao.arm_joints]
         self.idx_q = [j.idx_q for j in joints]
         self.idx_v = [j.idx_v for j in joints]
@@ -44,7 +46,7 @@ class DampedLeastSquares:
         return p_torso - pin.updateFramePlacement(self.model, self.data, self.fid).translation
 
     def solve(self, p_torso: np.ndarray) -> tuple[np.ndarray, float, int]:
-        """Posture (4,), final error (m) and iterations spent for one target (3,)."""
+        """Posture (n_arm,), final error (m) and iterations spent for one target (3,)."""
         lo, hi = self.nao.arm_lower, self.nao.arm_upper
         q_full = np.zeros(self.model.nq)
         best_q, best_err, spent = None, np.inf, 0
@@ -73,10 +75,10 @@ class DampedLeastSquares:
 
 def run(quick: bool = False) -> list[BenchRow]:
     """Time IK on hand points of random in-limit postures: all batched, a subset by DLS."""
-    nao = NaoModel.load()
+    nao = get_body(NAO)
     n, n_loop, n_point = (2_000, 20, 20) if quick else (100_000, 200, 500)
     rng = np.random.default_rng(0)
-    q0 = rng.uniform(nao.arm_lower, nao.arm_upper, (n, 4))
+    q0 = rng.uniform(nao.arm_lower, nao.arm_upper, (n, nao.n_arm))
     p = nao.hand_position(q0)
     solve_ik(nao, p[:10])  # compile / load the numba cache outside the timing
     t_ours = best_time_s(lambda: solve_ik(nao, p), repeat=3)

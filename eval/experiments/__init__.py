@@ -3,31 +3,37 @@
 - :mod:`~eval.experiments.paper`: the paper's protocol and figures, written
   once (session lengths, map sizes, fractions, Table 1, the pointing results);
 - :mod:`~eval.experiments.metrics`: quantization, reach and pointing errors
-  of a model or the IK (:func:`model_errors`, :func:`ik_errors`);
+  of a model or the IK on a body (:func:`model_errors`, :func:`ik_errors`);
+- :mod:`~eval.experiments.robots`: body names checked against the registry
+  (:func:`robot_name`), the IK baseline's label (:func:`ik_label`) and the
+  arm's rest posture;
 - :mod:`~eval.experiments.stats`: mean, SD and n (:class:`Summary`), the
   paired t-test (:class:`PairedTTest`);
 - :mod:`~eval.experiments.training`: map sizes parsed once
   (:func:`map_size`, :func:`map_sizes`) and the paper's pair of maps with
   Hebbian links, seeded (:func:`train_pair`, :func:`child_seeds`);
-- :mod:`~eval.experiments.table1`: Table 1 (:func:`run_table1`);
-- :mod:`~eval.experiments.pointing`: the pointing experiment (:func:`run_pointing`);
+- :mod:`~eval.experiments.table1`: Table 1 on a body (:func:`run_table1`);
+- :mod:`~eval.experiments.pointing`: the pointing experiment on a body, the
+  person's motion scaled to its arm (:func:`run_pointing`, :func:`person_for`);
 - :mod:`~eval.experiments.reproduce`: both, the figures and the report page
-  from one seed (:func:`reproduce`, ``nao-pointing reproduce``);
+  from one seed, on any body of the registry (:func:`reproduce`,
+  ``nao-pointing reproduce --robot NAME``);
 - :mod:`~eval.experiments.readouts`, :mod:`~eval.experiments.bodies` and
-  :mod:`~eval.experiments.study`: the comparisons beyond the paper
-  (``nao-pointing study``; import them from their modules).
+  :mod:`~eval.experiments.study`: the comparisons beyond the paper, the
+  readouts against each body's own IK among them (``nao-pointing study``;
+  import them from their modules).
 """
 
-from eval.experiments.metrics import METRICS, REACH_FRAME, Errors, ik_errors, model_errors
-from eval.experiments.pointing import PointingResult, run_pointing
+from eval.experiments.metrics import METRICS, Errors, ik_errors, model_errors
+from eval.experiments.pointing import PointingResult, person_for, run_pointing
 from eval.experiments.reproduce import ReproduceConfig, ReproduceResult, reproduce
+from eval.experiments.robots import ik_label, robot_name
 from eval.experiments.stats import PairedTTest, Summary
 from eval.experiments.table1 import Table1Row, run_table1
 from eval.experiments.training import child_seeds, map_size, map_sizes, train_pair
 
 __all__ = [
     "METRICS",
-    "REACH_FRAME",
     "Errors",
     "PairedTTest",
     "PointingResult",
@@ -37,10 +43,13 @@ __all__ = [
     "Table1Row",
     "child_seeds",
     "ik_errors",
+    "ik_label",
     "map_size",
     "map_sizes",
     "model_errors",
+    "person_for",
     "reproduce",
+    "robot_name",
     "run_pointing",
     "run_table1",
     "train_pair",

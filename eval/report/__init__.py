@@ -4,6 +4,8 @@
 - :mod:`~eval.report.tables`: Table 1 as Markdown (:func:`table1_markdown`);
 - :mod:`~eval.report.page`: the ``README.md`` of a reproduce run, every
   finding built from the numbers it states (:func:`render`);
+- :mod:`~eval.report.names`: how the pages name a body, and what they say
+  of the paper's figures for a body other than the Nao;
 - :mod:`~eval.report.scene`: a dataset, a model and a pointing run drawn into
   the meshcat viewer (:func:`build_scene`, ``nao-pointing view``).
 

@@ -153,9 +153,8 @@ def _body_finding(r: dict, label: str, name: str, part: dict) -> str:
     robot = r["config"]["robot"]
     ratio = b["n_voxels"] / max(r["voxels"], 1)
     here, there = reach["winner"]["mean"], part["readouts"]["reach_mm"]["winner"]["mean"]
-    title = body_title(name)
     return (
-        f"**{title[0].upper() + title[1:]}, {label}.** On {possessive(name)} arm "
+        f"**Other body: {body_title(name)}, {label}.** On {possessive(name)} arm "
         f"({b['n_train']:,} detections, {b['n_voxels']:,} voxels, {ratio:.2g} times "
         f"{possessive(robot)} {r['voxels']:,} in as long a session), the {label} pair reaches "
         f"to {here:.1f} mm (winner), {reach['body']['mean']:.1f} mm (body-aware) and "
