@@ -3,9 +3,11 @@
 A simulated person moves the object (``babbling.person``) around the body's
 shoulder, within and beyond its arm's reach: the person's distances are the
 Nao's (:class:`~babbling.person.PersonConfig`'s defaults), scaled on another
-body by the ratio of its arm's reach to the Nao's (:func:`person_for`). The
-robot's head tracks the object at the camera's 30 Hz through the same camera,
-noise and dropout model as the babbling marker (``babbling.Observer``; the
+body by the ratio of its arm's reach to the Nao's (:func:`person_for`), and
+so are the object's tag and the detector's farthest depth
+(:func:`pointing_observation`: the scene is the Nao's, scaled). The robot's
+head tracks the object at the camera's 30 Hz through the same camera, noise
+and dropout model as the babbling marker (``babbling.Observer``; the
 object's tag faces the camera, so no viewing-angle gate); the experiment logs
 ``PersonConfig.n_frames`` of those frames, evenly spaced (about 1,400, as the
 paper's t(1400)). On every logged frame the object is detected, the larger
@@ -30,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from babbling import BabblingConfig, Observer
+from babbling import BabblingConfig, ObservationConfig, Observer
 from babbling.person import PersonConfig, PersonTrajectory, person_trajectory
 from eval.errors import EvalInputError
 from eval.experiments.metrics import IK_LABEL, reach_errors
@@ -228,6 +230,23 @@ def person_for(body: Body, person: PersonConfig | None = None) -> PersonConfig:
     return cfg.replace(radius_m=tuple(scale * r for r in cfg.radius_m))
 
 
+def pointing_observation(body: Body, config: ObservationConfig | None = None
+                         ) -> ObservationConfig:
+    """The camera's configuration for the person's object on ``body``.
+
+    ``config`` (default the babbling's) with the tag's side
+    (``marker_side_m``) and the detector's farthest depth (``depth_max_m``)
+    scaled by :func:`person_scale`, so that the object, moved at the scaled
+    distances, looks to the camera as on the Nao. On the Nao: ``config`` itself.
+    """
+    cfg = ObservationConfig() if config is None else config
+    scale = person_scale(body)
+    if scale == 1.0:
+        return cfg
+    return cfg.replace(marker_side_m=scale * cfg.marker_side_m,
+                       depth_max_m=scale * cfg.depth_max_m)
+
+
 def run_pointing(
     body: Body,
     large,
@@ -252,8 +271,8 @@ def run_pointing(
     seed : int
         Seeds the trajectory and the camera noise (two child streams).
     observer : babbling.Observer, optional
-        Camera and head; by default the babbling defaults on ``body`` at the
-        experiment's frame rate.
+        Camera and head; by default the babbling defaults on ``body``
+        (:func:`pointing_observation`) at the experiment's frame rate.
     """
     body = as_body(body)
     frame = body.marker_frame
@@ -264,7 +283,8 @@ def run_pointing(
     traj_rng, obs_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
     n_dense = max(cfg.n_frames, int(round(cfg.duration_s * CAMERA_RATE_HZ)))
     dense = person_trajectory(cfg.replace(n_frames=n_dense), traj_rng, body=body)
-    obs_model = observer or Observer(frame_rate_hz=n_dense / cfg.duration_s, body=body)
+    obs_model = observer or Observer(pointing_observation(body),
+                                     frame_rate_hz=n_dense / cfg.duration_s, body=body)
     obs = obs_model.observe(dense.p_torso_m, None, rng=obs_rng)
     logged = np.round(np.linspace(0, n_dense - 1, cfg.n_frames)).astype(np.int64)
     traj = PersonTrajectory(dense.t_s[logged], dense.p_torso_m[logged], dense.speed_m_s[logged])

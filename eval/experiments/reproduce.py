@@ -24,7 +24,13 @@ import eval.experiments.paper as paper
 from babbling import babble
 from babbling.person import PersonConfig
 from eval.errors import EvalInputError
-from eval.experiments.pointing import arm_reach_m, person_for, person_scale, run_pointing
+from eval.experiments.pointing import (
+    arm_reach_m,
+    person_for,
+    person_scale,
+    pointing_observation,
+    run_pointing,
+)
 from eval.experiments.robots import NAO, ik_label, robot_name
 from eval.experiments.table1 import reach_by_model, run_table1
 from eval.experiments.table1 import write as write_table1
@@ -220,12 +226,15 @@ def body_summary(body, cfg: ReproduceConfig) -> dict:
     """What summary.json says of the body: its name, its IK, its reach, the person's motion.
 
     ``person`` is the motion the experiment ran (:func:`person_for`), the
-    config's ``person`` scaled by ``person_scale``.
+    config's ``person`` scaled by ``person_scale``, and ``object`` the tag's
+    side and the detector's farthest depth (:func:`pointing_observation`).
     """
     person = person_for(body, cfg.person)
+    camera = pointing_observation(body)
     return {"robot": body.name, "baseline": ik_label(body), "arm_reach_m": arm_reach_m(body),
-            "person_scale": person_scale(body),
-            "person": person.to_dict()}
+            "person_scale": person_scale(body), "person": person.to_dict(),
+            "object": {"marker_side_m": camera.marker_side_m,
+                       "depth_max_m": camera.depth_max_m}}
 
 
 def paper_pointing(robot: str) -> dict | None:

@@ -200,7 +200,10 @@ def _body_paragraph(body: dict) -> str:
     if is_paper_robot(robot):
         return text + "."
     return (text + f" (the Nao's distances scaled by {body['person_scale']:.2f}, the ratio of "
-            f"the arms' reach). {_sentence(no_paper_figures(robot))}.")
+            f"the arms' reach, and so are the object's tag, "
+            f"{1000 * body['object']['marker_side_m']:.0f} mm, and the detector's farthest "
+            f"depth, {body['object']['depth_max_m']:.2f} m). "
+            f"{_sentence(no_paper_figures(robot))}.")
 
 
 def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict, paper: dict,

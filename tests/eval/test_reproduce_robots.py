@@ -8,10 +8,11 @@ import json
 import numpy as np
 import pytest
 
+from babbling import ObservationConfig
 from babbling.person import PersonConfig, person_trajectory
 from eval.cli import main
 from eval.errors import EvalInputError
-from eval.experiments.pointing import arm_reach_m, person_for, person_scale
+from eval.experiments.pointing import arm_reach_m, person_for, person_scale, pointing_observation
 from eval.experiments.reproduce import ReproduceConfig
 from nao_kin.bodies import available_bodies, get_body
 
@@ -43,6 +44,10 @@ def test_the_run_is_about_its_body(run):
     assert s["body"]["baseline"] == ("analytic IK" if name == "nao" else "numerical IK")
     assert s["pointing"]["baseline_label"] == s["body"]["baseline"]
     assert s["body"]["arm_reach_m"] == pytest.approx(arm_reach_m(body))
+    assert s["body"]["object"]["marker_side_m"] == pytest.approx(
+        pointing_observation(body).marker_side_m)
+    # the scaled scene keeps the object in view about as often as on the Nao
+    assert s["pointing"]["n_detected"] > 0.6 * s["pointing"]["n_frames"]
     assert f"robot {name}" in printed
     readme = (out / "README.md").read_text()
     assert f"--robot {name}" in readme or name == "nao"
@@ -105,6 +110,12 @@ def test_the_person_moves_around_the_bodys_shoulder_at_its_scale():
                            - body.shoulder_position, axis=1)
         assert r.max() <= cfg.radius_m[1] + 1e-9  # inside the ball of the farthest waypoint
         assert (r < arm_reach_m(body)).any() and (r > arm_reach_m(body)).any()
+        camera = pointing_observation(body)  # the tag and the detector's range scale too
+        assert camera.marker_side_m == pytest.approx(scale * ObservationConfig().marker_side_m)
+        assert camera.depth_max_m == pytest.approx(scale * ObservationConfig().depth_max_m)
+        assert camera.depth_min_m == ObservationConfig().depth_min_m
+    same = ObservationConfig(corner_noise_px=0.5)
+    assert pointing_observation(nao, same) is same
 
 
 def test_command_line_of_the_config():
