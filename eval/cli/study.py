@@ -28,7 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_robot_option(p)
     p.add_argument("--bodies", default=None, metavar="NAME[,NAME...]",
                    help="the other bodies compared with their own IK (default: every "
-                   "registered body but --robot)")
+                   "registered body but --robot; '' for none)")
     p.add_argument("--minutes", type=float, default=_DEFAULT.train_minutes,
                    help=default_help("training session length, every body",
                                      _DEFAULT.train_minutes, "the paper's"))

@@ -66,7 +66,7 @@ class StudyConfig:
     bodies : tuple of str
         The bodies whose readouts are compared with their own IK; a comma
         list or a sequence of registry names (default: every registered body
-        but :attr:`robot`).
+        but :attr:`robot`; empty, ``()`` or ``""``: none).
     train_minutes, test_minutes : float
         Sessions (training: readouts, growth, goal vs random, other bodies; test).
     maps : tuple of som.MapSize
@@ -98,8 +98,12 @@ class StudyConfig:
         if int(self.seed) < 0:
             raise EvalInputError("seed must be >= 0")
         robot_name(self.robot)
-        bodies = (tuple(n for n in available_bodies() if n != self.robot)
-                  if self.bodies is None else robot_names(self.bodies, "bodies"))
+        if self.bodies is None:
+            bodies = tuple(n for n in available_bodies() if n != self.robot)
+        elif self.bodies in ((), [], ""):
+            bodies = ()
+        else:
+            bodies = robot_names(self.bodies, "bodies")
         object.__setattr__(self, "bodies", bodies)
         for name in ("train_minutes", "test_minutes"):
             if not float(getattr(self, name)) > 0:

@@ -111,3 +111,4 @@ def test_config_checks():
         StudyConfig(bodies="romeo,asimo")
     assert StudyConfig().robot == "nao"
     assert StudyConfig().to_dict()["bodies"] == ["pr2", "romeo", "talos", "tiago"]
+    assert StudyConfig(bodies="").bodies == () == StudyConfig(bodies=()).bodies
