@@ -15,7 +15,9 @@ Neighbourhood modes (``mode``):
   ``h_j = exp((|w_w|^2 - |w_j|^2) * c)``.
 
 Activation codes (``act``): 0 ``1 / (1 + tanh(d))`` (paper), 1
-``exp(-d^2 / (2 width^2))``, 2 constant 1.
+``exp(-d^2 / (2 width^2))``, 2 constant 1, 3 ``1 / (1 + 2 tanh(d))`` (the
+authors' library; :mod:`som.rules`). Distances are never negative here, so
+``tanh(d) = tanh|d|``.
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ PRINTED = 1
 ACT_TANH = 0
 ACT_GAUSSIAN = 1
 ACT_CONSTANT = 2
+ACT_AUTHORS_TANH = 3
 
 
 @kernel
@@ -46,6 +49,8 @@ def activation(d, act, width):
         return 1.0 / (1.0 + tanh(d))
     if act == ACT_GAUSSIAN:
         return exp(-(d * d) / (2.0 * width * width))
+    if act == ACT_AUTHORS_TANH:
+        return 1.0 / (1.0 + 2.0 * tanh(d))
     return 1.0
 
 
@@ -224,7 +229,7 @@ def train_online(W, X, idx, eta, c, cols, hexagonal, y_step, mode, sign, work):
 
 @kernel
 def train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work_y,
-               links, link_rate, act, widths, neighbourhood_links):
+               links, link_rate, act, widths, neighbourhood_links, oja):
     """Online training of two maps on the same sample each iteration, with Hebbian links.
 
     ``sched_*`` are ``(eta, c)`` arrays; ``geom_*`` are
@@ -233,6 +238,9 @@ def train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work
     grows by ``link_rate * A(d_x) * A(d_y)``, with ``d`` the distance between the
     sample and the (updated) winner; with ``neighbourhood_links`` every pair
     ``(i, j)`` grows by ``link_rate * h_x(i) A_i(x) * h_y(j) A_j(y)`` instead.
+    With ``oja`` each of those links ``L`` with factors ``a`` (input) and ``b``
+    (output) changes by ``link_rate * b * (a - b * L)`` (Oja's rule) instead of
+    ``link_rate * a * b``.
     """
     eta_x, c_x = sched_x
     eta_y, c_y = sched_y
@@ -252,13 +260,22 @@ def train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work
         if not neighbourhood_links:
             ax = activation(sqrt(_winner_sq_distance(Wx, x, wx)), act, widths[0])
             ay = activation(sqrt(_winner_sq_distance(Wy, y, wy)), act, widths[1])
-            links[wx, wy] += link_rate * ax * ay
+            if oja:
+                links[wx, wy] += link_rate * ay * (ax - ay * links[wx, wy])
+            else:
+                links[wx, wy] += link_rate * ax * ay
             continue
         _sq_distances(Wx, x, dist_x)
         _sq_distances(Wy, y, dist_y)
         for j in range(dist_y.shape[0]):
             dist_y[j] = g_y[j] * activation(sqrt(dist_y[j]), act, widths[1])
         for i in range(dist_x.shape[0]):
+            if oja:
+                a = g_x[i] * activation(sqrt(dist_x[i]), act, widths[0])
+                for j in range(dist_y.shape[0]):
+                    b = dist_y[j]
+                    links[i, j] += link_rate * b * (a - b * links[i, j])
+                continue
             a = link_rate * g_x[i] * activation(sqrt(dist_x[i]), act, widths[0])
             for j in range(dist_y.shape[0]):
                 links[i, j] += a * dist_y[j]

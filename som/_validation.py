@@ -89,6 +89,14 @@ def check_schedule(
     return n, eta, eta_end, s, s_end, start
 
 
+def check_schedule_kind(
+    schedule: object, time_constant: object, valid: Sequence[str]
+) -> tuple[str, float]:
+    """Check a schedule's name (one of ``valid``) and its time constant (> 0, iterations)."""
+    return (check_option(schedule, "schedule", valid),
+            check_float(time_constant, "schedule_time_constant"))
+
+
 def check_random_state(random_state: RandomState) -> np.random.Generator:
     """A ``numpy.random.Generator`` from ``None``, an int seed, a SeedSequence or a Generator."""
     if isinstance(random_state, np.random.Generator):

@@ -25,12 +25,9 @@ from som.readouts.links import UNLINKED, linked_outputs
 from som.readouts.registry import MODEL_READOUTS
 from som.readouts.weighted import weighted_readout
 from som.readouts.winner import winner_readout
+from som.rules import ACTIVATIONS, HEBBIAN_RULES, LINK_NORMALIZATIONS, LINK_SCOPES
 from som.scaling import Standardizer
 from som.training import PAPER_TRAINING
-
-ACTIVATIONS = {"constant": K.ACT_CONSTANT, "gaussian": K.ACT_GAUSSIAN, "tanh": K.ACT_TANH}
-LINK_SCOPES = ("neighborhood", "winners")
-LINK_NORMALIZATIONS = ("column", "none", "row")
 
 
 class HebbianAssociation(ParamsMixin):
@@ -44,7 +41,8 @@ class HebbianAssociation(ParamsMixin):
 
         L_ij += hebbian_rate * A(|x - w_i|) * A(|y - w_j|),   A(d) = 1 / (1 + tanh(d))
 
-    the activations taken after the local update. Links start at zero.
+    the activations taken after the local update (``hebbian_rule="positive"``;
+    the options and their sources: :mod:`som.rules`). Links start at zero.
     Readout (``predict``): the input winner's strongest link names an output
     unit whose weights are returned (``readout="winner"``, the paper).
 
@@ -66,10 +64,11 @@ class HebbianAssociation(ParamsMixin):
     random_state : None, int, SeedSequence or Generator
         Seeds the sample draws and the initialization of any map whose own
         ``random_state`` is None. Same int, same data: identical maps and links.
-    activation : {"tanh", "gaussian", "constant"}, default "tanh"
+    activation : {"tanh", "authors_tanh", "gaussian", "constant"}, default "tanh"
         ``A(d)``: the paper's ``1 / (1 + tanh(d))`` (in (0.5, 1] for ``d >= 0``,
-        nearly flat on data in metres); ``exp(-d^2 / (2 width^2))``; or 1 (links
-        count co-wins).
+        nearly flat on data in metres); the authors' library's
+        ``1 / (1 + 2 tanh|d|)`` (in (1/3, 1]); ``exp(-d^2 / (2 width^2))``; or 1
+        (links count co-wins).
     activation_width : None, float or (float, float), default None
         Width of the Gaussian activation for the input and output maps, in
         their data units. None: ``sqrt(total variance) / sqrt(n_units)`` of each
@@ -77,7 +76,8 @@ class HebbianAssociation(ParamsMixin):
     link_scope : {"winners", "neighborhood"}, default "winners"
         ``"winners"``: only the winners' link grows (paper). ``"neighborhood"``:
         every ``L_ij`` grows by ``hebbian_rate * h_x(i) A_i(x) * h_y(j) A_j(y)``,
-        ``h`` the maps' current neighbourhoods around their winners.
+        ``h`` the maps' current neighbourhoods around their winners (the
+        authors' library's winners-and-neighbours variant).
     link_normalization : {"none", "row", "column"}, default "none"
         Applied to ``links_`` after training: rows sum to 1 (the strongest link
         per input unit is unchanged), or columns sum to 1 (discounts output units
@@ -87,8 +87,16 @@ class HebbianAssociation(ParamsMixin):
     unlinked : {"nearest", "raise"}, default "nearest"
         What an input unit that never won reads out (:func:`som.readouts.linked_outputs`).
     standardize : bool, default False
-        Standardize ``X`` and ``Y`` per dimension on the training data
-        (:mod:`som.scaling`); the paper did not.
+        Standard-score ``X`` and ``Y`` per dimension with the training data's
+        mean and SD (:mod:`som.scaling`), so that the winner search, the
+        Hebbian update and the activation all work on standard scores, as in
+        the authors' own SOM library. Whether the paper's runs did is not
+        known (it does not say); the default keeps metres and radians.
+    hebbian_rule : {"positive", "oja"}, default "positive"
+        ``"positive"``: ``L_ij += hebbian_rate * a_i * b_j`` (the paper).
+        ``"oja"``: ``L_ij += hebbian_rate * b_j * (a_i - b_j * L_ij)``, Oja's rule,
+        an option of the authors' library; its decay bounds every link by
+        ``max A / min A``. ``a``, ``b`` are the activations above.
 
     Attributes
     ----------
@@ -110,13 +118,14 @@ class HebbianAssociation(ParamsMixin):
         hebbian_rate: float = PAPER_TRAINING.hebbian_rate,
         readout: str = "winner",
         random_state: RandomState = None,
-        activation: str = "tanh",
+        activation: str = PAPER_TRAINING.activation,
         activation_width: float | tuple[float, float] | None = None,
         link_scope: str = "winners",
         link_normalization: str = "none",
         top_k: int = 4,
         unlinked: str = "nearest",
-        standardize: bool = False,
+        standardize: bool = PAPER_TRAINING.standardize,
+        hebbian_rule: str = PAPER_TRAINING.hebbian_rule,
     ) -> None:
         self.input_map = input_map
         self.output_map = output_map
@@ -130,6 +139,7 @@ class HebbianAssociation(ParamsMixin):
         self.top_k = top_k
         self.unlinked = unlinked
         self.standardize = standardize
+        self.hebbian_rule = hebbian_rule
         self.validate_params()
 
     def validate_params(self) -> None:
@@ -152,6 +162,7 @@ class HebbianAssociation(ParamsMixin):
         check_option(self.readout, "readout", MODEL_READOUTS)
         check_option(self.activation, "activation", list(ACTIVATIONS))
         check_option(self.link_scope, "link_scope", LINK_SCOPES)
+        check_option(self.hebbian_rule, "hebbian_rule", HEBBIAN_RULES)
         check_option(self.link_normalization, "link_normalization", LINK_NORMALIZATIONS)
         check_option(self.unlinked, "unlinked", UNLINKED)
         check_int(self.top_k, "top_k")
@@ -249,7 +260,8 @@ class HebbianAssociation(ParamsMixin):
         K.train_pair(pa.weights, pb.weights, Xm, Ym, idx.astype(np.int64), (pa.eta, pa.c),
                      (pb.eta, pb.c), pa.geometry, pb.geometry, pa.workspace, pb.workspace,
                      self.raw_links_, float(self.hebbian_rate), ACTIVATIONS[self.activation],
-                     self.activation_widths_, self.link_scope == "neighborhood")
+                     self.activation_widths_, self.link_scope == "neighborhood",
+                     self.hebbian_rule == "oja")
         if learn:
             a.set_trained_weights(pa.weights, n)
             b.set_trained_weights(pb.weights, n)

@@ -16,12 +16,15 @@ from som._validation import (
     check_option,
     check_random_state,
     check_schedule,
+    check_schedule_kind,
 )
-from som.errors import SomDataError, SomParameterError, SomTrainingError
+from som.batch import batch_epochs
+from som.divergence import check_diverged, reference_scale
+from som.errors import SomDataError, SomParameterError
 from som.grid import TOPOLOGIES, Grid
 from som.init import INITS, initial_weights
 from som.plan import OnlinePlan
-from som.schedule import annealed
+from som.schedule import SCHEDULES, schedule_values
 from som.training import PAPER_TRAINING
 
 NEIGHBORHOODS = ("gaussian", "paper", "printed")
@@ -45,9 +48,9 @@ class SelfOrganizingMap(ParamsMixin):
         h(i, j) = exp(-|r_i - r_j|^2 / (2 pi sigma(t)^2))    (neighborhood="paper")
 
     with ``r`` the units' grid positions (:mod:`som.grid`). ``eta`` and ``sigma``
-    stay at ``learning_rate`` and ``sigma`` for the first ``anneal_start``
-    fraction of the iterations, then fall exponentially to ``learning_rate_end``
-    and ``sigma_end`` (:mod:`som.schedule`).
+    follow ``schedule`` (:mod:`som.schedule`): by default they stay at
+    ``learning_rate`` and ``sigma`` for the first ``anneal_start`` fraction of
+    the iterations, then fall exponentially to ``learning_rate_end`` and ``sigma_end``.
 
     Parameters
     ----------
@@ -80,8 +83,9 @@ class SelfOrganizingMap(ParamsMixin):
         (online only; it can exceed 1).
     update : {"kohonen", "printed"}, default "kohonen"
         ``"kohonen"``: ``w += eta h (x - w)``. ``"printed"``: the printed sign,
-        ``w += eta h (w - x)``, which pushes units away from the data and
-        diverges (fit then raises :class:`~som.errors.SomTrainingError`).
+        ``w += eta h (w - x)``, which pushes units away from the data; fit then
+        raises :class:`~som.errors.SomTrainingError` at every map size (the
+        weights overflow, or end beyond :mod:`som.divergence`'s bound).
     topology : {"rectangular", "hexagonal"}, default "rectangular"
         Grid layout (:class:`som.grid.Grid`).
     init : {"random", "sample", "pca"}, default "random"
@@ -94,6 +98,13 @@ class SelfOrganizingMap(ParamsMixin):
         learning rate plays no part. Deterministic given the initialization.
     n_epochs : int, default 10
         Epochs of batch training (ignored online).
+    schedule : {"paper", "inverse_time"}, default "paper"
+        ``"paper"``: the hold-then-exponential curve above. ``"inverse_time"``:
+        ``eta0 / (1 + t / tau)`` and ``sigma0 / (1 + t / tau)`` from ``t = 0``, the
+        choice of the authors' own SOM library (the end values and
+        ``anneal_start`` then play no part). In batch training ``t`` counts epochs.
+    schedule_time_constant : float > 0, default 500.0
+        ``tau`` of ``"inverse_time"``, in iterations (the authors' library: 500).
 
     Attributes
     ----------
@@ -132,6 +143,8 @@ class SelfOrganizingMap(ParamsMixin):
         init: str = "random",
         training: str = "online",
         n_epochs: int = 10,
+        schedule: str = PAPER_TRAINING.schedule,
+        schedule_time_constant: float = PAPER_TRAINING.schedule_time_constant,
     ) -> None:
         self.rows = rows
         self.cols = cols
@@ -148,6 +161,8 @@ class SelfOrganizingMap(ParamsMixin):
         self.init = init
         self.training = training
         self.n_epochs = n_epochs
+        self.schedule = schedule
+        self.schedule_time_constant = schedule_time_constant
         self.validate_params()
 
     # ------------------------------------------------------------------ params
@@ -157,6 +172,7 @@ class SelfOrganizingMap(ParamsMixin):
         check_schedule(self.n_iterations, self.learning_rate, self.learning_rate_end,
                        self.sigma, self.sigma_end, self.anneal_start)
         check_int(self.n_epochs, "n_epochs")
+        check_schedule_kind(self.schedule, self.schedule_time_constant, SCHEDULES)
         check_option(self.neighborhood, "neighborhood", NEIGHBORHOODS)
         check_option(self.update, "update", UPDATES)
         check_option(self.topology, "topology", TOPOLOGIES)
@@ -234,22 +250,15 @@ class SelfOrganizingMap(ParamsMixin):
             initial_weights(X, self.grid, self.init, check_random_state(rng)))
         self.n_features_in_ = X.shape[1]
         self.n_iter_ = 0
+        self._reference = reference_scale(X)
         return self
 
     def train_batch(self, X: object) -> SelfOrganizingMap:
         """Run ``n_epochs`` of the batch SOM on ``X`` (n_samples, n_features_in_); returns self."""
         self.check_fitted()
         X = check_data(X, n_features=self.n_features_in_)
-        d2 = self.grid.sq_distances()
-        epochs = np.arange(self.n_epochs)
-        sigma = annealed(self.sigma, self.sigma_end, self.n_epochs, epochs, self.anneal_start)
-        W = self.weights_.copy()
-        for s in sigma:
-            sums, counts = K.winner_sums(np.ascontiguousarray(W.T), X)
-            h = np.exp(-d2 / (self._sigma_factor() * s**2))
-            num, den = h @ sums, h @ counts
-            hit = den > 0.0
-            W[hit] = num[hit] / den[hit, None]
+        sigmas = self._values(self.sigma, self.sigma_end, self.n_epochs, np.arange(self.n_epochs))
+        W = batch_epochs(self.weights_, X, self.grid.sq_distances(), sigmas, self._sigma_factor())
         self.set_trained_weights(W.T, self.n_epochs)
         return self
 
@@ -261,9 +270,8 @@ class SelfOrganizingMap(ParamsMixin):
         """
         self.check_fitted()
         steps = np.arange(self.n_iter_, self.n_iter_ + check_int(n_steps, "n_steps"))
-        eta = annealed(self.learning_rate, self.learning_rate_end, self.n_iterations, steps,
-                       self.anneal_start)
-        sigma = annealed(self.sigma, self.sigma_end, self.n_iterations, steps, self.anneal_start)
+        eta = self._values(self.learning_rate, self.learning_rate_end, self.n_iterations, steps)
+        sigma = self._values(self.sigma, self.sigma_end, self.n_iterations, steps)
         mode = K.PRINTED if self.neighborhood == "printed" else K.GRID
         sign = -1.0 if self.update == "printed" else 1.0
         grid = self.grid
@@ -275,8 +283,9 @@ class SelfOrganizingMap(ParamsMixin):
     def set_trained_weights(self, weights_feature_major: np.ndarray, n_steps: int) -> None:
         """Store ``OnlinePlan.weights`` (n_features_in_, n_units) after a kernel ran ``n_steps``.
 
-        Raises :class:`~som.errors.SomTrainingError` if the weights are not
-        finite (the printed forms diverge).
+        Raises :class:`~som.errors.SomTrainingError` if the weights diverged:
+        not finite, or farther from the data than :mod:`som.divergence` allows
+        (the printed forms diverge).
         """
         self.check_fitted()
         shape = (self.n_features_in_, self.n_units)
@@ -287,12 +296,8 @@ class SelfOrganizingMap(ParamsMixin):
             )
         self.weights_ = np.ascontiguousarray(weights_feature_major.T)
         self.n_iter_ += int(n_steps)
-        if not np.isfinite(self.weights_).all():
-            raise SomTrainingError(
-                f"training diverged: non-finite weights after {self.n_iter_} iterations "
-                f"(neighborhood={self.neighborhood!r}, update={self.update!r}); the printed "
-                "forms diverge, use neighborhood='paper' and update='kohonen'"
-            )
+        check_diverged(self.weights_, self._reference, self.n_iter_,
+                       f"neighborhood={self.neighborhood!r}, update={self.update!r}")
 
     def set_fitted_state(self, weights: object, n_iter: int = 0) -> SelfOrganizingMap:
         """Make the map fitted with the given weights (growth, loading a file).
@@ -317,7 +322,13 @@ class SelfOrganizingMap(ParamsMixin):
         self.weights_ = W.copy()
         self.n_features_in_ = W.shape[1]
         self.n_iter_ = check_int(n_iter, "n_iter", minimum=0)
+        self._reference = reference_scale(W)
         return self
+
+    def _values(self, start: float, end: float, length: int, steps: np.ndarray) -> np.ndarray:
+        """The schedule's values at ``steps`` (:func:`som.schedule.schedule_values`)."""
+        return schedule_values(self.schedule, start, end, length, steps, self.anneal_start,
+                               self.schedule_time_constant)
 
     def _sigma_factor(self) -> float:
         return 2.0 if self.neighborhood == "gaussian" else 2.0 * np.pi

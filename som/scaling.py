@@ -1,10 +1,15 @@
-"""Optional per-dimension standardization of a map's data.
+"""Optional per-dimension standardization (standard scores) of a map's data.
 
-The paper fed the maps raw metres and radians. Standardizing (zero mean,
-unit variance per dimension, fitted on the training data) gives every
-dimension the same pull on the winner search and the same share of the
-random initialization; it changes which unit wins, not what the model
-returns (predictions and weights are mapped back to the original units).
+The authors' own public SOM library (guidoschillaci/SOMs) normalises every
+map's input per dimension by its standard score before the winner search,
+the Hebbian update and the activation. The paper does not say whether its
+runs did, or fed the maps raw metres and radians: nobody knows. So it is an
+option (``HebbianAssociation(standardize=True)``, ``TrainingConfig.standardize``),
+off by default. Standardizing (zero mean, unit variance per dimension, fitted
+on the training data) gives every dimension the same pull on the winner
+search and the same share of the random initialization; it changes which unit
+wins, not the units of what the model returns (predictions and weights are
+mapped back to the original units).
 """
 
 from __future__ import annotations

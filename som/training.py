@@ -18,15 +18,24 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields
 
-from som._validation import check_float, check_schedule
+from som._validation import (
+    check_bool,
+    check_float,
+    check_option,
+    check_schedule,
+    check_schedule_kind,
+)
 from som.errors import SomParameterError
+from som.rules import ACTIVATIONS, HEBBIAN_RULES
+from som.schedule import INVERSE_TIME_CONSTANT, SCHEDULES
 
 #: Fields of :class:`TrainingConfig` that :class:`~som.map.SelfOrganizingMap` takes.
 MAP_FIELDS = (
     "n_iterations", "learning_rate", "sigma", "learning_rate_end", "sigma_end", "anneal_start",
+    "schedule", "schedule_time_constant",
 )
 #: Fields of :class:`TrainingConfig` that :class:`~som.hebbian.HebbianAssociation` takes.
-ASSOCIATION_FIELDS = ("hebbian_rate",)
+ASSOCIATION_FIELDS = ("hebbian_rate", "hebbian_rule", "activation", "standardize")
 
 
 @dataclass(frozen=True)
@@ -58,6 +67,28 @@ class TrainingConfig:
     hebbian_rate : float > 0, default 0.01
         ``eta_h``, the Hebbian links' scaling factor (the paper: 0.01).
 
+    The remaining four settings name choices of the authors' own public SOM
+    library (guidoschillaci/SOMs) that the paper does not print; each default
+    is this package's reading of the paper, so that default results do not
+    depend on them.
+
+    schedule : {"paper", "inverse_time"}, default "paper"
+        ``"inverse_time"``: ``eta0 / (1 + t / tau)`` and ``sigma0 / (1 + t / tau)``,
+        the authors' library's schedule (:mod:`som.schedule`).
+    schedule_time_constant : float > 0, default 500.0
+        ``tau`` of ``"inverse_time"``, in iterations (the authors' library: 500).
+    hebbian_rule : {"positive", "oja"}, default "positive"
+        The links' learning rule (:mod:`som.rules`): the paper's positive rule,
+        or Oja's rule (an option of the authors' library).
+    activation : {"tanh", "authors_tanh", "gaussian", "constant"}, default "tanh"
+        The units' activation in the Hebbian update and the weighted readout:
+        the paper's ``1 / (1 + tanh d)``, or ``1 / (1 + 2 tanh |d|)``, the
+        authors' library's (:mod:`som.rules`).
+    standardize : bool, default False
+        Standard-score each map's input per dimension before the winner search,
+        the Hebbian update and the activation, as the authors' library does
+        (:mod:`som.scaling`). Whether the paper's runs did is not known.
+
     Raises
     ------
     SomParameterError
@@ -71,6 +102,11 @@ class TrainingConfig:
     sigma_end: float = 0.1
     anneal_start: float = 0.5
     hebbian_rate: float = 0.01
+    schedule: str = "paper"
+    schedule_time_constant: float = INVERSE_TIME_CONSTANT
+    hebbian_rule: str = "positive"
+    activation: str = "tanh"
+    standardize: bool = False
 
     def __post_init__(self) -> None:
         checked = check_schedule(self.n_iterations, self.learning_rate, self.learning_rate_end,
@@ -80,16 +116,21 @@ class TrainingConfig:
         for name, value in zip(names, checked, strict=True):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "hebbian_rate", check_float(self.hebbian_rate, "hebbian_rate"))
+        _, tau = check_schedule_kind(self.schedule, self.schedule_time_constant, SCHEDULES)
+        object.__setattr__(self, "schedule_time_constant", tau)
+        check_option(self.hebbian_rule, "hebbian_rule", HEBBIAN_RULES)
+        check_option(self.activation, "activation", list(ACTIVATIONS))
+        object.__setattr__(self, "standardize", check_bool(self.standardize, "standardize"))
 
-    def map_kwargs(self) -> dict[str, int | float]:
+    def map_kwargs(self) -> dict[str, int | float | str]:
         """Keyword arguments for :class:`~som.map.SelfOrganizingMap` (see :data:`MAP_FIELDS`)."""
         return {name: getattr(self, name) for name in MAP_FIELDS}
 
-    def association_kwargs(self) -> dict[str, float]:
+    def association_kwargs(self) -> dict[str, float | str | bool]:
         """Keyword arguments for :class:`~som.hebbian.HebbianAssociation`."""
         return {name: getattr(self, name) for name in ASSOCIATION_FIELDS}
 
-    def to_dict(self) -> dict[str, int | float]:
+    def to_dict(self) -> dict[str, int | float | str | bool]:
         """Every field by name, JSON-safe; :meth:`from_dict` reads it back."""
         return asdict(self)
 

@@ -39,6 +39,8 @@ from som import (
     (dict(training="batch", update="printed"), "training='batch' needs"),
     (dict(random_state="seed"), "random_state must be"),
     (dict(n_epochs=0), "n_epochs"),
+    (dict(schedule="exponential"), r"\['inverse_time', 'paper'\]"),
+    (dict(schedule_time_constant=0.0), "schedule_time_constant must be"),
 ])
 def test_bad_map_parameters_raise_at_construction(kwargs, match):
     params = dict(rows=3, cols=3) | kwargs
@@ -61,7 +63,8 @@ def _maps(**kw):
 
 @pytest.mark.parametrize("kwargs, match", [
     (dict(readout="mean"), r"\['weighted', 'winner'\]"),
-    (dict(activation="relu"), r"\['constant', 'gaussian', 'tanh'\]"),
+    (dict(activation="relu"), r"\['authors_tanh', 'constant', 'gaussian', 'tanh'\]"),
+    (dict(hebbian_rule="anti"), r"\['oja', 'positive'\]"),
     (dict(link_scope="all"), r"\['neighborhood', 'winners'\]"),
     (dict(link_normalization="l2"), r"\['column', 'none', 'row'\]"),
     (dict(unlinked="zero"), r"\['nearest', 'raise'\]"),
