@@ -92,6 +92,22 @@ class Config:
                 kwargs[key] = _tuples(value)
         return cls(**kwargs)
 
+    def fingerprint_dict(self) -> dict:
+        """:meth:`to_dict` without the :attr:`LATER_FIELDS` that hold their defaults.
+
+        What dataset fingerprints hash, so that adding a field (at a default
+        that changes nothing) leaves the fingerprint of every older dataset as
+        it was. Nested configurations are treated the same way.
+        """
+        later = getattr(self, "LATER_FIELDS", {})
+        out = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name in later and value == later[f.name]:
+                continue
+            out[f.name] = value.fingerprint_dict() if isinstance(value, Config) else _plain(value)
+        return out
+
     def replace(self, **changes: object) -> Config:
         """A copy with some fields changed (validated like a new one)."""
         return dataclasses.replace(self, **changes)
@@ -152,7 +168,24 @@ class ObservationConfig(Config):
         ``p_miss = base + (1 - base) (1 - exp(-blur/blur_scale))``.
     head_encoder_noise_rad : float
         Standard deviation of the head joint encoders (>= 0).
+    outlier_rate : float
+        Probability, in [0, 1), that a detection is a gross outlier: the
+        detector reports a wrong marker, as real fiducial trackers sometimes
+        do. Default 0 (none): the paper reports no outliers and gives no rate.
+        Such a frame is still a detection (its estimate enters ``X``), with
+        status :attr:`~babbling.observation.FrameStatus.OUTLIER`.
+    outlier_scale_m : float
+        Where an outlier lands: uniformly in the ball of this radius around
+        the true marker centre (0.22 m: the Nao's largest shoulder-to-hand
+        distance, 220.4 mm, NAO_FACTS.md, so a wrong detection lands anywhere
+        within an arm's reach of the marker; its mean distance from the marker
+        is 3/4 of the radius).
     """
+
+    #: Fields added after the first release: left out of dataset fingerprints at
+    #: their defaults, so that every dataset made before keeps its fingerprint.
+    LATER_FIELDS: typing.ClassVar[dict[str, object]] = {
+        "outlier_rate": 0.0, "outlier_scale_m": 0.22}
 
     resolution_px: tuple[int, int] = (640, 480)
     marker_side_m: float = 0.030
@@ -166,6 +199,8 @@ class ObservationConfig(Config):
     exposure_s: float = 0.010
     blur_scale_px: float = 12.0
     head_encoder_noise_rad: float = 0.0017
+    outlier_rate: float = 0.0
+    outlier_scale_m: float = 0.22
 
     def __post_init__(self) -> None:
         self._set("resolution_px", tuple(check_int(v, "resolution_px", 1)
@@ -200,6 +235,9 @@ class ObservationConfig(Config):
             check_float(self.head_encoder_noise_rad, "head_encoder_noise_rad", 0, 1,
                         low_open=False),
         )
+        self._set("outlier_rate", check_float(self.outlier_rate, "outlier_rate", 0, 1,
+                                              low_open=False, high_open=True))
+        self._set("outlier_scale_m", check_float(self.outlier_scale_m, "outlier_scale_m", 0, 100))
 
     def camera(self, body: Body) -> PinholeCamera:
         """The body's camera at :attr:`resolution_px` (``body.camera.resized``).

@@ -165,6 +165,14 @@ class BabblingDataset:
         return self._Y
 
     @property
+    def outliers(self) -> np.ndarray:
+        """Which rows of ``X`` are gross outliers (wrong detections), bool, shape (n,).
+
+        All False unless ``ObservationConfig.outlier_rate`` was above 0.
+        """
+        return self.frames.outlier[self.frames.detected]
+
+    @property
     def t_s(self) -> np.ndarray:
         """Times of the detections, shape (n,), s."""
         return self.frames.t_s[self.frames.detected]
@@ -249,10 +257,14 @@ class BabblingDataset:
         """SHA-256 (hex) of every frame's bytes and the metadata: equal iff bit-identical.
 
         The body's names enter the hash unless they are the Nao's, so that a
-        Nao dataset keeps the fingerprint it had under schema 1.
+        Nao dataset keeps the fingerprint it had under schema 1; so do
+        configuration fields added later unless they differ from their defaults
+        (:meth:`~babbling.config.Config.fingerprint_dict`).
         """
         meta = self.metadata()
         body = meta.pop("body")
+        if self.config is not None:
+            meta["config"] = self.config.fingerprint_dict()
         h = hashlib.sha256(self.frames.digest().encode())
         h.update(json.dumps(meta, sort_keys=True).encode())
         if self.layout != NAO_LAYOUT:

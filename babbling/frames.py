@@ -37,8 +37,11 @@ def _shape(name: str, arrays: dict, n: int) -> tuple[int, ...]:
     return (n,) if width == 0 else (n, width)
 
 
-#: The derived boolean column written beside ``status`` (``status == 0``).
+#: The derived boolean column written beside ``status`` (a detection code, below).
 DETECTED_COLUMN = "detected"
+#: Status codes of a detection: ``FrameStatus.DETECTED`` (0) and ``FrameStatus.OUTLIER``
+#: (6, a wrong detection far from the marker; it still enters ``X``).
+DETECTED_CODE, OUTLIER_CODE = 0, 6
 
 
 @dataclass(frozen=True)
@@ -122,7 +125,8 @@ class Frames:
     depth_m : shape (n,)
         True marker depth along the optical axis.
     status : shape (n,), int8
-        :class:`babbling.observation.FrameStatus` codes; 0 is a detection.
+        :class:`babbling.observation.FrameStatus` codes; 0 (detected) and 6
+        (detected, but a gross outlier) are detections.
 
     Unknown quantities (e.g. the true positions in a real robot's log) are NaN.
     """
@@ -201,8 +205,13 @@ class Frames:
 
     @property
     def detected(self) -> np.ndarray:
-        """Boolean mask of the detections, shape (n,)."""
-        return self.status == 0
+        """Boolean mask of the detections (outliers included), shape (n,)."""
+        return (self.status == DETECTED_CODE) | (self.status == OUTLIER_CODE)
+
+    @property
+    def outlier(self) -> np.ndarray:
+        """Boolean mask of the detections that are gross outliers, shape (n,)."""
+        return self.status == OUTLIER_CODE
 
     def check_layout(self, layout: BodyLayout) -> None:
         """Raise :class:`DataError` unless the arrays have one column per joint of ``layout``."""

@@ -19,14 +19,22 @@ resolution), the same way for every body, with
   error along the line of sight of ``z^2 sigma/(f s)`` and a lateral error of
   ``0.5 z sigma/f`` (the factor is configurable) (Abawi et al. 2004, see NAO_FACTS.md); head encoder
   noise; the estimate is mapped to the base frame with the *measured* head
-  angles, as the robot would.
+  angles, as the robot would;
+- **gross outliers** (``outlier_rate``, default 0): a detection is, with that
+  probability, a wrong one; its estimate is replaced by a point drawn
+  uniformly in the ball of radius ``outlier_scale_m`` around the true marker,
+  and its status is ``OUTLIER`` (still a detection). The outliers are applied
+  after the tracking loop, so the head is not misled by them (a
+  simplification: a real head would glance at the wrong detection).
 
 A body with a fixed camera (no head joints) is watched the same way, with
 tracking off.
 
 The sequential loop is :func:`babbling._tracking.track` (numba); every random
 draw is made up front by :meth:`Observer.draw_noise`, so that any other
-implementation fed the same draws gives the same frames.
+implementation fed the same draws gives the same frames. The outliers' draws
+come after all the others, and only when ``outlier_rate > 0``, so that a zero
+rate leaves every stream, and so every dataset, exactly as before.
 """
 
 from __future__ import annotations
@@ -41,6 +49,7 @@ from babbling import _body, _tracking
 from babbling._validate import as_matrix, check_float, check_instance
 from babbling.config import ObservationConfig, TrackingConfig
 from babbling.errors import DataError
+from babbling.frames import OUTLIER_CODE
 from nao_kin.body import Body
 
 
@@ -58,6 +67,8 @@ class FrameStatus(IntEnum):
     DROPOUT = _tracking.DROPOUT
     #: Not detected, reason not recorded (real robot logs).
     UNKNOWN = 5
+    #: Detected, but wrongly: a gross outlier far from the marker (still in ``X``).
+    OUTLIER = OUTLIER_CODE
 
 
 @dataclass(frozen=True)
@@ -73,18 +84,28 @@ class ObservationNoise:
     dropout_u : ndarray, shape (n,)
         Uniform draws in [0, 1): a visible frame is missed when below the
         miss probability.
+    outlier_u : ndarray, shape (n,) or None
+        Uniform draws in [0, 1): a detection is an outlier when below
+        ``outlier_rate``. None (no outliers) when the rate is 0.
+    outlier_ball : ndarray, shape (n, 3) or None
+        Points uniform in the unit ball: where each outlier lands, in units of
+        ``outlier_scale_m`` from the true marker. None when the rate is 0.
     """
 
     head_rad: np.ndarray
     estimate: np.ndarray
     dropout_u: np.ndarray
+    outlier_u: np.ndarray | None = None
+    outlier_ball: np.ndarray | None = None
 
     def __len__(self) -> int:
         return self.dropout_u.shape[0]
 
     def head(self, n: int) -> ObservationNoise:
         """The draws of the first ``n`` frames."""
-        return ObservationNoise(self.head_rad[:n], self.estimate[:n], self.dropout_u[:n])
+        cut = (None if self.outlier_u is None else self.outlier_u[:n],
+               None if self.outlier_ball is None else self.outlier_ball[:n])
+        return ObservationNoise(self.head_rad[:n], self.estimate[:n], self.dropout_u[:n], *cut)
 
 
 @dataclass(frozen=True)
@@ -114,8 +135,13 @@ class Observation:
 
     @property
     def detected(self) -> np.ndarray:
-        """Boolean mask of the detections, shape (n,)."""
-        return self.status == FrameStatus.DETECTED
+        """Boolean mask of the detections (outliers included), shape (n,)."""
+        return (self.status == FrameStatus.DETECTED) | (self.status == FrameStatus.OUTLIER)
+
+    @property
+    def outlier(self) -> np.ndarray:
+        """Boolean mask of the detections that are gross outliers, shape (n,)."""
+        return self.status == FrameStatus.OUTLIER
 
 
 class Observer:
@@ -177,12 +203,47 @@ class Observer:
         return c.lateral_noise_factor * np.asarray(depth_m) * c.corner_noise_px / self.focal_px
 
     def draw_noise(self, n_frames: int, rng: np.random.Generator) -> ObservationNoise:
-        """All random draws for ``n_frames`` frames, in a fixed order."""
+        """All random draws for ``n_frames`` frames, in a fixed order.
+
+        Head encoders, estimate, dropout; then, only if ``outlier_rate > 0``,
+        the outliers' (one uniform, then a point in the unit ball per frame,
+        for every frame whatever the rate, so that the outliers of a lower
+        rate are a subset of those of a higher one, same seed).
+        """
         head = rng.standard_normal((n_frames, self.body.n_head))
         head *= self.config.head_encoder_noise_rad
         estimate = rng.standard_normal((n_frames, 3))
         dropout_u = rng.random(n_frames)
-        return ObservationNoise(head, estimate, dropout_u)
+        if self.config.outlier_rate == 0.0:
+            return ObservationNoise(head, estimate, dropout_u)
+        outlier_u = rng.random(n_frames)
+        direction = rng.standard_normal((n_frames, 3))
+        norm = np.linalg.norm(direction, axis=1, keepdims=True)
+        direction /= np.where(norm > 0.0, norm, 1.0)
+        radius = np.cbrt(rng.random(n_frames))[:, None]  # uniform in volume
+        return ObservationNoise(head, estimate, dropout_u, outlier_u, direction * radius)
+
+    def apply_outliers(self, p_torso: np.ndarray, p_est: np.ndarray, status: np.ndarray,
+                       noise: ObservationNoise) -> None:
+        """Turn the detections drawn as outliers into wrong ones, in place.
+
+        Parameters
+        ----------
+        p_torso : ndarray, shape (n, 3), m
+            True marker centres (base frame).
+        p_est : ndarray, shape (n, 3), m
+            Estimates; an outlier's becomes ``p_torso + outlier_scale_m * ball``.
+        status : ndarray of int8, shape (n,)
+            An outlier's ``DETECTED`` becomes ``OUTLIER``.
+        noise : ObservationNoise
+            Its ``outlier_u`` and ``outlier_ball`` (nothing happens without them).
+        """
+        rate = self.config.outlier_rate
+        if rate == 0.0 or noise.outlier_u is None:
+            return
+        hit = (status == FrameStatus.DETECTED) & (noise.outlier_u < rate)
+        p_est[hit] = p_torso[hit] + self.config.outlier_scale_m * noise.outlier_ball[hit]
+        status[hit] = FrameStatus.OUTLIER
 
     def params(self, continuous: bool, has_normal: bool) -> _tracking.TrackingParams:
         """The loop's scalars for this configuration."""
@@ -267,6 +328,8 @@ class Observer:
             noise = self.draw_noise(n, rng)
         elif len(noise) != n:
             raise DataError(f"noise holds {len(noise)} frames, p_torso {n}")
+        elif self.config.outlier_rate > 0.0 and noise.outlier_u is None:
+            raise DataError("outlier_rate > 0 needs noise drawn with it (draw_noise)")
         k = self.body.n_head
         out = Observation(
             head_true_rad=np.empty((n, k)), head_meas_rad=np.empty((n, k)),
@@ -283,4 +346,5 @@ class Observer:
             out.head_true_rad, out.head_meas_rad, out.uv_px, out.depth_m,
             out.p_est_torso_m, out.status,
         )
+        self.apply_outliers(p, out.p_est_torso_m, out.status, noise)
         return out

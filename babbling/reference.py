@@ -142,4 +142,5 @@ def babble_frames_per_frame(
                 else head.copy()
         if trk.enabled:
             head = head + np.clip(target - head, -step, step)
+    observer.apply_outliers(cols["marker_true_m"], cols["marker_est_m"], cols["status"], noise)
     return Frames(**cols)
