@@ -88,15 +88,13 @@ class HebbianAssociation(ParamsMixin):
         What an input unit that never won reads out (:func:`som.readouts.linked_outputs`).
     standardize : bool, default False
         Standard-score ``X`` and ``Y`` per dimension with the training data's
-        mean and SD (:mod:`som.scaling`), so that the winner search, the
-        Hebbian update and the activation all work on standard scores, as in
-        the authors' own SOM library. Whether the paper's runs did is not
-        known (it does not say); the default keeps metres and radians.
+        mean and SD (:mod:`som.scaling`): the winner search, the Hebbian update
+        and the activation then work on standard scores, as in the authors'
+        own SOM library. Whether the paper's runs did is not known.
     hebbian_rule : {"positive", "oja"}, default "positive"
-        ``"positive"``: ``L_ij += hebbian_rate * a_i * b_j`` (the paper).
-        ``"oja"``: ``L_ij += hebbian_rate * b_j * (a_i - b_j * L_ij)``, Oja's rule,
-        an option of the authors' library; its decay bounds every link by
-        ``max A / min A``. ``a``, ``b`` are the activations above.
+        ``"positive"``: ``L_ij += hebbian_rate a_i b_j`` (the paper). ``"oja"``:
+        ``L_ij += hebbian_rate b_j (a_i - b_j L_ij)``, Oja's rule (an option of
+        the authors' library), which bounds every link by ``max A / min A``.
 
     Attributes
     ----------

@@ -222,7 +222,7 @@ class SelfOrganizingMap(ParamsMixin):
         """Present every row of ``X`` once, in order, continuing the online schedule.
 
         An unfitted map is first initialized from ``X``. Iterations past
-        ``n_iterations`` use the end values. Always online, whatever ``training``.
+        ``n_iterations`` take the last iteration's values. Always online, whatever ``training``.
 
         Parameters
         ----------
