@@ -161,3 +161,14 @@ def test_the_defaults_are_the_paper_reading():
 def test_bad_options_raise_listing_the_valid_ones(changes, match):
     with pytest.raises(SomParameterError, match=match):
         TrainingConfig(**changes)
+
+
+def test_the_options_at_their_defaults_change_no_bit(pairs):
+    X, Y = pairs
+    cfg = TrainingConfig(n_iterations=1500)
+    explicit = TrainingConfig(n_iterations=1500, schedule="paper", schedule_time_constant=500.0,
+                              hebbian_rule="positive", activation="tanh", standardize=False)
+    a, b = pair(cfg, seed=5).fit(X, Y), pair(explicit, seed=5).fit(X, Y)
+    assert np.array_equal(a.input_map.weights_, b.input_map.weights_)
+    assert np.array_equal(a.output_map.weights_, b.output_map.weights_)
+    assert np.array_equal(a.raw_links_, b.raw_links_)
