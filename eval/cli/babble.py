@@ -94,7 +94,7 @@ def head_lines(dataset) -> list[str]:
 def format_summary(dataset, args: argparse.Namespace, elapsed_s: float) -> str:
     """The one-screen summary of a session."""
     s = dataset.summary()
-    lost = {k: v for k, v in s.status_counts.items() if k != "DETECTED"}
+    lost = {k: v for k, v in s.status_counts.items() if k not in ("DETECTED", "OUTLIER")}
     lines = [
         f"babbling session  body {dataset.body_name}, strategy {args.strategy}, "
         f"{args.minutes:g} min, seed {args.seed}",
