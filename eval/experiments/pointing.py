@@ -8,38 +8,52 @@ so are the object's tag and the detector's farthest depth
 (:func:`pointing_observation`: the scene is the Nao's, scaled). The robot's
 head tracks the object at the camera's 30 Hz through the same camera, noise
 and dropout model as the babbling marker (``babbling.Observer``; the
-object's tag faces the camera, so no viewing-angle gate); the experiment logs
-``PersonConfig.n_frames`` of those frames, evenly spaced (about 1,400, as the
-paper's t(1400)). On every logged frame the object is detected, the larger
-model (the paper's 15x15) sets the arm; the smaller model's (the paper's 5x5)
-and the body's IK's postures are computed on the same observation and logged.
-The Nao's closed-form IK tracks (its preferred posture is its previous
-answer); a numerical IK solves every frame in one batch from the body's rest
-posture (frame by frame it would take minutes). Between detections every
+object's tag faces the camera, so no viewing-angle gate).
+
+Frames are logged at ``PersonConfig.rate_hz`` until ``n_detected`` of them
+are detected (1,401 by default: the paper's t(1400) needs 1,401 pairs), at
+most ``max_frames`` (:class:`EvalInputError` when the cap is hit); with
+``PersonConfig.n_frames`` set, exactly that many are logged instead. Every
+random draw is prefix-stable (the trajectory row by row, the camera noise in
+blocks of :data:`NOISE_BLOCK` frames with their own seeds), so a run that
+stops earlier is the beginning of a longer one of the same seed.
+
+On every detected frame the larger model (the paper's 15x15) sets the arm;
+the smaller model's (the paper's 5x5) and the body's IK's postures are
+computed on the same observation and logged. The Nao's closed-form IK tracks
+(its preferred posture is its previous answer); a numerical IK solves every
+frame in one batch from the body's rest posture. Between detections every
 model holds its last posture. Each model is tagged by its map size's label
 (``"15x15"``) and the IK by :data:`~eval.experiments.metrics.IK_LABEL`.
+Both readings of the paper's "hand positions determined by the SOMs" are
+kept (:mod:`eval.experiments.pointing_result`): each map's input winner
+(``winner``) and the marker at the chosen posture (``posture``).
 
-Errors compare the reached marker with the observed object, as the paper
-did; ``reach_true_mm`` compares it with where the object really was.
+Errors compare the model's hand position with the observed object, as the
+paper did; ``error_true_mm`` compares the reached marker with where the
+object really was.
 """
 
 from __future__ import annotations
 
-import csv
-import io
+import dataclasses
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from babbling import BabblingConfig, ObservationConfig, Observer
+from babbling.observation import FrameStatus, ObservationNoise
 from babbling.person import PersonConfig, PersonTrajectory, person_trajectory
 from eval.errors import EvalInputError
 from eval.experiments.metrics import IK_LABEL, reach_errors
+from eval.experiments.pointing_result import (
+    LOST_STATUSES,
+    ModelTrack,
+    PointingResult,
+    WinnerTrack,
+)
 from eval.experiments.robots import has_closed_form_ik, ik_label, rest_posture
-from eval.experiments.stats import PairedTTest, Summary
 from eval.experiments.training import model_size
-from eval.io import write_text
 from nao_kin import solve_ik
 from nao_kin.bodies import get_body
 from nao_kin.bodies.registry import NAO
@@ -49,117 +63,85 @@ from nao_kin.ik.numerical import reach_bound_m
 
 #: Rate at which the head tracks the object (the camera's frame rate, babbling's), Hz.
 CAMERA_RATE_HZ = BabblingConfig().frame_rate_hz
+#: Camera frames per block of noise draws (each block its own child seed).
+NOISE_BLOCK = 4096
 
 
-@dataclass(frozen=True)
-class ModelTrack:
-    """One model's postures and errors over the experiment, shape (n, ...) per frame."""
+@dataclasses.dataclass(frozen=True)
+class LoggedFrames:
+    """The logged frames: the object's path and what the camera made of it, shape (n, ...).
 
-    q: np.ndarray
-    reached_m: np.ndarray
-    error_mm: np.ndarray
-    pointing_deg: np.ndarray
-    error_true_mm: np.ndarray
-
-
-@dataclass(frozen=True)
-class PointingResult:
-    """Every frame of the experiment.
-
-    Attributes
-    ----------
-    t_s : ndarray, shape (n,)
-    target_true_m : ndarray, shape (n, 3)
-        Where the object was (torso frame).
-    target_obs_m : ndarray, shape (n, 3)
-        Where the camera put it; NaN when not detected.
-    detected : ndarray of bool, shape (n,)
-    reachable : ndarray of bool, shape (n,)
-        Whether the body's IK reaches the observed (or, undetected, the
-        true) object position exactly.
-    tracks : dict of str -> ModelTrack
-        By tag, in column order: the larger map's label (it drives the arm),
-        the smaller map's, then :data:`IK_LABEL`.
-    maps : tuple of str
-        The two maps' tags, ``(larger, smaller)``.
-    robot : str
-        The body's registry name.
-    baseline_label : str
-        The IK's name (:func:`eval.experiments.robots.ik_label`).
+    ``status`` holds a :class:`~babbling.observation.FrameStatus` per frame;
+    ``p_obs_m`` is NaN where the object was not detected.
     """
 
-    t_s: np.ndarray
-    target_true_m: np.ndarray
-    target_obs_m: np.ndarray
-    detected: np.ndarray
-    reachable: np.ndarray
-    tracks: dict
-    maps: tuple[str, str]
-    robot: str = NAO
-    baseline_label: str = ""
+    trajectory: PersonTrajectory
+    p_obs_m: np.ndarray
+    status: np.ndarray
 
     @property
-    def n_frames(self) -> int:
-        """Frames simulated."""
-        return int(self.t_s.shape[0])
+    def detected(self) -> np.ndarray:
+        """Boolean mask of the detected frames, shape (n,)."""
+        return self.status == FrameStatus.DETECTED
 
-    def summary(self) -> dict:
-        """Mean and SD per model over detected frames (all, within reach, beyond), and the t-test.
 
-        The paired t-test (``scipy.stats.ttest_rel``) compares the smaller
-        map's errors (``a``) with the larger's (``b``) frame by frame, as the
-        paper's t(1400) compared 5x5 with 15x15. ``baseline`` names the IK's
-        tag, ``baseline_label`` the IK (``"analytic IK"``), ``robot`` the body.
-        """
-        d = self.detected
-        groups = {"all": d, "within_reach": d & self.reachable, "beyond_reach": d & ~self.reachable}
-        models = {}
-        for tag, tr in self.tracks.items():
-            models[tag] = {
-                g: {
-                    "error_mm": Summary.of(tr.error_mm[m]).to_dict(),
-                    "error_true_mm": Summary.of(tr.error_true_mm[m]).to_dict(),
-                    "pointing_deg": Summary.of(tr.pointing_deg[m]).to_dict(),
-                }
-                for g, m in groups.items()
-            }
-        large, small = self.maps
-        ttest = PairedTTest.of(self.tracks[small].error_mm[d], self.tracks[large].error_mm[d])
-        return {
-            "n_frames": self.n_frames,
-            "n_detected": int(d.sum()),
-            "n_within_reach": int((d & self.reachable).sum()),
-            "duration_s": float(self.t_s[-1] - self.t_s[0]) if self.n_frames else 0.0,
-            "models": models,
-            "baseline": IK_LABEL,
-            "ttest": {"a": small, "b": large, **ttest.to_dict()},
-            "robot": self.robot,
-            "baseline_label": self.baseline_label,
-        }
+def _noise(observer: Observer, seq: np.random.SeedSequence, n: int) -> ObservationNoise:
+    """The camera's draws for ``n`` frames, block by block (prefix-stable in ``n``)."""
+    blocks = [observer.draw_noise(NOISE_BLOCK, np.random.default_rng(np.random.SeedSequence(
+        seq.entropy, spawn_key=(*seq.spawn_key, b)))) for b in range(-(-n // NOISE_BLOCK))]
+    return ObservationNoise(**{f.name: np.concatenate([getattr(b, f.name) for b in blocks])[:n]
+                               for f in dataclasses.fields(ObservationNoise)})
 
-    def to_csv(self) -> str:
-        """Frames as CSV (the columns ``nao-pointing view --pointing`` reads)."""
-        cols = ["t_s", "target_x_m", "target_y_m", "target_z_m",
-                "obs_x_m", "obs_y_m", "obs_z_m", "detected", "reachable"]
-        for tag, track in self.tracks.items():
-            cols += [f"{tag}_q{k}" for k in range(track.q.shape[1])]
-            cols += [f"{tag}_hand_{a}_m" for a in "xyz"]
-            cols += [f"{tag}_error_mm", f"{tag}_pointing_deg"]
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow(cols)
-        for i in range(self.n_frames):
-            row = [self.t_s[i], *self.target_true_m[i], *self.target_obs_m[i],
-                   int(self.detected[i]), int(self.reachable[i])]
-            for tr in self.tracks.values():
-                row += [*tr.q[i], *tr.reached_m[i], tr.error_mm[i], tr.pointing_deg[i]]
-            w.writerow(["" if isinstance(v, float) and math.isnan(v) else f"{v:.9g}"
-                        for v in map(float, row)])
-        return buf.getvalue()
 
-    def write_csv(self, path) -> None:
-        """Write :meth:`to_csv` atomically."""
-        write_text(path, self.to_csv())
+def _observe(body: Body, cfg: PersonConfig, observer: Observer, seqs: tuple,
+             n_log: int) -> LoggedFrames:
+    """The first ``n_log`` logged frames: the camera watches every frame, every k-th is logged."""
+    idx = np.round(np.arange(n_log) * (observer.frame_rate_hz / cfg.rate_hz)).astype(np.int64)
+    n_dense = int(idx[-1]) + 1
+    dense = person_trajectory(cfg, np.random.default_rng(seqs[0]), body,
+                              t_s=np.arange(n_dense) / observer.frame_rate_hz)
+    obs = observer.observe(dense.p_torso_m, None, noise=_noise(observer, seqs[1], n_dense))
+    traj = PersonTrajectory(dense.t_s[idx], dense.p_torso_m[idx], dense.speed_m_s[idx])
+    return LoggedFrames(traj, obs.p_est_torso_m[idx], obs.status[idx])
+
+
+def log_frames(body: Body, cfg: PersonConfig, observer: Observer, seed: int) -> LoggedFrames:
+    """Log frames until ``cfg.n_detected`` are detected (or exactly ``cfg.n_frames``).
+
+    The run ends on its ``n_detected``-th detection. The camera is simulated
+    over a guess of the frames needed, doubled until enough are detected;
+    the draws being prefix-stable, the guess does not change the frames.
+
+    Raises
+    ------
+    EvalInputError
+        When ``cfg.max_frames`` frames hold fewer than ``cfg.n_detected``
+        detections (the message counts the lost frames by cause), or when the
+        observer's frame rate is below the logging rate.
+    """
+    if cfg.rate_hz > observer.frame_rate_hz:
+        raise EvalInputError(f"the logging rate ({cfg.rate_hz:g} Hz) exceeds the camera's "
+                             f"({observer.frame_rate_hz:g} Hz): lower it")
+    seqs = tuple(np.random.SeedSequence(seed).spawn(2))
+    if cfg.fixed_length:
+        return _observe(body, cfg, observer, seqs, cfg.n_frames)
+    n_log = min(cfg.max_frames, max(64, math.ceil(1.25 * cfg.n_detected)))
+    while True:
+        frames = _observe(body, cfg, observer, seqs, n_log)
+        count = np.cumsum(frames.detected)
+        if count[-1] >= cfg.n_detected:
+            stop = int(np.searchsorted(count, cfg.n_detected)) + 1
+            return LoggedFrames(PersonTrajectory(*(a[:stop] for a in dataclasses.astuple(
+                frames.trajectory))), frames.p_obs_m[:stop], frames.status[:stop])
+        if n_log == cfg.max_frames:
+            lost = ", ".join(f"{s.name.lower()} {int((frames.status == s).sum())}"
+                             for s in LOST_STATUSES)
+            raise EvalInputError(
+                f"the object was detected on only {int(count[-1])} of the {n_log} frames "
+                f"allowed (max_frames), short of n_detected={cfg.n_detected}; lost: {lost}. "
+                "Raise max_frames, lower n_detected, or move the person's object within "
+                "the camera's view and depth range")
+        n_log = min(cfg.max_frames, 2 * n_log)
 
 
 def _hold(q: np.ndarray, detected: np.ndarray, start: np.ndarray) -> np.ndarray:
@@ -267,12 +249,19 @@ def run_pointing(
         beside it (the paper's 5x5); tagged by their maps' sizes, which must differ.
     person : babbling.person.PersonConfig, optional
         The object's motion at the Nao's scale (scaled to ``body`` by
-        :func:`person_for`).
+        :func:`person_for`) and how many frames to log (``n_detected``, or a
+        fixed ``n_frames``).
     seed : int
         Seeds the trajectory and the camera noise (two child streams).
     observer : babbling.Observer, optional
         Camera and head; by default the babbling defaults on ``body``
-        (:func:`pointing_observation`) at the experiment's frame rate.
+        (:func:`pointing_observation`) at the camera's frame rate.
+
+    Raises
+    ------
+    EvalInputError
+        Models of the same size, or too few detections within ``max_frames``
+        (:func:`log_frames`).
     """
     body = as_body(body)
     frame = body.marker_frame
@@ -280,23 +269,22 @@ def run_pointing(
     if maps[0] == maps[1]:
         raise EvalInputError(f"the two models must differ in map size; both are {maps[0]}")
     cfg = person_for(body, person)
-    traj_rng, obs_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
-    n_dense = max(cfg.n_frames, int(round(cfg.duration_s * CAMERA_RATE_HZ)))
-    dense = person_trajectory(cfg.replace(n_frames=n_dense), traj_rng, body=body)
-    obs_model = observer or Observer(pointing_observation(body),
-                                     frame_rate_hz=n_dense / cfg.duration_s, body=body)
-    obs = obs_model.observe(dense.p_torso_m, None, rng=obs_rng)
-    logged = np.round(np.linspace(0, n_dense - 1, cfg.n_frames)).astype(np.int64)
-    traj = PersonTrajectory(dense.t_s[logged], dense.p_torso_m[logged], dense.speed_m_s[logged])
-    detected = obs.detected[logged]
-    p_obs = obs.p_est_torso_m[logged]
+    obs_model = observer or Observer(pointing_observation(body), frame_rate_hz=CAMERA_RATE_HZ,
+                                     body=body)
+    log = log_frames(body, cfg, obs_model, seed)
+    traj, detected, p_obs = log.trajectory, log.detected, log.p_obs_m
     # what each model is given: the observation, or, between detections, nothing new
     target_for = np.where(detected[:, None], p_obs, traj.p_torso_m)
     seen = target_for[detected]
     q_ik_seen, reachable = _ik_postures(body, target_for, traj.p_torso_m, detected, frame)
     postures = {IK_LABEL: q_ik_seen}
+    winners = {}
     for tag, model in zip(maps, (large, small), strict=True):
         postures[tag] = model.predict(seen) if len(seen) else np.empty((0, body.n_arm))
+        w = np.empty((len(detected), 3))
+        w[detected] = model.input_weights_[model.input_winner(seen)] if len(seen) else 0.0
+        w = _hold(w, detected, np.full(3, np.nan))
+        winners[tag] = WinnerTrack(w, 1000.0 * np.linalg.norm(w - p_obs, axis=-1))
     tracks = {}
     for tag in (*maps, IK_LABEL):
         q = np.empty((len(detected), body.n_arm))
@@ -307,5 +295,8 @@ def run_pointing(
         err_true = 1000.0 * np.linalg.norm(reached_m - traj.p_torso_m, axis=-1)
         angle = np.where(detected, angle, np.nan)
         tracks[tag] = ModelTrack(q, reached_m, err, angle, err_true)
+    distance = np.linalg.norm(traj.p_torso_m - body.shoulder_position, axis=-1)
     return PointingResult(traj.t_s, traj.p_torso_m, p_obs, detected, reachable, tracks, maps,
-                          body.name, ik_label(body))
+                          body.name, ik_label(body), status=log.status, winners=winners,
+                          distance_m=distance, speed_m_s=traj.speed_m_s,
+                          arm_reach_m=arm_reach_m(body), person=cfg)
