@@ -168,8 +168,8 @@ class PointingResult:
         ``n_lost``); ``stop`` is the logging rule; ``within_reach_share`` the
         share of detected frames the IK reaches; ``distance_m`` the object's
         distance from the shoulder over the logged frames, beside the arm's
-        reach; ``paper`` the paper's figures (None on a body other than the
-        Nao).
+        reach; ``person`` the person's config as run (scaled to the body);
+        ``paper`` the paper's figures (None on a body other than the Nao).
         """
         d = self.detected
         groups = self._groups()
@@ -205,6 +205,7 @@ class PointingResult:
                           Summary.of(self.speed_m_s).to_dict()),
             "ttest_reading": TTEST_READING,
             "readings": readings,
+            "person": None if self.person is None else self.person.to_dict(),
             "paper": paper_figures(self.robot, self.maps),
         }
 
