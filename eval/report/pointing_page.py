@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from eval.report.figures import BASELINE_COLOR, MAP_COLORS, pyplot, save_figure
-from eval.report.names import no_paper_figures, possessive
+from eval.report.names import is_paper_robot, no_paper_figures, possessive
 
 #: A t-test at or below this p counts as showing a difference.
 ALPHA = 0.05
@@ -149,7 +149,10 @@ def readings_paragraph(summary: dict, figures: dict) -> str:
         text += (f" The `{near}` reading's t is the nearer to the paper's {paper['t']} "
                  f"(a comparison of two numbers, not a test).")
     elif paper is None:
-        text += f" ({no_paper_figures(summary['robot'])}.)"
+        robot = summary["robot"]
+        text += (f" (The paper ran other map sizes than {readings['posture']['ttest']['a']} and "
+                 f"{readings['posture']['ttest']['b']}.)" if is_paper_robot(robot) else
+                 f" ({no_paper_figures(robot)[:1].upper()}{no_paper_figures(robot)[1:]}.)")
     if "readings" in figures:
         text += f"\n\n![errors of both readings]({figures['readings']})"
     return text
