@@ -74,6 +74,7 @@ class PointingResult:
     Attributes
     ----------
     t_s : ndarray, shape (n,)
+        Time of each logged frame from the start, s.
     target_true_m : ndarray, shape (n, 3)
         Where the object was (torso frame).
     target_obs_m : ndarray, shape (n, 3)
