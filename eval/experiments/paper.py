@@ -10,8 +10,13 @@ Sizes not listed here are "not in the paper".
 
 from __future__ import annotations
 
+import inspect
+
+import numpy as np
+
+from babbling import BabblingConfig
 from babbling.strategies import RandomTargets
-from som import MapSize
+from som import PAPER_TRAINING, HebbianAssociation, MapSize, TrainingConfig
 
 #: Babbling for training and for the test, minutes (the paper: about 40 and 30).
 TRAIN_MINUTES = 40.0
@@ -46,5 +51,60 @@ POINTING: dict[MapSize, tuple[float, float]] = {
 POINTING_TTEST = {"t": 76.47, "df": 1400}
 
 
+
+def _deg(values) -> str:
+    return ", ".join(f"{np.degrees(lo):.0f} to {np.degrees(hi):.0f}" for lo, hi in values)
+
+
+def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> list[dict]:
+    """The settings the paper leaves unstated, with our defaults, read from the configs.
+
+    Each is a dict: ``parameter`` (what it is), ``value`` (ours, as text with
+    its unit) and ``source`` (where the default is written). ``nao-pointing
+    sensitivity`` (docs/sensitivity.md) measures how they move Table 1.
+
+    Parameters
+    ----------
+    body : nao_kin.body.Body
+        Whose babbling ranges are listed.
+    training : som.TrainingConfig
+    person : babbling.person.PersonConfig, optional
+        The pointing experiment's object motion (default: its defaults).
+    """
+    from babbling.person import PersonConfig
+
+    strategy = RandomTargets()
+    obs = BabblingConfig().observation
+    person = PersonConfig() if person is None else person
+    accel = strategy.max_accel_rad_s2
+    standardize = inspect.signature(HebbianAssociation).parameters["standardize"].default
+    return [
+        {"parameter": "babbling joint speed limit", "value": f"{strategy.max_speed_rad_s} rad/s",
+         "source": "babbling.strategies.RandomTargets.max_speed_rad_s"},
+        {"parameter": "babbling joint acceleration limit",
+         "value": "none" if accel is None else f"{accel} rad/s²",
+         "source": "babbling.strategies.RandomTargets.max_accel_rad_s2"},
+        {"parameter": "babbling joint ranges",
+         "value": f"{_deg(body.babbling_ranges_rad)} deg ({', '.join(body.arm_joints)})",
+         "source": f"the {body.name} spec's babbling_ranges_rad"},
+        {"parameter": "SOM end learning rate", "value": f"{training.learning_rate_end:g}",
+         "source": "som.PAPER_TRAINING.learning_rate_end"},
+        {"parameter": "SOM end sigma", "value": f"{training.sigma_end:g}",
+         "source": "som.PAPER_TRAINING.sigma_end"},
+        {"parameter": "annealing start (share of the iterations)",
+         "value": f"{training.anneal_start:g}", "source": "som.PAPER_TRAINING.anneal_start"},
+        {"parameter": "input standardisation before the winner search",
+         "value": "on" if standardize else "off",
+         "source": f"som.HebbianAssociation(standardize={standardize})"},
+        {"parameter": "marker corner noise", "value": f"{obs.corner_noise_px:g} px",
+         "source": "babbling.ObservationConfig.corner_noise_px"},
+        {"parameter": "detection dropout (base rate per frame)", "value": f"{obs.dropout_base:g}",
+         "source": "babbling.ObservationConfig.dropout_base"},
+        {"parameter": "the object's distance from the shoulder (pointing experiment)",
+         "value": f"{person.radius_m[0]:g}-{person.radius_m[1]:g} m",
+         "source": "babbling.person.PersonConfig.radius_m"},
+    ]
+
+
 __all__ = ["FRACTIONS", "MAP_SIZES", "POINTING", "POINTING_TTEST", "SHORT_TEST_MINUTES",
-           "STRATEGY", "TABLE1", "TEST_MINUTES", "TRAIN_MINUTES"]
+           "STRATEGY", "TABLE1", "TEST_MINUTES", "TRAIN_MINUTES", "unstated"]

@@ -1,9 +1,15 @@
-"""``nao-pointing reproduce``: the paper's results rebuilt from nothing, with the IK beside them.
+"""``nao-pointing reproduce``: the paper's results rebuilt from nothing, over seeds, claims tested.
 
-Two babbling sessions (training and test, independent seeds), a model per
-map size and share of the training session, Table 1, the pointing
-experiment, figures and a report page, all from one seed, on one body of the
-registry (``robot``, the Nao by default). The defaults are the paper's
+For each seed (ten by default, :data:`DEFAULT_SEEDS`): two babbling sessions
+(training and test, independent child seeds), a model per map size and
+share of the training session, the random control, Table 1 and the
+pointing experiment (:func:`eval.experiments.seed_run.run_seed`), on one
+body of the registry (``robot``, the Nao by default). Seeds run in parallel
+over the cores (joblib's loky processes), and the results are those of a
+sequential run. Then Table 1 over seeds
+(:mod:`eval.experiments.over_seeds`), the paper's claims tested over seeds
+(:mod:`eval.experiments.claims`), figures and a report page whose prose is
+built from the claims' verdicts. The defaults are the paper's
 (:mod:`eval.experiments.paper`): 40 and 30 minutes, six models (5x5 and
 15x15 on the first 1%, 10% and 100%). On another body the protocol is the
 same; its IK is the baseline, the person's distances scale with its arm
@@ -14,6 +20,7 @@ Nao's, are not compared.
 from __future__ import annotations
 
 import importlib.metadata
+import os
 import platform
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -21,25 +28,20 @@ from pathlib import Path
 import numpy as np
 
 import eval.experiments.paper as paper
-from babbling import babble
 from babbling.person import PersonConfig
 from eval.errors import EvalInputError
-from eval.experiments.pointing import (
-    arm_reach_m,
-    person_for,
-    person_scale,
-    pointing_observation,
-    run_pointing,
-)
+from eval.experiments.claims import RULES, counts, pointing_claims, table1_claims
+from eval.experiments.over_seeds import aggregate, cells_csv, seeds_csv
+from eval.experiments.pointing import arm_reach_m, person_for, person_scale, pointing_observation
 from eval.experiments.robots import NAO, ik_label, robot_name
-from eval.experiments.table1 import reach_by_model, run_table1
-from eval.experiments.table1 import write as write_table1
-from eval.experiments.training import child_seeds, map_sizes, size_labels
+from eval.experiments.seed_run import DEFAULT_SEEDS, parse_seeds, run_seed, seeds_text
+from eval.experiments.table1 import FIRST, row_label
+from eval.experiments.training import map_sizes, size_labels
 from eval.io import write_json, write_text
 from eval.progress import Progress
 from eval.report import figures
 from eval.report.page import render
-from eval.report.tables import table1_markdown
+from eval.report.tables import claims_markdown, table1_markdown
 from nao_kin.bodies import get_body
 from nao_kin.files import package_version
 from som import PAPER_TRAINING, MapSize, TrainingConfig
@@ -51,9 +53,12 @@ class ReproduceConfig:
 
     Attributes
     ----------
-    seed : int
-        The one seed everything derives from (child seeds by numpy's
-        SeedSequence: training session, test session, models, experiment).
+    seeds : tuple of int
+        The seeds (default 0 to 9); any spelling of :func:`parse_seeds` is
+        accepted and stored sorted. Each seed's child seeds (numpy's
+        SeedSequence: training session, test session, models, pointing
+        experiment, random control) are derived as
+        :func:`eval.experiments.seed_run.run_seed` says.
     robot : str
         The body (a name of :func:`nao_kin.bodies.available_bodies`; default
         the Nao, the paper's robot).
@@ -76,7 +81,7 @@ class ReproduceConfig:
         :func:`~eval.experiments.pointing.person_for`.
     """
 
-    seed: int = 0
+    seeds: tuple[int, ...] = DEFAULT_SEEDS
     robot: str = NAO
     train_minutes: float = paper.TRAIN_MINUTES
     test_minutes: float = paper.TEST_MINUTES
@@ -86,8 +91,7 @@ class ReproduceConfig:
     person: PersonConfig = field(default_factory=PersonConfig)
 
     def __post_init__(self) -> None:
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise EvalInputError(f"seed must be an integer >= 0, got {self.seed!r}")
+        object.__setattr__(self, "seeds", parse_seeds(self.seeds))
         robot_name(self.robot)
         for name in ("train_minutes", "test_minutes"):
             v = getattr(self, name)
@@ -116,7 +120,7 @@ class ReproduceConfig:
         they are in summary.json.
         """
         default = ReproduceConfig()
-        flags = [f"--seed {self.seed}"]
+        flags = [f"--seeds {seeds_text(self.seeds)}"]
         if self.robot != default.robot:
             flags.append(f"--robot {self.robot}")
         for flag, name in (("--map", "maps"), ("--train-minutes", "train_minutes"),
@@ -132,6 +136,7 @@ class ReproduceConfig:
         """Plain dict (for summary.json); map sizes as labels."""
         d = asdict(self)
         d["maps"] = [m.label for m in self.maps]
+        d["seeds"] = list(self.seeds)
         d["person"] = self.person.to_dict()
         return d
 
@@ -149,77 +154,168 @@ def versions() -> dict[str, str]:
 
 @dataclass(frozen=True)
 class ReproduceResult:
-    """What a run produced: Table 1 rows, the pointing result and summary, the summary.json dict."""
+    """What a run produced.
+
+    Attributes
+    ----------
+    table1 : list of eval.experiments.over_seeds.Table1Cell
+        Table 1 over seeds.
+    seeds : list of eval.experiments.seed_run.SeedResult
+        Every seed's results, in seed order.
+    claims : list of eval.experiments.claims.Claim
+    summary : dict
+        summary.json's content.
+    out_dir : Path
+    """
 
     table1: list
-    pointing: object
+    seeds: list
+    claims: list
     summary: dict
     out_dir: Path
 
+    @property
+    def pointing(self):
+        """The first seed's pointing experiment (the one ``pointing.csv`` holds)."""
+        return self.seeds[0].pointing
+
+
+def resolve_jobs(jobs: int | None, n_tasks: int) -> int:
+    """Worker processes for ``n_tasks`` seeds: ``jobs`` (None: every core), at most ``n_tasks``.
+
+    Raises
+    ------
+    EvalInputError
+        If ``jobs`` is not an integer >= 1 (or None).
+    """
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1:
+        raise EvalInputError(f"jobs must be an integer >= 1 (worker processes), got {jobs!r}")
+    return max(1, min(int(jobs), n_tasks))
+
+
+def run_seeds(cfg: ReproduceConfig, *, jobs: int | None = None, on_seed=None) -> list:
+    """Every seed of ``cfg`` run (:func:`run_seed`), in seed order, over ``jobs`` processes.
+
+    joblib's loky processes, each resolving the body by its name; with one
+    job everything runs in this process. Each seed's results depend on its
+    seed only, so any ``jobs`` gives the same results. The first seed keeps
+    its models and training positions (for the figures). ``on_seed`` is
+    called with each seed as its results arrive (progress).
+    """
+    from joblib import Parallel, delayed
+
+    n_jobs = resolve_jobs(jobs, len(cfg.seeds))
+    first = cfg.seeds[0]
+    tasks = (delayed(run_seed)(cfg, seed, seed == first) for seed in cfg.seeds)
+    out = []
+    for result in Parallel(n_jobs=n_jobs, backend="loky", return_as="generator")(tasks):
+        out.append(result)
+        if on_seed is not None:
+            on_seed(result.seed)
+    return out
+
+
+def claims_of(cfg: ReproduceConfig, cells: list, results: list) -> list:
+    """The paper's claims tested over the seeds: Table 1's, then the pointing experiment's."""
+    means = {(c.map, c.fraction): {m: v for m, v in c.per_seed.items() if v is not None}
+             for c in cells if c.sample == FIRST}
+    labels = [m.label for m in cfg.maps]
+    claims = table1_claims(means, labels, list(cfg.fractions))
+    large, small = results[0].pointing.maps
+    point = {tag: {m: np.array([r.pointing_means[tag][m] for r in results])
+                   for m in results[0].pointing_means[tag]} for tag in (small, large)}
+    return claims + pointing_claims(point, small, large)
+
+
+def _figures(cfg: ReproduceConfig, body, results: list, cells: list, out: Path
+             ) -> dict[str, str]:
+    """Draw the figures: the first seed's lattices and trajectory; Table 1 over seeds."""
+    first = results[0]
+    full = max(cfg.fractions)
+    figs = {**{f"lattice_{m.label}": f"fig_lattice_{m.label}.png" for m in cfg.maps},
+            "trajectory": "fig_pointing_trajectory.png", "errors": "fig_errors.png",
+            "table1": "fig_table1_seeds.png"}
+    for m in cfg.maps:
+        figures.lattice_figure(first.models[(m, full)], first.train_X,
+                               out / figs[f"lattice_{m.label}"],
+                               f"{m.label} input map over {body.name}'s training marker "
+                               f"positions (seed {first.seed})")
+    figures.trajectory_figure(first.pointing, out / figs["trajectory"])
+    pooled = {row_label(c): np.concatenate([r.rows[k].errors.reach_mm for r in results])
+              for k, c in enumerate(cells)}
+    figures.errors_figure(pooled, out / figs["errors"], len(results))
+    figures.table1_figure(cells, out / figs["table1"])
+    return figs
+
 
 def reproduce(
-    config: ReproduceConfig | None = None, out_dir: str | Path = "report", *, progress: bool = True
+    config: ReproduceConfig | None = None, out_dir: str | Path = "report", *,
+    progress: bool = True, jobs: int | None = None,
 ) -> ReproduceResult:
-    """Run everything and write the report into ``out_dir`` (created if missing).
+    """Run every seed and write the report into ``out_dir`` (created if missing).
 
-    Files: ``table1.csv``, ``table1.md``, ``pointing.csv``, ``summary.json``,
-    ``fig_lattice_<map>.png``, ``fig_pointing_trajectory.png``,
-    ``fig_errors.png`` and ``README.md``; each written atomically.
+    Files: ``table1.csv`` (over seeds), ``table1_seeds.csv`` (every seed's
+    rows), ``table1.md``, ``pointing.csv`` (the first seed's frames),
+    ``summary.json`` (with the ``claims``), ``fig_lattice_<map>.png``,
+    ``fig_pointing_trajectory.png``, ``fig_errors.png``,
+    ``fig_table1_seeds.png`` and ``README.md``; each written atomically.
+    ``jobs``: worker processes (None: every core; see :func:`run_seeds`).
+    Progress: one bar over the seeds, on stderr.
     """
     cfg = ReproduceConfig() if config is None else config
+    n_jobs = resolve_jobs(jobs, len(cfg.seeds))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    s_train, s_test, s_models, s_point = child_seeds(cfg.seed, 4)
     body = get_body(cfg.robot)
-    n_models = len(cfg.maps) * len(cfg.fractions)
-    bar = Progress(n_models + 5, "reproduce", enabled=progress)
+    bar = Progress(len(cfg.seeds) + 1, f"reproduce, {len(cfg.seeds)} seed(s)", enabled=progress)
     with bar:
-        train = babble(cfg.train_minutes, seed=s_train, body=body)
-        test = babble(cfg.test_minutes, seed=s_test, body=body)
-        bar.update(2)
-        rows, models = run_table1(body, train, test, maps=cfg.maps, fractions=cfg.fractions,
-                                  seed=s_models, training=cfg.training,
-                                  on_step=lambda _: bar.update())
-        full = max(cfg.fractions)
-        pointing = run_pointing(body, models[(cfg.maps[-1], full)], models[(cfg.maps[0], full)],
-                                person=cfg.person, seed=s_point)
-        bar.update()
-        figs = {**{f"lattice_{m.label}": f"fig_lattice_{m.label}.png" for m in cfg.maps},
-                "trajectory": "fig_pointing_trajectory.png", "errors": "fig_errors.png"}
-        for m in cfg.maps:
-            figures.lattice_figure(models[(m, full)], train.X, out / figs[f"lattice_{m.label}"],
-                                   f"{m.label} input map over {body.name}'s training marker "
-                                   "positions")
-        figures.trajectory_figure(pointing, out / figs["trajectory"])
-        figures.errors_figure(reach_by_model(rows), out / figs["errors"])
-        bar.update()
-        point_summary = pointing.summary()
+        results = run_seeds(cfg, jobs=n_jobs, on_seed=lambda _: bar.update())
+        per_seed = [r.rows for r in results]
+        cells = aggregate(per_seed)
+        claims = claims_of(cfg, cells, results)
+        first = results[0]
+        figs = _figures(cfg, body, results, cells, out)
+        point_summary = {"seed": first.seed, **first.pointing.summary()}
         meta = {
-            "seed": cfg.seed,
-            "child_seeds": {"train": s_train, "test": s_test, "models": s_models,
-                            "pointing": s_point},
+            "seeds": list(cfg.seeds),
+            "child_seeds": {str(r.seed): r.child_seeds for r in results},
             "config": cfg.to_dict(),
             "versions": versions(),
-            "train": {"minutes": cfg.train_minutes, "n_frames": train.n_frames,
-                      "n_detections": train.n_detections,
-                      "detection_rate": train.detection_rate},
-            "test": {"minutes": cfg.test_minutes, "n_frames": test.n_frames,
-                     "n_detections": test.n_detections, "detection_rate": test.detection_rate},
+            "sessions": {str(r.seed): r.sessions for r in results},
             "body": body_summary(body, cfg),
+            "unstated": paper.unstated(body, cfg.training, cfg.person),
+            "rules": asdict(RULES),
         }
         summary = {
             **meta,
-            "table1": [r.to_record() for r in rows],
+            "claims": [c.to_dict() for c in claims],
+            "claim_counts": counts(claims),
+            "table1": [c.to_json() for c in cells],
+            "table1_seeds": [{"seed": r.seed, **row.to_record()}
+                             for r in results for row in r.rows],
             "pointing": point_summary,
+            "pointing_seeds": [_pointing_brief(r) for r in results],
             "figures": figs,
         }
-        write_table1(rows, out)
-        pointing.write_csv(out / "pointing.csv")
+        write_text(out / "table1.csv", cells_csv(cells))
+        write_text(out / "table1_seeds.csv", seeds_csv(list(cfg.seeds), per_seed))
+        write_text(out / "table1.md", table1_markdown(cells))
+        first.pointing.write_csv(out / "pointing.csv")
         write_json(out / "summary.json", summary)
-        write_text(out / "README.md", render(rows, point_summary, figs, meta,
+        write_text(out / "README.md", render(cells, claims, point_summary, figs, meta,
                                              paper_pointing(body.name), cfg.command()))
         bar.update()
-    return ReproduceResult(rows, pointing, summary, out)
+    return ReproduceResult(cells, results, claims, summary, out)
+
+
+def _pointing_brief(result) -> dict:
+    """A seed's pointing experiment in brief: frames, detections, its t-test, its means."""
+    s = result.pointing.summary()
+    return {"seed": result.seed, "n_frames": s["n_frames"], "n_detected": s["n_detected"],
+            "n_within_reach": s["n_within_reach"], "ttest": s["ttest"],
+            "means": result.pointing_means}
 
 
 def body_summary(body, cfg: ReproduceConfig) -> dict:
@@ -267,10 +363,14 @@ def pointing_text(summary: dict) -> str:
 
 
 def stdout_text(result: ReproduceResult) -> str:
-    """What ``nao-pointing reproduce`` prints: Table 1 and the pointing summary."""
+    """What ``nao-pointing reproduce`` prints: Table 1, the claims, the first seed's pointing."""
+    seeds = result.summary["seeds"]
     return (
-        f"Table 1, robot {result.summary['body']['robot']} (test session; mean ± SD)\n\n"
+        f"Table 1, robot {result.summary['body']['robot']}, {len(seeds)} seed(s) "
+        f"({seeds_text(tuple(seeds))}; test session)\n\n"
         + table1_markdown(result.table1) + "\n"
+        + claims_markdown(result.claims) + "\n"
+        + f"Seed {result.summary['pointing']['seed']}: "
         + pointing_text(result.summary["pointing"]) + "\n"
         + f"\nReport written to {result.out_dir}/README.md\n"
     )

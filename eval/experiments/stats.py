@@ -1,4 +1,10 @@
-"""Summary statistics reported by the experiments: mean, SD and n; the paired t-test."""
+"""Summary statistics reported by the experiments: mean, SD and n; means over seeds; the t-test.
+
+- :class:`Summary`: a sample's mean, SD and count (per-sample errors);
+- :class:`SeedMean`: the mean over seeds of per-seed values with its t
+  confidence interval (none with one seed: not applicable, never NaN);
+- :class:`PairedTTest`: the paired-samples t-test.
+"""
 
 from __future__ import annotations
 
@@ -39,6 +45,66 @@ class Summary:
 
     def __str__(self) -> str:
         return f"{self.mean:.2f} ± {self.sd:.2f} (n={self.n})"
+
+
+#: The confidence level of every interval the experiments report.
+CI_LEVEL = 0.95
+
+
+@dataclass(frozen=True)
+class SeedMean:
+    """The mean over seeds of per-seed values, with its t confidence interval.
+
+    Attributes
+    ----------
+    mean : float
+        The mean of the per-seed values (exactly rounded sums, as :class:`Summary`).
+    sd : float or None
+        Their SD over seeds (ddof = 1); None with one seed.
+    n : int
+        Seeds.
+    ci_low, ci_high : float or None
+        ``mean -/+ t(1 - (1 - level) / 2, n - 1) * sd / sqrt(n)``; None with
+        one seed (the interval is not applicable).
+    level : float
+        The confidence level (:data:`CI_LEVEL`).
+    """
+
+    mean: float
+    sd: float | None
+    n: int
+    ci_low: float | None
+    ci_high: float | None
+    level: float = CI_LEVEL
+
+    @classmethod
+    def of(cls, values, level: float = CI_LEVEL) -> SeedMean:
+        """The mean over seeds of ``values`` (one per seed, at least one, finite)."""
+        from scipy import stats
+
+        s = Summary.of(values)
+        if s.n == 0 or not math.isfinite(s.mean):
+            raise ValueError(f"SeedMean needs at least one finite value per seed, got {values!r}")
+        if s.n < 2:
+            return cls(s.mean, None, 1, None, None, level)
+        half = float(stats.t.ppf(0.5 + level / 2, s.n - 1)) * s.sd / math.sqrt(s.n)
+        return cls(s.mean, s.sd, s.n, s.mean - half, s.mean + half, level)
+
+    @property
+    def has_ci(self) -> bool:
+        """Whether the interval is defined (two seeds or more)."""
+        return self.ci_low is not None
+
+    @property
+    def ci_method(self) -> str:
+        """How the interval was made, or why there is none (for tables)."""
+        if not self.has_ci:
+            return "not applicable: 1 seed"
+        return f"t over {self.n} seeds"
+
+    def to_dict(self) -> dict:
+        """Plain dict (for JSON; None where not applicable)."""
+        return {**asdict(self), "ci_method": self.ci_method}
 
 
 @dataclass(frozen=True)

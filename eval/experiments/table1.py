@@ -8,6 +8,12 @@ its own. Each cell reports the metrics of :mod:`eval.experiments.metrics`
 exists only for the Nao (the paper's robot). The defaults are the paper's
 sizes and shares (5x5 and 15x15 on 1%, 10% and 100%,
 :mod:`eval.experiments.paper`).
+
+Beside the paper's first-X% rows, a *random* control (``sample``
+:data:`RANDOM`): each map trained on a random subsample of the whole
+training session, as large as its first share (the smallest fraction), so
+that the effect of time order is visible. Table 1 over seeds is
+:mod:`eval.experiments.over_seeds`.
 """
 
 from __future__ import annotations
@@ -29,8 +35,12 @@ from eval.report.tables import table1_markdown
 from nao_kin.ik import REACHED
 from som import PAPER_TRAINING, TrainingConfig
 
+#: How a row's training data were taken from the session: its first share in time order
+#: (the paper's), a random subsample of the same size (the control), none (the IK).
+FIRST, RANDOM, NONE = "first", "random", "none"
+SAMPLES = (FIRST, RANDOM, NONE)
 CSV_COLUMNS = (
-    ["map", "fraction", "n_train", "n_test"]
+    ["map", "sample", "fraction", "n_train", "n_test"]
     + [f"{m}_{s}" for m in METRICS for s in ("mean", "sd")]
     + ["paper_mm_mean", "paper_mm_sd"]
 )
@@ -40,15 +50,18 @@ CSV_COLUMNS = (
 class Table1Row:
     """One row of Table 1: a model (or the IK) and its test metrics.
 
-    ``fraction`` is the share of the training session used; the IK row
-    (``map`` :data:`~eval.experiments.metrics.IK_LABEL`) uses no training data
-    (``n_train`` 0) and is tested on the whole test session (``fraction``
-    1.0). Its ``quantization_mm`` is None: it has no map; ``baseline`` names
-    it (``"analytic IK"``) and ``reached`` says which targets it reached.
+    ``fraction`` is the share of the training session used, ``sample`` how
+    it was taken (:data:`FIRST`: its first share in time order, the
+    paper's; :data:`RANDOM`: a random subsample as large). The IK row
+    (``map`` :data:`~eval.experiments.metrics.IK_LABEL`, ``sample``
+    :data:`NONE`) uses no training data (``n_train`` 0, ``fraction`` None:
+    not applicable) and is tested on the whole test session. Its
+    ``quantization_mm`` is None: it has no map; ``baseline`` names it
+    (``"analytic IK"``) and ``reached`` says which targets it reached.
     """
 
     map: str
-    fraction: float
+    fraction: float | None
     n_train: int
     n_test: int
     metrics: dict[str, Summary | None]
@@ -56,6 +69,12 @@ class Table1Row:
     errors: Errors = field(repr=False, compare=False)
     baseline: str | None = None
     reached: np.ndarray | None = field(default=None, repr=False, compare=False)
+    sample: str = FIRST
+
+    @property
+    def key(self) -> tuple[str, str, float | None]:
+        """``(map, sample, fraction)``: the row's place in Table 1, the same in every seed."""
+        return (self.map, self.sample, self.fraction)
 
     @property
     def is_ik(self) -> bool:
@@ -68,8 +87,9 @@ class Table1Row:
         return self.baseline if self.is_ik and self.baseline else self.map
 
     def to_record(self) -> dict:
-        """The CSV row (NaN where a value is not defined)."""
-        rec: dict = {"map": self.map, "fraction": self.fraction,
+        """The CSV row (NaN where a value is not defined, the IK's fraction among them)."""
+        rec: dict = {"map": self.map, "sample": self.sample,
+                     "fraction": math.nan if self.fraction is None else self.fraction,
                      "n_train": self.n_train, "n_test": self.n_test}
         for name in METRICS:
             s = self.metrics[name]
@@ -89,6 +109,7 @@ def run_table1(
     seed: int = 0,
     training: TrainingConfig = PAPER_TRAINING,
     on_step=None,
+    control_seed: int | None = None,
 ) -> tuple[list[Table1Row], dict]:
     """Train every map size on every fraction, test all on ``test``, add the body's IK.
 
@@ -107,21 +128,31 @@ def run_table1(
         Default: the paper's (:data:`som.PAPER_TRAINING`).
     on_step : callable, optional
         Called with a short label after each model (progress).
+    control_seed : int, optional
+        With a seed, each map is also trained on a random subsample of the
+        whole of ``train`` as large as its first ``min(fractions)`` (the
+        random control, ``sample`` :data:`RANDOM`); the seed draws the
+        subsample (one for all maps) and the control models' seeds. The
+        other rows do not depend on it.
 
     Returns
     -------
     rows : list of Table1Row
-        Maps by size then fraction, then the IK row (the paper's figures only
-        on the Nao, :data:`~nao_kin.bodies.registry.NAO`).
+        Maps by size then fraction, each map's random control right after
+        its first share, then the IK row (the paper's figures only on the
+        Nao, :data:`~nao_kin.bodies.registry.NAO`).
     models : dict
         ``(som.MapSize, fraction) -> fitted HebbianAssociation``.
     """
     X_test = test.X
     frame = body.marker_frame
     figures = paper.TABLE1 if body.name == NAO else {}
-    seeds = iter(child_seeds(seed, len(maps) * len(fractions)))
+    sizes = [map_size(m) for m in maps]
+    seeds = iter(child_seeds(seed, len(sizes) * len(fractions)))
+    control = None if control_seed is None else _control_sample(train, min(fractions),
+                                                                control_seed, len(sizes))
     rows, models = [], {}
-    for size in (map_size(m) for m in maps):
+    for k, size in enumerate(sizes):
         for fraction in fractions:
             part = train.first_fraction(fraction)
             model = train_pair(part.X, part.Y, size, seed=next(seeds), training=training)
@@ -131,13 +162,34 @@ def run_table1(
                                   errors.summaries(), figures.get((size, fraction)), errors))
             if on_step is not None:
                 on_step(f"{size.label} on {fraction:.0%}")
+            if control is not None and fraction == min(fractions):
+                idx, model_seeds = control
+                model = train_pair(train.X[idx], train.Y[idx], size, seed=model_seeds[k],
+                                   training=training)
+                errors = model_errors(body, model, X_test, frame=frame)
+                rows.append(Table1Row(size.label, fraction, len(idx), len(X_test),
+                                      errors.summaries(), None, errors, sample=RANDOM))
     errors, status = ik_errors(body, X_test, frame=frame)
     label = ik_label(body)
-    rows.append(Table1Row(IK_LABEL, 1.0, 0, len(X_test), errors.summaries(), None, errors,
-                          label, status == REACHED))
+    rows.append(Table1Row(IK_LABEL, None, 0, len(X_test), errors.summaries(), None, errors,
+                          label, status == REACHED, sample=NONE))
     if on_step is not None:
         on_step(label)
     return rows, models
+
+
+def _control_sample(train, fraction: float, seed: int, n_maps: int
+                    ) -> tuple[np.ndarray, list[int]]:
+    """The random control's detections (sorted indices into ``train.X``) and its model seeds.
+
+    As many detections as ``train.first_fraction(fraction)`` holds, drawn
+    without replacement from the whole session by the first child seed of
+    ``seed``; the other ``n_maps`` child seeds seed the control models.
+    """
+    first, *model_seeds = child_seeds(seed, 1 + n_maps)
+    n = train.first_fraction(fraction).n_detections
+    idx = np.sort(np.random.default_rng(first).choice(train.n_detections, n, replace=False))
+    return idx, model_seeds
 
 
 def to_csv(rows: list[Table1Row]) -> str:
@@ -159,9 +211,13 @@ def write(rows: list[Table1Row], out_dir) -> None:
     write_text(out_dir / "table1.md", table1_markdown(rows))
 
 
+def row_label(row: Table1Row) -> str:
+    """How figures name a row: ``"15x15 100%"``, ``"5x5 random 1%"``, or the IK's name."""
+    if row.is_ik:
+        return row.name
+    return f"{row.map} {'random ' if row.sample == RANDOM else ''}{row.fraction:.0%}"
+
+
 def reach_by_model(rows: list[Table1Row]) -> dict[str, np.ndarray]:
-    """Per-target reach errors of every row, keyed ``"15x15 100%"`` etc. (for the figures)."""
-    return {
-        (r.name if r.is_ik else f"{r.map} {r.fraction:.0%}"): r.errors.reach_mm
-        for r in rows
-    }
+    """Per-target reach errors of every row, keyed by :func:`row_label` (for the figures)."""
+    return {row_label(r): r.errors.reach_mm for r in rows}

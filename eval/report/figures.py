@@ -100,17 +100,70 @@ def trajectory_figure(result, path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def errors_figure(errors: dict[str, np.ndarray], path: Path) -> Path:
-    """Reach-error distributions of every model and training fraction (box plots, mm)."""
+def errors_figure(errors: dict[str, np.ndarray], path: Path, n_seeds: int = 1) -> Path:
+    """Reach-error distributions of every model and training data (box plots, mm).
+
+    ``errors`` maps a row's label to its per-target reach errors, pooled
+    over ``n_seeds`` seeds.
+    """
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+    fig, ax = plt.subplots(figsize=(10, 4.5))
     names = list(errors)
     ax.boxplot([errors[n] for n in names], showfliers=False)
-    ax.set_xticks(range(1, len(names) + 1), names, rotation=20)
+    ax.set_xticks(range(1, len(names) + 1), names, rotation=25)
     means = [float(np.mean(errors[n])) for n in names]
     ax.plot(range(1, len(names) + 1), means, "D", color="tab:red", label="mean")
     ax.set_ylabel("reach error (mm), marker at the predicted posture vs target")
-    ax.set_title("Table 1 test session: reach error per model and training data")
+    ax.set_title(f"Table 1 test sessions, {n_seeds} seed(s) pooled: reach error per model "
+                 "and training data")
     ax.legend()
     ax.grid(axis="y", alpha=0.3)
+    return save_figure(fig, path)
+
+
+def table1_figure(cells: list, path: Path) -> Path:
+    """Table 1 over seeds: each map's mean over seeds with its 95% CI against the share of data.
+
+    One panel per metric (quantization, reach, pointing); the first shares
+    as lines, the random control as an open marker, the paper's means
+    (quantization, the Nao only) as crosses.
+
+    Parameters
+    ----------
+    cells : list of eval.experiments.over_seeds.Table1Cell
+    path : Path
+    """
+    plt = pyplot()
+    metrics = (("quantization_mm", "quantization error (mm)"), ("reach_mm", "reach error (mm)"),
+               ("pointing_deg", "pointing angle (deg)"))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
+    maps = list(dict.fromkeys(c.map for c in cells if not c.is_ik))
+    n = cells[0].n_seeds
+    for ax, (metric, label) in zip(axes, metrics, strict=True):
+        for k, label_map in enumerate(reversed(maps)):
+            color = MAP_COLORS[k % len(MAP_COLORS)]
+            for sample, style in (("first", "o-"), ("random", "s")):
+                mine = [c for c in cells if c.map == label_map and c.sample == sample]
+                if not mine:
+                    continue
+                x = [100 * c.fraction for c in mine]
+                y = [c.seed_means[metric].mean for c in mine]
+                err = [[0.0, 0.0] if not c.seed_means[metric].has_ci else
+                       [c.seed_means[metric].mean - c.seed_means[metric].ci_low,
+                        c.seed_means[metric].ci_high - c.seed_means[metric].mean]
+                       for c in mine]
+                ax.errorbar(x, y, yerr=np.array(err).T, fmt=style, color=color, capsize=3,
+                            mfc="none" if sample == "random" else color,
+                            label=f"{label_map} {sample}")
+            paper = [c for c in cells if c.map == label_map and c.paper is not None]
+            if metric == "quantization_mm" and paper:
+                ax.plot([100 * c.fraction for c in paper], [c.paper[0] for c in paper], "x",
+                        color=color, ms=9, label=f"{label_map} paper")
+        ax.set_xscale("log")
+        ax.set_xlabel("share of the training session (%)")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Table 1 over {n} seed(s): mean over seeds"
+                 + (" with its 95% CI (t over seeds)" if n > 1 else " (1 seed: no CI)"))
     return save_figure(fig, path)

@@ -1,7 +1,9 @@
 """The report page (``README.md`` of a reproduce run), written from the numbers.
 
-Every sentence that states a finding is built from the results it states,
-including whether the finding holds; nothing is copied from an earlier run.
+Every sentence that states a finding is built from the results it states;
+the findings on Table 1 and the paper's claims come from the claims'
+verdicts alone (:mod:`eval.report.claims_text`); nothing is copied from an
+earlier run. The pointing experiment's paragraphs describe the first seed's run.
 Models are named by their map sizes' labels as the results carry them, the
 IK by its label (``"analytic IK"``, ``"numerical IK"``); the paper's figures
 come with the rows (Table 1) or as an argument (the pointing experiment), and
@@ -11,112 +13,13 @@ other than the Nao there are no paper figures, and the page says so.
 
 from __future__ import annotations
 
+from eval.report.claims_text import against_the_paper, ik_paragraph, table1_paragraphs
 from eval.report.names import body_title, is_paper_robot, no_paper_figures, possessive
-from eval.report.tables import table1_markdown
-
-#: An IK reach error below this (mm) counts as placing the marker on the target.
-PLACED_MM = 1e-3
-
-
-def _find(rows: list, label: str, fraction: float) -> object:
-    return next(r for r in rows if r.map == label and r.fraction == fraction)
-
-
-def _m(row, metric: str) -> float:
-    return row.metrics[metric].mean
+from eval.report.tables import claims_markdown, table1_markdown
 
 
 def _sentence(text: str) -> str:
     return text[:1].upper() + text[1:]
-
-
-def table1_findings(rows: list, robot: str) -> list[str]:
-    """Paragraphs on Table 1: data amount, map size, reach against quantization, the IK.
-
-    ``robot`` is the body's registry name: the paper's figures are compared
-    only on the Nao.
-    """
-    maps = [r.map for r in rows if not r.is_ik]
-    labels = list(dict.fromkeys(maps))
-    fractions = sorted({r.fraction for r in rows if not r.is_ik})
-    lo, hi = fractions[0], fractions[-1]
-    out = []
-    parts, q_fall, r_fall = [], [], []
-    for label in labels:
-        a, b = _find(rows, label, lo), _find(rows, label, hi)
-        q_fall.append(_m(b, "quantization_mm") < _m(a, "quantization_mm"))
-        r_fall.append(_m(b, "reach_mm") < _m(a, "reach_mm"))
-        parts.append(
-            f"{label}: quantization {_m(a, 'quantization_mm'):.1f} -> "
-            f"{_m(b, 'quantization_mm'):.1f} mm, reach {_m(a, 'reach_mm'):.1f} -> "
-            f"{_m(b, 'reach_mm'):.1f} mm"
-        )
-    q_text = ("falls for every map size, as in the paper's Table 1" if all(q_fall)
-              else "does not fall for every map size, unlike the paper's Table 1")
-    r_maps = [lab for lab, f in zip(labels, r_fall, strict=True) if not f]
-    r_text = ("the reach error falls too" if not r_maps else
-              f"the reach error does not fall for {', '.join(r_maps)}: with the winner "
-              "readout the posture comes from one linked output unit, and which unit wins "
-              "the links depends on more than the input map's resolution")
-    out.append(
-        f"**More babbling, better maps.** From the first {lo:.0%} to {hi:.0%} of the session ("
-        + "; ".join(parts) + f"), the paper's measure {q_text}; {r_text}."
-    )
-    if len(labels) >= 2:
-        small, large = _find(rows, labels[0], hi), _find(rows, labels[-1], hi)
-        better = _m(large, "reach_mm") < _m(small, "reach_mm")
-        out.append(
-            f"**More units, better maps.** Trained on {hi:.0%} of the data, the {labels[-1]} "
-            f"model reaches to {_m(large, 'reach_mm'):.1f} mm against "
-            f"{_m(small, 'reach_mm'):.1f} mm for {labels[0]}"
-            + (" (better, as in the paper)." if better else " (not better, unlike the paper).")
-        )
-        out.append(_against_the_paper(large, small, hi) if is_paper_robot(robot) else
-                   f"**Against the paper.** {_sentence(no_paper_figures(robot))}.")
-    ik = next((r for r in rows if r.is_ik), None)
-    if ik is not None and len(labels):
-        best = _find(rows, labels[-1], hi)
-        n_off = int((ik.errors.reach_mm > PLACED_MM).sum())
-        out.append(
-            f"**What the robot would do.** Run through forward kinematics, the "
-            f"{labels[-1]} model's postures put the marker {_m(best, 'reach_mm'):.1f} mm from "
-            f"the target on average, against a quantization error of "
-            f"{_m(best, 'quantization_mm'):.1f} mm: the map's error is only part of the "
-            f"story, the readout (one linked output unit) adds the rest. The {ik.name} "
-            f"reaches to {_m(ik, 'reach_mm'):.3g} mm on average: "
-            + (f"every one of the {ik.n_test:,} observed test targets lies within reach, "
-               f"and it places the marker on each to within {PLACED_MM * 1000:g} µm."
-               if n_off == 0 else
-               f"all but {n_off:,} of the {ik.n_test:,} observed test targets lie within "
-               f"reach and get the marker placed on them to within {PLACED_MM * 1000:g} µm; "
-               "the others are noisy observations just outside the workspace, which it "
-               "points at.")
-        )
-    return out
-
-
-def _against_the_paper(large, small, fraction: float) -> str:
-    """The paragraph comparing the quantization errors with the paper's, where it has them."""
-    known = [r for r in (large, small) if r.paper is not None]
-    unknown = [r.map for r in (large, small) if r.paper is None]
-    if not known:
-        return (f"**Against the paper.** {large.map} and {small.map} on {fraction:.0%} of the "
-                "session are not in the paper, so there is no figure to compare with.")
-    first, *rest = known
-    text = (f"**Against the paper.** The paper's measure, the quantization error, is "
-            f"{_m(first, 'quantization_mm'):.1f} mm here for {first.map} on {fraction:.0%} "
-            f"against the paper's {first.paper[0]:.2f} mm")
-    for r in rest:
-        text += f", and {_m(r, 'quantization_mm'):.1f} mm for {r.map} against {r.paper[0]:.2f} mm"
-    if unknown:
-        text += f" ({' and '.join(unknown)}: not in the paper)"
-    return text + (
-        ". The numbers differ because the experience differs: "
-        "our babbling is synthetic (its joint ranges, speeds, camera noise and dropout "
-        "are modelled, not measured on the authors' robot), so its workspace, and "
-        "therefore the spacing of the units over it, is not the paper's. The noise "
-        "was not tuned to match the paper."
-    )
 
 
 def _paper_errors(paper: dict, small: str, large: str) -> str:
@@ -206,59 +109,98 @@ def _body_paragraph(body: dict) -> str:
             f"{_sentence(no_paper_figures(robot))}.")
 
 
-def render(rows: list, pointing: dict, figures: dict[str, str], meta: dict, paper: dict,
-           command: str) -> str:
+def _sessions(meta: dict) -> str:
+    """``Training sessions: 40 min, 67,674 detections on average over 10 seeds; ...``."""
+    sessions = list(meta["sessions"].values())
+    n = len(sessions)
+
+    def mean(which: str) -> float:
+        return sum(s[which]["n_detections"] for s in sessions) / n
+
+    return (f"Training sessions: {sessions[0]['train']['minutes']:g} min, "
+            f"{mean('train'):,.0f} detections on average over {n} seed(s); test sessions: "
+            f"{sessions[0]['test']['minutes']:g} min, {mean('test'):,.0f} detections.")
+
+
+def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], meta: dict,
+           paper: dict, command: str) -> str:
     """The whole report page as Markdown.
 
     Parameters
     ----------
-    rows : list of eval.experiments.table1.Table1Row
+    cells : list of eval.experiments.over_seeds.Table1Cell
+        Table 1 over seeds.
+    claims : list of eval.experiments.claims.Claim
+        The paper's claims with their verdicts.
     pointing : dict
-        The pointing summary (see :func:`pointing_findings`).
+        The first seed's pointing summary (see :func:`pointing_findings`), with its ``seed``.
     figures : dict
         Figure key -> file name: ``lattice_<label>`` per map size,
-        ``errors``, ``trajectory``.
+        ``errors``, ``table1``, ``trajectory``.
     meta : dict
-        ``seed``, ``versions``, ``train`` and ``test`` (minutes, detections),
-        ``body`` (``robot``, ``baseline``, ``arm_reach_m``, ``person_scale``, ``person``).
+        ``seeds``, ``versions``, ``sessions`` (per seed: ``train`` and
+        ``test`` minutes and detections), ``body`` (``robot``, ``baseline``,
+        ``arm_reach_m``, ``person_scale``, ``person``), ``unstated`` (the
+        settings the paper leaves unstated: ``parameter``, ``value``, ``source``),
+        ``rules`` (the claims' rules: ``test``, ``alpha``, ``min_seeds``).
     paper : dict or None
         The paper's pointing figures (see :func:`pointing_findings`).
     command : str
         The command line that made the run.
     """
+    rules = meta["rules"]
     lattices = " ".join(f"![lattice {key.removeprefix('lattice_')}]({name})"
                         for key, name in figures.items() if key.startswith("lattice_"))
     body = meta["body"]
     robot = body["robot"]
+    n = len(meta["seeds"])
     lines = [
         "# nao-pointing: the paper, reproduced" if is_paper_robot(robot) else
         f"# nao-pointing: the paper's protocol on {robot}",
         "",
-        f"Generated by `{command}` "
-        f"(nao-pointing {meta['versions']['nao-pointing']}). Training session: "
-        f"{meta['train']['minutes']:g} min, {meta['train']['n_detections']:,} detections; "
-        f"test session: {meta['test']['minutes']:g} min, "
-        f"{meta['test']['n_detections']:,} detections. All figures in `summary.json`.",
+        f"Generated by `{command}` (nao-pointing {meta['versions']['nao-pointing']}), "
+        f"{n} seed(s), each with its own training and test sessions and models. "
+        + _sessions(meta) + " All figures in `summary.json`.",
         "",
         _body_paragraph(body),
         "",
         "## Table 1",
         "",
-        "Mean ± SD over the test session. *Quantization*: distance from the test marker "
-        "position to its winning input unit's weights (the paper's protocol). *Reach*: "
-        "distance from the target to the marker at the predicted posture (forward "
-        "kinematics). *Pointing*: angle at the shoulder between the rays to the reached "
-        "marker and to the target. The IK has no map, so no quantization error.",
+        "Per metric: the mean over seeds of the per-seed means with its 95% confidence "
+        "interval (t over seeds; none with one seed), and the pooled per-sample mean ± SD "
+        "(every seed's test samples together: the paper's form). *Quantization*: distance "
+        "from the test marker position to its winning input unit's weights (the paper's "
+        "protocol). *Reach*: distance from the target to the marker at the predicted posture "
+        "(forward kinematics). *Pointing*: angle at the shoulder between the rays to the "
+        "reached marker and to the target. *random*: the map trained on a random subsample "
+        "of the whole training session as large as the first share (a control for time "
+        "order). The IK has no map and no training data.",
         "",
-        table1_markdown(rows),
+        table1_markdown(cells),
+        f"![Table 1 over seeds]({figures['table1']})",
+        "",
+        "## The paper's claims, tested over seeds",
+        "",
+        f"Each claim on each measure: {rules['test']}; *reproduced* when p < "
+        f"{rules['alpha']:g} in the paper's direction, *refuted* when p < {rules['alpha']:g} "
+        f"against it, *not significant* otherwise, *not testable* with fewer than "
+        f"{rules['min_seeds']} seeds "
+        "(docs/reproduce.md).",
+        "",
+        claims_markdown(claims),
     ]
-    lines += [p + "\n" for p in table1_findings(rows, robot)]
+    lines += [p + "\n" for p in table1_paragraphs(claims, rules['alpha'])]
+    lines += [against_the_paper(cells, meta["unstated"], robot) + "\n"]
+    ik = ik_paragraph(cells)
+    lines += [ik + "\n"] if ik else []
     lines += [
         lattices,
         "",
         f"![errors]({figures['errors']})",
         "",
         "## The pointing experiment",
+        "",
+        f"Seed {pointing['seed']}'s run (its claim over seeds is tested above).",
         "",
     ]
     lines += [p + "\n" for p in pointing_findings(pointing, paper)]

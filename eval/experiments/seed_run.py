@@ -1,0 +1,174 @@
+"""The seeds of ``nao-pointing reproduce`` and one seed's run: sessions, Table 1, pointing.
+
+:func:`parse_seeds` reads the seeds (``"0-9"``, ``"0,3,5"``, ``"7"``),
+:func:`seeds_text` writes them back.
+
+:func:`run_seed` is what each worker of the run over seeds executes
+(:func:`eval.experiments.reproduce.reproduce`, joblib's loky processes): it
+takes the configuration and the seed as plain values, resolves the body by
+its registry name in its own process, and returns plain results. The seed's
+child seeds are derived exactly as the single-seed run always derived them
+(:func:`~eval.experiments.training.child_seeds`: training session, test
+session, models, pointing experiment), plus a fifth for the random control
+(the first four do not depend on it), so every seed's results are those of
+a run on that seed alone, whichever process ran it.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from babbling import babble
+from eval.errors import EvalInputError
+from eval.experiments.pointing import PointingResult, run_pointing
+from eval.experiments.stats import Summary
+from eval.experiments.table1 import Table1Row, run_table1
+from eval.experiments.training import child_seeds
+from nao_kin.bodies import get_body
+
+#: The seeds of a default run: 0 to 9.
+DEFAULT_SEEDS: tuple[int, ...] = tuple(range(10))
+_SEED_ITEM = re.compile(r"^(\d+)(?:-(\d+))?$")
+
+
+def parse_seeds(value: object, name: str = "seeds") -> tuple[int, ...]:
+    """Seeds from ``"0-9"``, ``"0,3,5"``, ``"7"`` (or ``"0-2,5"``), an int or a sequence of ints.
+
+    Returns them sorted. Raises :class:`~eval.errors.EvalInputError` (naming
+    ``name``) for an empty list, a negative or non-integer seed, a range
+    whose end is below its start, or a seed given twice.
+    """
+    if isinstance(value, bool):
+        raise EvalInputError(f"{name}: seeds are integers >= 0, got {value!r}")
+    if isinstance(value, (int, np.integer)):
+        items: list = [int(value)]
+    elif isinstance(value, str):
+        items = []
+        for part in (p.strip() for p in value.split(",")):
+            m = _SEED_ITEM.match(part)
+            if not m:
+                raise EvalInputError(f"{name}: {part!r} is not a seed or a range; write e.g. "
+                                     "0-9, 0,3,5 or 7 (integers >= 0)")
+            lo, hi = int(m.group(1)), int(m.group(2) or m.group(1))
+            if hi < lo:
+                raise EvalInputError(f"{name}: the range {part!r} ends below its start")
+            items += range(lo, hi + 1)
+    elif isinstance(value, (list, tuple, range)):
+        items = list(value)
+    else:
+        raise EvalInputError(f"{name}: seeds are e.g. 0-9, 0,3,5 or 7, got {value!r}")
+    if not items:
+        raise EvalInputError(f"{name}: give at least one seed")
+    for s in items:
+        if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or s < 0:
+            raise EvalInputError(f"{name}: seeds are integers >= 0, got {s!r}")
+    twice = sorted({int(s) for s in items if items.count(s) > 1})
+    if twice:
+        raise EvalInputError(f"{name}: seed(s) {twice} given twice")
+    return tuple(sorted(int(s) for s in items))
+
+
+def seeds_text(seeds: tuple[int, ...]) -> str:
+    """The shortest spelling :func:`parse_seeds` reads back: ``"0-9"``, ``"0,3,5"``, ``"0-2,5"``."""
+    parts, start = [], 0
+    for k in range(1, len(seeds) + 1):
+        if k == len(seeds) or seeds[k] != seeds[k - 1] + 1:
+            lo, hi = seeds[start], seeds[k - 1]
+            parts.append(str(lo) if lo == hi else (f"{lo},{hi}" if hi == lo + 1 else
+                                                   f"{lo}-{hi}"))
+            start = k
+    return ",".join(parts)
+
+
+#: The child seeds of a seed, in the order :func:`child_seeds` derives them.
+CHILD_SEEDS = ("train", "test", "models", "pointing", "control")
+
+
+@dataclass(frozen=True)
+class SeedResult:
+    """What one seed produced.
+
+    Attributes
+    ----------
+    seed : int
+    child_seeds : dict of str -> int
+        By :data:`CHILD_SEEDS`.
+    sessions : dict
+        ``train`` and ``test``: minutes, frames, detections, detection rate.
+    rows : list of Table1Row
+        The seed's Table 1 (the random control included).
+    pointing : PointingResult
+    pointing_means : dict
+        Per model tag (the two maps'), per measure of
+        :data:`eval.experiments.claims.MEASURES`, the mean over the detected
+        frames: ``reach_mm`` the reached marker against the observed object
+        (the experiment's error), ``pointing_deg`` its angle, and
+        ``quantization_mm`` the distance from the observed object to its
+        winning input unit's weights (Table 1's reading).
+    models : dict
+        ``(som.MapSize, fraction) -> HebbianAssociation``; empty unless kept.
+    train_X : ndarray, shape (n, 3), m, or None
+        The training session's marker positions (for the lattice figures), if kept.
+    """
+
+    seed: int
+    child_seeds: dict
+    sessions: dict
+    rows: list[Table1Row]
+    pointing: PointingResult
+    pointing_means: dict
+    models: dict = field(default_factory=dict, repr=False)
+    train_X: np.ndarray | None = field(default=None, repr=False)
+
+
+def _session(data, minutes: float) -> dict:
+    return {"minutes": minutes, "n_frames": data.n_frames, "n_detections": data.n_detections,
+            "detection_rate": data.detection_rate}
+
+
+def run_seed(config, seed: int, keep: bool = False) -> SeedResult:
+    """Run one seed of the reproduction (no files, no progress).
+
+    Parameters
+    ----------
+    config : eval.experiments.reproduce.ReproduceConfig
+        Everything but the seed (its ``seeds`` are not read).
+    seed : int
+    keep : bool
+        Keep the models and the training positions (for the figures).
+    """
+    seeds = dict(zip(CHILD_SEEDS, child_seeds(seed, len(CHILD_SEEDS)), strict=True))
+    body = get_body(config.robot)
+    train = babble(config.train_minutes, seed=seeds["train"], body=body)
+    test = babble(config.test_minutes, seed=seeds["test"], body=body)
+    rows, models = run_table1(body, train, test, maps=config.maps, fractions=config.fractions,
+                              seed=seeds["models"], training=config.training,
+                              control_seed=seeds["control"])
+    full = max(config.fractions)
+    large, small = models[(config.maps[-1], full)], models[(config.maps[0], full)]
+    pointing = run_pointing(body, large, small, person=config.person, seed=seeds["pointing"])
+    return SeedResult(seed, seeds, {"train": _session(train, config.train_minutes),
+                                    "test": _session(test, config.test_minutes)},
+                      rows, pointing, pointing_means(pointing, {pointing.maps[0]: large,
+                                                                pointing.maps[1]: small}),
+                      models if keep else {}, train.X if keep else None)
+
+
+def pointing_means(result: PointingResult, models: dict) -> dict:
+    """Per map tag and measure, the mean over the detected frames (see :class:`SeedResult`)."""
+    d = result.detected
+    seen = result.target_obs_m[d]
+    out = {}
+    for tag, model in models.items():
+        track = result.tracks[tag]
+        out[tag] = {"quantization_mm": Summary.of(1000.0 * model.input_distance(seen)).mean,
+                    "reach_mm": Summary.of(track.error_mm[d]).mean,
+                    "pointing_deg": Summary.of(track.pointing_deg[d]).mean}
+    return out
+
+
+__all__ = ["CHILD_SEEDS", "DEFAULT_SEEDS", "SeedResult", "parse_seeds", "pointing_means",
+           "run_seed", "seeds_text"]
