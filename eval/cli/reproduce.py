@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from eval.cli._options import add_map_option, add_robot_option, default_help
+from eval.cli._options import DeprecatedAlias, add_map_option, add_robot_option, default_help
 from eval.experiments.reproduce import ReproduceConfig
+from eval.experiments.seed_run import seeds_text
 
 _DEFAULT = ReproduceConfig()
 
@@ -15,18 +16,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "reproduce",
         help="rebuild the paper's Table 1 and pointing experiment, with the IK beside them",
-        description=f"Babbles a {_DEFAULT.train_minutes:g}-minute training and a "
+        description=f"For each seed (default {seeds_text(_DEFAULT.seeds)}, in parallel over "
+        f"the cores), babbles a {_DEFAULT.train_minutes:g}-minute training and a "
         f"{_DEFAULT.test_minutes:g}-minute test session, trains a model per map size on "
         + ", ".join(f"{f:.0%}" for f in _DEFAULT.fractions)
-        + " of the data, writes Table 1, runs the pointing experiment (the largest map "
-        "drives the arm, the smallest is logged beside it), draws the figures and writes "
-        "a report page, on the body of --robot. The defaults are the paper's; on a body "
-        "other than the Nao its own IK is the baseline, the person's distances scale with "
-        "its arm, and there are no paper figures to compare with.",
+        + " of the data (and on a random subsample as large as the first share, a control), "
+        "writes Table 1 over seeds, runs the pointing experiment (the largest map "
+        "drives the arm, the smallest is logged beside it), tests the paper's claims over "
+        "the seeds, draws the figures and writes a report page, on the body of --robot. "
+        "The defaults are the paper's; on a body other than the Nao its own IK is the "
+        "baseline, the person's distances scale with its arm, and there are no paper "
+        "figures to compare with.",
     )
     p.add_argument("--out", default="report", help="output folder (default: report/)")
-    p.add_argument("--seed", type=int, default=_DEFAULT.seed,
-                   help=default_help("the one seed", _DEFAULT.seed))
+    p.add_argument("--seeds", default=seeds_text(_DEFAULT.seeds), metavar="SEEDS",
+                   help=default_help("the seeds: a range 0-9, a list 0,3,5 or one seed 7",
+                                     seeds_text(_DEFAULT.seeds)))
+    p.add_argument("--seed", dest="seeds", metavar="N", action=DeprecatedAlias, new="--seeds",
+                   help="deprecated spelling of --seeds N (one seed)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="worker processes over the seeds (default: every core); the results "
+                   "do not depend on it")
     add_robot_option(p)
     add_map_option(p, _DEFAULT.maps, many=True, what=", at least two different ones")
     p.add_argument("--train-minutes", type=float, default=_DEFAULT.train_minutes,
@@ -51,10 +61,10 @@ def run(args: argparse.Namespace) -> int:
     from eval.experiments.reproduce import reproduce, stdout_text
     from eval.experiments.training import map_sizes
 
-    config = ReproduceConfig(seed=args.seed, robot=args.robot, train_minutes=args.train_minutes,
+    config = ReproduceConfig(seeds=args.seeds, robot=args.robot, train_minutes=args.train_minutes,
                              test_minutes=args.test_minutes, n_iterations=args.iterations,
                              maps=map_sizes(args.map, "--map"),
                              person=_DEFAULT.person.replace(n_frames=args.pointing_frames))
-    result = reproduce(config, args.out, progress=not args.quiet)
+    result = reproduce(config, args.out, progress=not args.quiet, jobs=args.jobs)
     print(stdout_text(result), end="")
     return 0

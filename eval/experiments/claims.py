@@ -10,9 +10,9 @@ The rules are data (:data:`RULES`) and one function (:func:`judge`):
 - **verdict**: with fewer than :attr:`Rules.min_seeds` seeds ``not
   testable``; else, at ``p < alpha`` (0.05), ``reproduced`` if the effect is
   in the paper's direction and ``refuted`` if against it; otherwise ``not
-  significant``. Differences with no spread over seeds cannot be t-tested:
-  all zero is ``not significant`` (p 1), all of one sign is significant (p 0,
-  no t statistic).
+  significant``. Differences with no spread over seeds (a range below 1e-9
+  of their size) cannot be t-tested: all zero is ``not significant`` (p 1),
+  all of one sign is significant (p 0, no t statistic).
 
 The claims (:func:`table1_claims`, :func:`pointing_claims`), each once per
 measure (:data:`MEASURES`): more data lowers the error (each map, from each
@@ -100,8 +100,8 @@ def judge(worse, better, rules: Rules = RULES) -> Verdict:
     if n < rules.min_seeds:
         return Verdict(f"{NOT_TESTABLE}: {n} seed(s), the test needs {rules.min_seeds}", n,
                        None, None, None, diff.mean, ci, NOT_TESTABLE)
-    spread = float(np.ptp(a - b))
-    if spread == 0.0:
+    d = a - b
+    if float(np.ptp(d)) <= 1e-9 * max(float(np.abs(d).max()), np.finfo(float).tiny):
         t, p = None, (1.0 if diff.mean == 0.0 else 0.0)
     else:
         from scipy import stats

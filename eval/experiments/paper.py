@@ -52,8 +52,9 @@ POINTING_TTEST = {"t": 76.47, "df": 1400}
 
 
 
-def _deg(values) -> str:
-    return ", ".join(f"{np.degrees(lo):.0f} to {np.degrees(hi):.0f}" for lo, hi in values)
+def _deg(joints, values) -> str:
+    return ", ".join(f"{name} {np.degrees(lo):.0f} to {np.degrees(hi):.0f}"
+                     for name, (lo, hi) in zip(joints, values, strict=True)) + " deg"
 
 
 def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> list[dict]:
@@ -85,8 +86,8 @@ def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> li
          "value": "none" if accel is None else f"{accel} rad/s²",
          "source": "babbling.strategies.RandomTargets.max_accel_rad_s2"},
         {"parameter": "babbling joint ranges",
-         "value": f"{_deg(body.babbling_ranges_rad)} deg ({', '.join(body.arm_joints)})",
-         "source": f"the {body.name} spec's babbling_ranges_rad"},
+         "value": _deg(body.arm_joints, body.babbling_ranges_rad),
+         "source": f"get_body({body.name!r}).babbling_ranges_rad"},
         {"parameter": "SOM end learning rate", "value": f"{training.learning_rate_end:g}",
          "source": "som.PAPER_TRAINING.learning_rate_end"},
         {"parameter": "SOM end sigma", "value": f"{training.sigma_end:g}",

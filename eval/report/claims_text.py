@@ -124,15 +124,39 @@ def against_the_paper(cells: list, unstated: list[dict], robot: str) -> str:
         parts.append(f"{c.map} first {100 * c.fraction:g}%: {s.mean:.1f} mm over "
                      f"{s.n} seed(s){ci}; pooled {p.mean:.1f} ± {p.sd:.1f} mm against the "
                      f"paper's {c.paper[0]:.2f} ± {c.paper[1]:.2f} mm")
-    text = ("**Against the paper.** " + ("The quantization error, the paper's measure: "
-                                         + "; ".join(parts) + ". " if parts else
-                                         "The sizes run are not in the paper. "))
+    missing = list(dict.fromkeys(c.map for c in cells if not c.is_ik and c.sample == "first"
+                                 and c.paper is None))
+    text = "**Against the paper.** "
+    if parts:
+        text += "The quantization error, the paper's measure: " + "; ".join(parts) + ". "
+    if missing:
+        text += f"{_and(missing)}: not in the paper, so there is no figure to compare with. "
     settings = _and([f"{u['parameter']} ({u['value']}; `{u['source']}`)" for u in unstated])
     return (text + "The paper leaves settings unstated that our synthetic experience needs; "
             f"our defaults for them are choices, not the paper's: {settings}. This page does "
             "not say which of them explains a difference from the paper: "
             "`nao-pointing sensitivity` measures how each moves Table 1 "
             "([docs/sensitivity.md](../docs/sensitivity.md)).")
+
+
+def control_paragraph(cells: list) -> str:
+    """The random control beside the first share, in numbers (no test is claimed)."""
+    pairs = []
+    for c in cells:
+        if c.sample != "random":
+            continue
+        first = next(f for f in cells if f.map == c.map and f.fraction == c.fraction
+                     and f.sample == "first")
+        for m in ("quantization_mm", "reach_mm"):
+            a, b = first.seed_means[m], c.seed_means[m]
+            pairs.append(f"{c.map} {m.removesuffix('_mm')} {a.mean:.1f} mm (first) against "
+                         f"{b.mean:.1f} mm (random)")
+    if not pairs:
+        return ""
+    share = next(c.fraction for c in cells if c.sample == "random")
+    return (f"**Time order.** Trained on a random {100 * share:g}% of the whole session "
+            f"instead of its first {100 * share:g}% (as many samples; means over seeds, CIs in "
+            "Table 1): " + "; ".join(pairs) + ".")
 
 
 def ik_paragraph(cells: list) -> str:
@@ -151,5 +175,5 @@ def ik_paragraph(cells: list) -> str:
             f"{ik.n_test_pooled:,} pooled test targets.")
 
 
-__all__ = ["against_the_paper", "departures", "ik_paragraph", "reach_paragraph",
-           "table1_paragraphs", "verdict_sentence"]
+__all__ = ["against_the_paper", "control_paragraph", "departures", "ik_paragraph",
+           "reach_paragraph", "table1_paragraphs", "verdict_sentence"]

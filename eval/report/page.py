@@ -13,7 +13,12 @@ other than the Nao there are no paper figures, and the page says so.
 
 from __future__ import annotations
 
-from eval.report.claims_text import against_the_paper, ik_paragraph, table1_paragraphs
+from eval.report.claims_text import (
+    against_the_paper,
+    control_paragraph,
+    ik_paragraph,
+    table1_paragraphs,
+)
 from eval.report.names import body_title, is_paper_robot, no_paper_figures, possessive
 from eval.report.tables import claims_markdown, table1_markdown
 
@@ -190,6 +195,8 @@ def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], m
         claims_markdown(claims),
     ]
     lines += [p + "\n" for p in table1_paragraphs(claims, rules['alpha'])]
+    control = control_paragraph(cells)
+    lines += [control + "\n"] if control else []
     lines += [against_the_paper(cells, meta["unstated"], robot) + "\n"]
     ik = ik_paragraph(cells)
     lines += [ik + "\n"] if ik else []

@@ -1,4 +1,4 @@
-"""The reproduction on a shortened configuration: the shape of the paper's results holds."""
+"""The reproduction on a shortened configuration, one seed: the files, the rows, the prose."""
 
 import csv
 import json
@@ -13,12 +13,12 @@ from eval.errors import EvalInputError
 from eval.experiments.reproduce import ReproduceConfig, reproduce
 
 SHORT = ReproduceConfig(
-    seed=0, train_minutes=10.0, test_minutes=4.0, n_iterations=8000,
+    seeds=0, train_minutes=10.0, test_minutes=4.0, n_iterations=8000,
     person=PersonConfig(duration_s=40.0, n_frames=400),
 )
-FILES = ("table1.csv", "table1.md", "pointing.csv", "summary.json", "README.md",
-         "fig_lattice_5x5.png", "fig_lattice_15x15.png", "fig_pointing_trajectory.png",
-         "fig_errors.png")
+FILES = ("table1.csv", "table1_seeds.csv", "table1.md", "pointing.csv", "summary.json",
+         "README.md", "fig_lattice_5x5.png", "fig_lattice_15x15.png",
+         "fig_pointing_trajectory.png", "fig_errors.png", "fig_table1_seeds.png")
 
 
 @pytest.fixture(scope="module")
@@ -27,8 +27,10 @@ def run(tmp_path_factory):
     return reproduce(SHORT, out, progress=False)
 
 
-def row(result, label, fraction):
-    return next(r for r in result.table1 if r.map == label and r.fraction == fraction)
+def row(result, label, fraction, sample="first"):
+    """The first seed's Table 1 row of ``label`` on ``fraction`` (``sample`` as taken)."""
+    return next(r for r in result.seeds[0].rows
+                if r.map == label and r.fraction == fraction and r.sample == sample)
 
 
 def test_every_report_file_exists(run):
@@ -39,18 +41,45 @@ def test_every_report_file_exists(run):
 
 
 def test_table_cells_present_and_finite(run):
-    with open(run.out_dir / "table1.csv") as f:
+    with open(run.out_dir / "table1_seeds.csv") as f:
         records = list(csv.DictReader(f))
-    assert [r["map"] for r in records] == ["5x5"] * 3 + ["15x15"] * 3 + ["ik"]
+    assert [(r["map"], r["sample"]) for r in records] == (
+        [("5x5", "first"), ("5x5", "random"), ("5x5", "first"), ("5x5", "first"),
+         ("15x15", "first"), ("15x15", "random"), ("15x15", "first"), ("15x15", "first"),
+         ("ik", "none")])
     for r in records:
         for key, value in r.items():
-            if key == "map":
+            if key in ("map", "sample"):
                 continue
-            if r["map"] == "ik" and key.startswith(("quantization", "paper")):
-                assert value == ""  # undefined for the IK: no map, no paper figure
+            if r["map"] == "ik" and key.startswith(("quantization", "paper", "fraction")):
+                assert value == ""  # not defined for the IK: no map, no data, no paper figure
+                continue
+            if r["sample"] == "random" and key.startswith("paper"):
+                assert value == ""  # the control is not in the paper
                 continue
             assert value != "" and math.isfinite(float(value)), (r["map"], key)
+    ik = records[-1]
+    assert ik["n_train"] == "0" and ik["fraction"] == ""
     assert "n/a (no map)" in (run.out_dir / "table1.md").read_text()
+
+
+def test_one_seed_has_no_interval_and_says_so(run):
+    """With one seed the CI is not applicable: empty cells, a stated reason, no NaN."""
+    with open(run.out_dir / "table1.csv") as f:
+        records = list(csv.DictReader(f))
+    assert len(records) == 9 and all(r["n_seeds"] == "1" for r in records)
+    for r in records:
+        assert r["ci95_method"] == "not applicable: 1 seed"
+        assert r["reach_mm_seed_ci95_low"] == r["reach_mm_seed_ci95_high"] == ""
+        assert r["reach_mm_seed_mean"] == r["reach_mm_pooled_mean"]  # one seed: the same
+    text = "".join((run.out_dir / n).read_text() for n in ("table1.csv", "summary.json",
+                                                              "table1.md", "README.md"))
+    assert "nan" not in text.lower().replace("nao-pointing", "")
+    s = json.loads((run.out_dir / "summary.json").read_text())
+    assert {c["verdict"] for c in s["claims"]} == {"not testable"}
+    assert all(c["p"] is None and c["t"] is None for c in s["claims"])
+    readme = (run.out_dir / "README.md").read_text()
+    assert "is reproduced for" not in readme and "not testable" in readme
 
 
 def test_errors_fall_with_data(run):
@@ -83,7 +112,7 @@ def test_pointing_summary(run):
     for tag in ("15x15", "5x5", "ik"):
         assert math.isfinite(s["pointing"]["models"][tag]["all"]["error_mm"]["mean"])
     assert s["pointing"]["n_frames"] == 400
-    assert s["seed"] == 0 and "nao-pointing" in s["versions"]
+    assert s["seeds"] == [0] and s["pointing"]["seed"] == 0 and "nao-pointing" in s["versions"]
     with open(run.out_dir / "pointing.csv") as f:
         frames = list(csv.DictReader(f))
     assert len(frames) == 400
@@ -93,19 +122,20 @@ def test_pointing_summary(run):
 def test_report_states_the_numbers(run):
     text = (run.out_dir / "README.md").read_text()
     q15 = row(run, "15x15", 1.0).metrics["quantization_mm"].mean
-    assert f"{q15:.1f}" in text
+    assert f"{q15:.2f}" in text
     assert "t(" in text and "![lattice 5x5]" in text
 
 
 def test_same_seed_same_numbers(run, tmp_path):
     again = reproduce(SHORT, tmp_path, progress=False)
-    for name in ("table1.csv", "pointing.csv"):
+    for name in ("table1.csv", "table1_seeds.csv", "pointing.csv"):
         assert (tmp_path / name).read_bytes() == (run.out_dir / name).read_bytes()
     assert again.summary["pointing"] == run.summary["pointing"]
 
 
 @pytest.mark.parametrize(
-    "kwargs", [dict(seed=-1), dict(train_minutes=0), dict(maps=("5x5",)), dict(maps="5x"),
+    "kwargs", [dict(seeds=-1), dict(seeds="2-1"), dict(seeds=""), dict(seeds=(1, 1)),
+               dict(seeds=1.5), dict(train_minutes=0), dict(maps=("5x5",)), dict(maps="5x"),
                dict(fractions=(0.0,)), dict(maps=("5x5", "axb")), dict(n_iterations=0)]
 )
 def test_bad_config(kwargs):
@@ -121,13 +151,14 @@ def test_cli_bad_input_exit_2(tmp_path, capsys):
 def test_other_map_sizes_are_labelled_from_their_size(tmp_path, capsys):
     """``reproduce --map 7x7,12x12``: every label, column and figure names the sizes run."""
     out = tmp_path / "report"
-    assert main(["reproduce", "--map", "12x12,7", "--train-minutes", "2", "--test-minutes",
-                 "1", "--iterations", "800", "--out", str(out), "--quiet"]) == 0
+    assert main(["reproduce", "--seeds", "0", "--map", "12x12,7", "--train-minutes", "2",
+                 "--test-minutes", "1", "--iterations", "800", "--out", str(out),
+                 "--quiet"]) == 0
     printed = capsys.readouterr().out
     assert "paired t-test 7x7 vs 12x12" in printed
     with open(out / "table1.csv") as f:
         records = list(csv.DictReader(f))
-    assert [r["map"] for r in records] == ["7x7"] * 3 + ["12x12"] * 3 + ["ik"]
+    assert [r["map"] for r in records] == ["7x7"] * 4 + ["12x12"] * 4 + ["ik"]
     assert all(r["paper_mm_mean"] == "" for r in records)  # not in the paper
     with open(out / "pointing.csv") as f:
         header = next(csv.reader(f))
@@ -144,7 +175,7 @@ def test_other_map_sizes_are_labelled_from_their_size(tmp_path, capsys):
     for paper_label in ("5x5", "15x15", "som"):
         assert paper_label not in text
     readme = (out / "README.md").read_text()
-    assert "reproduce --seed 0 --map 7x7,12x12" in readme
+    assert "reproduce --seeds 0 --map 7x7,12x12" in readme
     assert "7x7 and 12x12: not in the paper" in readme
     assert "![lattice 7x7](fig_lattice_7x7.png) ![lattice 12x12](fig_lattice_12x12.png)" in readme
 

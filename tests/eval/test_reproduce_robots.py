@@ -16,7 +16,7 @@ from eval.experiments.pointing import arm_reach_m, person_for, person_scale, poi
 from eval.experiments.reproduce import ReproduceConfig
 from nao_kin.bodies import available_bodies, get_body
 
-SMALL = ["--train-minutes", "1", "--test-minutes", "0.5", "--map", "3x3,4x4",
+SMALL = ["--seeds", "0", "--train-minutes", "1", "--test-minutes", "0.5", "--map", "3x3,4x4",
          "--iterations", "1000", "--pointing-frames", "200", "--quiet"]
 
 
@@ -120,8 +120,10 @@ def test_the_person_moves_around_the_bodys_shoulder_at_its_scale():
 
 def test_command_line_of_the_config():
     cfg = ReproduceConfig(robot="talos", person=PersonConfig(n_frames=300))
-    assert cfg.command() == "nao-pointing reproduce --seed 0 --robot talos --pointing-frames 300"
-    assert ReproduceConfig().command() == "nao-pointing reproduce --seed 0"
+    assert cfg.command() == ("nao-pointing reproduce --seeds 0-9 --robot talos "
+                             "--pointing-frames 300")
+    assert ReproduceConfig().command() == "nao-pointing reproduce --seeds 0-9"
+    assert ReproduceConfig(seeds=0).command() == "nao-pointing reproduce --seeds 0"
     assert ReproduceConfig(robot="pr2").to_dict()["robot"] == "pr2"
     with pytest.raises(EvalInputError, match="robot: unknown body 'asimo'"):
         ReproduceConfig(robot="asimo")
