@@ -1,18 +1,29 @@
-"""``reproduce --seed 0`` at the paper's settings writes the numbers the old code wrote.
+"""``reproduce --seeds 0`` at the paper's settings: seed 0's numbers are the old code's.
 
-The digests below were computed once from the reference output of the code
-before the layout change (``/work/ref_report/``, commit 406f75d). They hash
-the *numbers* of each result file, not its bytes, so that renamed labels or
+Issue 13 made ``reproduce`` a run over seeds (``table1.csv`` over seeds,
+``table1_seeds.csv`` per seed, a random-1% control row per map, the IK's
+fraction not applicable) and changes the pointing experiment's design
+(detections until 1,401, two readings). What must stay the same is what
+seed 0 computes for Table 1: its sessions, its child seeds, its models and
+their errors. So the guard compares seed 0's rows of ``table1_seeds.csv``
+and of ``summary.json`` (the random control left out, the IK's fraction,
+now not applicable, put back as the 1 the old code wrote) with the
+reference output of the code before (``/work/ref_report/``, commit 406f75d),
+and seed 0's child seeds and session sizes. The pointing experiment's
+numbers are *not* compared: its design changes on purpose (the digests of
+the old ``pointing.csv`` and ``summary.json`` ``pointing`` block stay below,
+as a record checked against the reference output, not against new runs);
+neither are ``table1.md`` and the ``config`` block, whose form changed.
+
+The digests hash the *numbers*, not the bytes, so that renamed labels or
 columns do not break the test while any changed value does:
 
-- CSV (``table1.csv``, ``pointing.csv``): the data rows' cells in column
-  order, the header skipped; a cell that is not a number (a label such as
-  ``5x5``) is skipped, an empty cell (NaN) counts as ``nan``;
-- Markdown (``table1.md``): the sequence of numeric tokens (thousands
-  separators dropped, so ``6,767`` is 6767);
-- JSON (``summary.json``): the numeric leaves (and nulls) in document order,
-  one digest per top-level block holding numbers, the ``versions`` block
-  (package versions) excluded; a block added later is not compared.
+- CSV: the data rows' cells in column order, the header skipped; a cell
+  that is not a number (a label such as ``5x5``) is skipped, an empty cell
+  (NaN) counts as ``nan``;
+- Markdown: the sequence of numeric tokens (thousands separators dropped);
+- JSON: the numeric leaves (and nulls) in document order, one digest per
+  top-level block, the ``versions`` block excluded.
 
 Each number is written as ``repr(float(x))``: the same value always gives the
 same token. The figures and ``README.md`` are not compared.
@@ -44,9 +55,16 @@ REFERENCE = {
         "pointing": "a5eb9348c7c03143e58f177845b5b3f0af09df5eeef12f287ac5072f87466b5d",
     },
 }
-#: The numbers compared, as ``(file, JSON block or None)``.
-CHECKS = [(name, None) for name in REFERENCE if name != "summary.json"] + [
-    ("summary.json", block) for block in REFERENCE["summary.json"]]
+#: The old files and blocks that seed 0 of the new run must reproduce, and what holds them now.
+COMPARED = {"table1.csv": "table1_seeds.csv, seed 0", "summary.json:seed": "seeds",
+            "summary.json:child_seeds": "child_seeds['0'] but the control's",
+            "summary.json:train": "sessions['0']['train']",
+            "summary.json:test": "sessions['0']['test']",
+            "summary.json:table1": "table1_seeds, seed 0"}
+#: The old columns of table1.csv, in order.
+OLD_COLUMNS = ["map", "fraction", "n_train", "n_test", "quantization_mm_mean",
+               "quantization_mm_sd", "reach_mm_mean", "reach_mm_sd", "pointing_deg_mean",
+               "pointing_deg_sd", "paper_mm_mean", "paper_mm_sd"]
 _NUMBER = re.compile(r"[-+]?\d[\d,]*(?:\.\d+)?(?:[eE][-+]?\d+)?")
 
 
@@ -95,7 +113,7 @@ def json_numbers(value: object) -> list[str]:
 
 
 def digests(folder: Path) -> dict:
-    """The digests of the numbers of a reproduce run's result files, as :data:`REFERENCE`."""
+    """The digests of the numbers of an old (single-seed) reproduce run's files, as REFERENCE."""
     read = {name: (folder / name).read_text(encoding="utf-8") for name in REFERENCE}
     summary = json.loads(read["summary.json"])
     return {
@@ -107,45 +125,88 @@ def digests(folder: Path) -> dict:
     }
 
 
+def _old_record(record: dict) -> dict:
+    """A new per-seed Table 1 record in the old form: old columns, the IK's fraction 1."""
+    old = {k: record[k] for k in OLD_COLUMNS}
+    if record["sample"] == "none":
+        old["fraction"] = 1.0  # the old code's value for the IK; now not applicable
+    return old
+
+
+def seed0_digests(folder: Path) -> dict:
+    """The digests of seed 0's numbers of a new run, keyed as :data:`COMPARED`."""
+    with open(folder / "table1_seeds.csv", newline="") as f:
+        records = [r for r in csv.DictReader(f) if r["seed"] == "0" and r["sample"] != "random"]
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=OLD_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for r in records:
+        writer.writerow(_old_record(r))
+    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    seeds = {k: v for k, v in summary["child_seeds"]["0"].items() if k != "control"}
+    rows = [_old_record(r) for r in summary["table1_seeds"]
+            if r["seed"] == 0 and r["sample"] != "random"]
+    return {
+        "table1.csv": _digest(csv_numbers(buf.getvalue())),
+        "summary.json:seed": _digest(json_numbers(summary["seeds"])),
+        "summary.json:child_seeds": _digest(json_numbers(seeds)),
+        "summary.json:train": _digest(json_numbers(summary["sessions"]["0"]["train"])),
+        "summary.json:test": _digest(json_numbers(summary["sessions"]["0"]["test"])),
+        "summary.json:table1": _digest(json_numbers(rows)),
+    }
+
+
 @pytest.fixture(scope="module")
 def paper_run(tmp_path_factory) -> Path:
-    """``nao-pointing reproduce --seed 0`` with every other setting at its default (~20 s)."""
+    """``nao-pointing reproduce --seeds 0`` with every other setting at its default (~20 s)."""
     from eval.cli import main
 
     out = tmp_path_factory.mktemp("reproduce-seed0")
-    assert main(["reproduce", "--seed", "0", "--out", str(out), "--quiet"]) == 0
+    assert main(["reproduce", "--seeds", "0", "--out", str(out), "--quiet"]) == 0
     return out
 
 
 @pytest.fixture(scope="module")
 def paper_digests(paper_run) -> dict:
-    return digests(paper_run)
+    return seed0_digests(paper_run)
 
 
-@pytest.mark.parametrize(("name", "block"), CHECKS,
-                         ids=[n if b is None else f"{n}:{b}" for n, b in CHECKS])
-def test_numbers_are_the_old_codes(paper_digests, name, block):
-    got, want = paper_digests[name], REFERENCE[name]
-    if block is not None:
-        got, want = got.get(block), want[block]
-    assert got == want, (f"{name}{'' if block is None else ' ' + block}: the numbers of "
-                         "`reproduce --seed 0` changed from the reference output")
+def _reference(key: str) -> str:
+    name, _, block = key.partition(":")
+    return REFERENCE[name] if not block else REFERENCE[name][block]
+
+
+@pytest.mark.parametrize("key", list(COMPARED))
+def test_seed0_numbers_are_the_old_codes(paper_digests, key):
+    assert paper_digests[key] == _reference(key), (
+        f"{key} (now {COMPARED[key]}): seed 0's numbers changed from the reference output")
 
 
 def test_a_changed_number_changes_the_digest(paper_run):
-    """The digests see one changed digit in any file (and only the numbers: not a label)."""
-    text = (paper_run / "table1.csv").read_text()
+    """The digests see one changed digit (and only the numbers: not a label)."""
+    text = (paper_run / "table1_seeds.csv").read_text()
     relabelled = text.replace("15x15,", "big,").replace("map,", "model,")
     assert _digest(csv_numbers(relabelled)) == _digest(csv_numbers(text))
     changed = text.replace(",677,", ",678,", 1)
     assert changed != text and _digest(csv_numbers(changed)) != _digest(csv_numbers(text))
-    md = (paper_run / "table1.md").read_text()
-    assert _digest(markdown_numbers(md.replace("22.28", "22.29"))) != _digest(
-        markdown_numbers(md))
     summary = json.loads((paper_run / "summary.json").read_text())
-    before = _digest(json_numbers(summary["pointing"]))
-    summary["pointing"]["ttest"]["df"] += 1
-    assert _digest(json_numbers(summary["pointing"])) != before
+    before = _digest(json_numbers(summary["sessions"]))
+    summary["sessions"]["0"]["train"]["n_detections"] += 1
+    assert _digest(json_numbers(summary["sessions"])) != before
+
+
+def test_the_random_control_leaves_the_first_shares_alone(paper_run):
+    """Seed 0's control rows are extra rows: the rows the old code had are all there, in order."""
+    with open(paper_run / "table1_seeds.csv", newline="") as f:
+        records = [r for r in csv.DictReader(f) if r["seed"] == "0"]
+    kept = [(r["map"], r["fraction"]) for r in records if r["sample"] != "random"]
+    assert kept == [(m, f) for m in ("5x5", "15x15") for f in ("0.01", "0.1", "1")] + [
+        ("ik", "")]
+    controls = [r for r in records if r["sample"] == "random"]
+    assert [(r["map"], r["fraction"]) for r in controls] == [("5x5", "0.01"), ("15x15", "0.01")]
+    first = {r["map"]: r["n_train"] for r in records if r["fraction"] == "0.01"
+             and r["sample"] == "first"}
+    assert all(r["n_train"] == first[r["map"]] for r in controls)
 
 
 def test_reference_digests_come_from_the_reference_output():
