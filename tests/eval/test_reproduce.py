@@ -97,7 +97,7 @@ def test_larger_map_wins_with_all_data(run):
 
 
 def test_ik_reaches_reachable_points(run):
-    ik = row(run, "ik", 1.0)
+    ik = row(run, "ik", None, "none")
     assert ik.metrics["quantization_mm"] is None
     assert np.median(ik.errors.reach_mm) < 1.0
     reached = ik.errors.reach_mm < 1.0
@@ -172,7 +172,7 @@ def test_other_map_sizes_are_labelled_from_their_size(tmp_path, capsys):
     for name in s["figures"].values():
         assert (out / name).stat().st_size > 0, name
     text = (out / "README.md").read_text() + (out / "table1.md").read_text() + printed
-    for paper_label in ("5x5", "15x15", "som"):
+    for paper_label in ("5x5", "15x15", "som5", "som15"):  # the old labels
         assert paper_label not in text
     readme = (out / "README.md").read_text()
     assert "reproduce --seeds 0 --map 7x7,12x12" in readme
