@@ -12,12 +12,19 @@
 - :mod:`~eval.experiments.training`: map sizes parsed once
   (:func:`map_size`, :func:`map_sizes`) and the paper's pair of maps with
   Hebbian links, seeded (:func:`train_pair`, :func:`child_seeds`);
-- :mod:`~eval.experiments.table1`: Table 1 on a body (:func:`run_table1`);
+- :mod:`~eval.experiments.table1`: Table 1 on a body, with the random
+  control (:func:`run_table1`);
+- :mod:`~eval.experiments.over_seeds`: Table 1 over seeds, each cell's mean
+  over seeds with its CI and the pooled mean and SD;
+- :mod:`~eval.experiments.claims`: the paper's claims tested over seeds,
+  the verdict rules as data and one function (:func:`~eval.experiments.claims.judge`);
+- :mod:`~eval.experiments.seed_run`: the seed lists (``"0-9"``) and one
+  seed's run (what each parallel worker runs);
 - :mod:`~eval.experiments.pointing`: the pointing experiment on a body, the
   person's motion scaled to its arm (:func:`run_pointing`, :func:`person_for`);
-- :mod:`~eval.experiments.reproduce`: both, the figures and the report page
-  from one seed, on any body of the registry (:func:`reproduce`,
-  ``nao-pointing reproduce --robot NAME``);
+- :mod:`~eval.experiments.reproduce`: both over seeds in parallel, the
+  claims, the figures and the report page, on any body of the registry
+  (:func:`reproduce`, ``nao-pointing reproduce --seeds 0-9 --robot NAME``);
 - :mod:`~eval.experiments.readouts`, :mod:`~eval.experiments.bodies` and
   :mod:`~eval.experiments.study`: the comparisons beyond the paper, the
   readouts against each body's own IK among them (``nao-pointing study``;

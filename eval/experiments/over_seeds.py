@@ -27,7 +27,7 @@ from eval.errors import EvalInputError
 from eval.experiments.metrics import METRICS
 from eval.experiments.stats import SeedMean, Summary
 from eval.experiments.table1 import CSV_COLUMNS as ROW_COLUMNS
-from eval.experiments.table1 import FIRST, NONE, Table1Row
+from eval.experiments.table1 import FIRST, RowPlace, Table1Row
 
 #: The columns of ``table1.csv``: per metric the mean over seeds with its CI and the pooled
 #: per-sample mean and SD; then the paper's mean and SD.
@@ -43,7 +43,7 @@ SEEDS_CSV_COLUMNS = ["seed", *ROW_COLUMNS]
 
 
 @dataclass(frozen=True)
-class Table1Cell:
+class Table1Cell(RowPlace):
     """One row of Table 1 over seeds.
 
     Attributes
@@ -77,21 +77,9 @@ class Table1Cell:
     pooled: dict
     per_seed: dict
 
-    @property
-    def is_ik(self) -> bool:
-        """Whether this is the IK's row."""
-        return self.sample == NONE
-
-    @property
-    def name(self) -> str:
-        """The map's label, or the IK's name (``"analytic IK"``)."""
-        return self.baseline if self.is_ik and self.baseline else self.map
-
     def to_record(self) -> dict:
         """The ``table1.csv`` row (NaN where a value is not defined or not applicable)."""
-        rec: dict = {"map": self.map, "sample": self.sample,
-                     "fraction": math.nan if self.fraction is None else self.fraction,
-                     "n_seeds": self.n_seeds,
+        rec: dict = {**self.place_record(), "n_seeds": self.n_seeds,
                      "n_train_per_seed_mean": self.n_train_per_seed_mean,
                      "n_test_pooled": self.n_test_pooled}
         method = ""

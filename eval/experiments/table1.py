@@ -46,8 +46,30 @@ CSV_COLUMNS = (
 )
 
 
+class RowPlace:
+    """What Table 1's rows and its cells over seeds share: their place and their name.
+
+    Needs ``map``, ``sample``, ``fraction`` and ``baseline`` attributes.
+    """
+
+    @property
+    def is_ik(self) -> bool:
+        """Whether this is the IK's row (no map, no training data)."""
+        return self.sample == NONE
+
+    @property
+    def name(self) -> str:
+        """How tables name the row: the map's label, or the IK's (``"analytic IK"``)."""
+        return self.baseline if self.is_ik and self.baseline else self.map
+
+    def place_record(self) -> dict:
+        """The CSVs' first columns: map, sample, fraction (NaN for the IK: not applicable)."""
+        return {"map": self.map, "sample": self.sample,
+                "fraction": math.nan if self.fraction is None else self.fraction}
+
+
 @dataclass(frozen=True)
-class Table1Row:
+class Table1Row(RowPlace):
     """One row of Table 1: a model (or the IK) and its test metrics.
 
     ``fraction`` is the share of the training session used, ``sample`` how
@@ -76,21 +98,9 @@ class Table1Row:
         """``(map, sample, fraction)``: the row's place in Table 1, the same in every seed."""
         return (self.map, self.sample, self.fraction)
 
-    @property
-    def is_ik(self) -> bool:
-        """Whether this is the IK's row (no map, no training data)."""
-        return self.map == IK_LABEL
-
-    @property
-    def name(self) -> str:
-        """How tables name the row: the map's label, or the IK's (``"analytic IK"``)."""
-        return self.baseline if self.is_ik and self.baseline else self.map
-
     def to_record(self) -> dict:
         """The CSV row (NaN where a value is not defined, the IK's fraction among them)."""
-        rec: dict = {"map": self.map, "sample": self.sample,
-                     "fraction": math.nan if self.fraction is None else self.fraction,
-                     "n_train": self.n_train, "n_test": self.n_test}
+        rec: dict = {**self.place_record(), "n_train": self.n_train, "n_test": self.n_test}
         for name in METRICS:
             s = self.metrics[name]
             rec[f"{name}_mean"] = math.nan if s is None else s.mean

@@ -1,9 +1,12 @@
 """What the experiments show: figures, the report page, Table 1 in Markdown, 3-D scenes.
 
 - :mod:`~eval.report.figures`: matplotlib figures (PNG), written atomically;
-- :mod:`~eval.report.tables`: Table 1 as Markdown (:func:`table1_markdown`);
+- :mod:`~eval.report.tables`: Table 1 over seeds and the claims as Markdown
+  (:func:`table1_markdown`, :func:`~eval.report.tables.claims_markdown`);
 - :mod:`~eval.report.page`: the ``README.md`` of a reproduce run, every
   finding built from the numbers it states (:func:`render`);
+- :mod:`~eval.report.claims_text`: its findings on Table 1 and the paper's
+  claims, built from the claims' verdicts alone;
 - :mod:`~eval.report.names`: how the pages name a body, and what they say
   of the paper's figures for a body other than the Nao;
 - :mod:`~eval.report.scene`: a dataset, a model and a pointing run drawn into
