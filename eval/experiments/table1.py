@@ -18,8 +18,6 @@ that the effect of time order is visible. Table 1 over seeds is
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from dataclasses import dataclass, field
 
@@ -30,8 +28,6 @@ from eval.experiments.metrics import IK_LABEL, METRICS, Errors, ik_errors, model
 from eval.experiments.robots import NAO, ik_label
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_size, train_pair
-from eval.io import write_text
-from eval.report.tables import table1_markdown
 from nao_kin.ik import REACHED
 from som import PAPER_TRAINING, TrainingConfig
 
@@ -202,32 +198,8 @@ def _control_sample(train, fraction: float, seed: int, n_maps: int
     return idx, model_seeds
 
 
-def to_csv(rows: list[Table1Row]) -> str:
-    """Table 1 as CSV text with :data:`CSV_COLUMNS` (NaN cells left empty)."""
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        rec = row.to_record()
-        writer.writerow({k: ("" if isinstance(v, float) and math.isnan(v) else
-                             (f"{v:.6g}" if isinstance(v, float) else v))
-                         for k, v in rec.items()})
-    return buf.getvalue()
-
-
-def write(rows: list[Table1Row], out_dir) -> None:
-    """Write ``table1.csv`` and ``table1.md`` into ``out_dir`` (atomically)."""
-    write_text(out_dir / "table1.csv", to_csv(rows))
-    write_text(out_dir / "table1.md", table1_markdown(rows))
-
-
 def row_label(row: Table1Row) -> str:
     """How figures name a row: ``"15x15 100%"``, ``"5x5 random 1%"``, or the IK's name."""
     if row.is_ik:
         return row.name
     return f"{row.map} {'random ' if row.sample == RANDOM else ''}{row.fraction:.0%}"
-
-
-def reach_by_model(rows: list[Table1Row]) -> dict[str, np.ndarray]:
-    """Per-target reach errors of every row, keyed by :func:`row_label` (for the figures)."""
-    return {row_label(r): r.errors.reach_mm for r in rows}
