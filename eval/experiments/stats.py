@@ -13,6 +13,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from eval.errors import EvalInputError
+
 
 @dataclass(frozen=True)
 class Summary:
@@ -79,12 +81,19 @@ class SeedMean:
 
     @classmethod
     def of(cls, values, level: float = CI_LEVEL) -> SeedMean:
-        """The mean over seeds of ``values`` (one per seed, at least one, finite)."""
+        """The mean over seeds of ``values`` (one per seed, at least one, finite).
+
+        Raises
+        ------
+        EvalInputError
+            If there is no value or the mean is not finite.
+        """
         from scipy import stats
 
         s = Summary.of(values)
         if s.n == 0 or not math.isfinite(s.mean):
-            raise ValueError(f"SeedMean needs at least one finite value per seed, got {values!r}")
+            raise EvalInputError("a mean over seeds needs at least one finite value per seed, "
+                                 f"got {values!r}")
         if s.n < 2:
             return cls(s.mean, None, 1, None, None, level)
         half = float(stats.t.ppf(0.5 + level / 2, s.n - 1)) * s.sd / math.sqrt(s.n)

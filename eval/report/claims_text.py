@@ -122,8 +122,9 @@ def against_the_paper(cells: list, unstated: list[dict], robot: str) -> str:
             f" [95% CI {s.ci_low:.1f}, {s.ci_high:.1f}]; the paper's mean is "
             + ("inside" if s.ci_low <= c.paper[0] <= s.ci_high else "outside") + " it")
         parts.append(f"{c.map} first {100 * c.fraction:g}%: {s.mean:.1f} mm over "
-                     f"{s.n} seed(s){ci}; pooled {p.mean:.1f} ± {p.sd:.1f} mm against the "
-                     f"paper's {c.paper[0]:.2f} ± {c.paper[1]:.2f} mm")
+                     f"{s.n} seed(s){ci}; pooled {p.mean:.1f} ± {p.sd:.1f} mm (SD/mean "
+                     f"{p.sd / p.mean:.2f}) against the paper's {c.paper[0]:.2f} ± "
+                     f"{c.paper[1]:.2f} mm ({c.paper[1] / c.paper[0]:.2f})")
     missing = list(dict.fromkeys(c.map for c in cells if not c.is_ik and c.sample == "first"
                                  and c.paper is None))
     text = "**Against the paper.** "

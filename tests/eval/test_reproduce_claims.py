@@ -155,3 +155,6 @@ def test_seed_mean_interval():
     one = SeedMean.of(values[:1])
     assert one.mean == values[0] and one.sd is None and one.ci_low is None and not one.has_ci
     assert one.ci_method == "not applicable: 1 seed"
+    for bad in ([], [np.nan, 1.0]):
+        with pytest.raises(EvalInputError):
+            SeedMean.of(bad)
