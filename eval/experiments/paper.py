@@ -10,8 +10,13 @@ Sizes not listed here are "not in the paper".
 
 from __future__ import annotations
 
+import inspect
+
+import numpy as np
+
+from babbling import BabblingConfig
 from babbling.strategies import RandomTargets
-from som import MapSize
+from som import PAPER_TRAINING, HebbianAssociation, MapSize, TrainingConfig
 
 #: Babbling for training and for the test, minutes (the paper: about 40 and 30).
 TRAIN_MINUTES = 40.0
@@ -46,5 +51,58 @@ POINTING: dict[MapSize, tuple[float, float]] = {
 POINTING_TTEST = {"t": 76.47, "df": 1400}
 
 
+
+def _deg(joints, values) -> str:
+    return ", ".join(f"{name} {np.degrees(lo):.0f} to {np.degrees(hi):.0f}"
+                     for name, (lo, hi) in zip(joints, values, strict=True)) + " deg"
+
+
+def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> list[dict]:
+    """The settings the paper leaves unstated, with our defaults, read from the configs.
+
+    Each is a dict: ``parameter`` (what it is), ``value`` (ours, as text with
+    its unit) and ``source`` (where the default is written). ``nao-pointing
+    sensitivity`` (docs/sensitivity.md) measures how they move Table 1.
+
+    Parameters
+    ----------
+    body : nao_kin.body.Body
+        Whose babbling ranges are listed.
+    training : som.TrainingConfig
+    person : babbling.person.PersonConfig, optional
+        The pointing experiment's object motion (default: its defaults).
+    """
+    from babbling.person import PersonConfig
+
+    strategy = RandomTargets()
+    obs = BabblingConfig().observation
+    person = PersonConfig() if person is None else person
+    accel = strategy.max_accel_rad_s2
+    standardize = inspect.signature(HebbianAssociation).parameters["standardize"].default
+    rows = [
+        ("babbling joint speed limit", f"{strategy.max_speed_rad_s} rad/s",
+         "babbling.strategies.RandomTargets.max_speed_rad_s"),
+        ("babbling joint acceleration limit", "none" if accel is None else f"{accel} rad/s²",
+         "babbling.strategies.RandomTargets.max_accel_rad_s2"),
+        ("babbling joint ranges", _deg(body.arm_joints, body.babbling_ranges_rad),
+         f"get_body({body.name!r}).babbling_ranges_rad"),
+        ("SOM end learning rate", f"{training.learning_rate_end:g}",
+         "som.PAPER_TRAINING.learning_rate_end"),
+        ("SOM end sigma", f"{training.sigma_end:g}", "som.PAPER_TRAINING.sigma_end"),
+        ("annealing start (share of the iterations)", f"{training.anneal_start:g}",
+         "som.PAPER_TRAINING.anneal_start"),
+        ("input standardisation before the winner search", "on" if standardize else "off",
+         f"som.HebbianAssociation(standardize={standardize})"),
+        ("marker corner noise", f"{obs.corner_noise_px:g} px",
+         "babbling.ObservationConfig.corner_noise_px"),
+        ("detection dropout (base rate per frame)", f"{obs.dropout_base:g}",
+         "babbling.ObservationConfig.dropout_base"),
+        ("the object's distance from the shoulder (pointing experiment)",
+         f"{person.radius_m[0]:g}-{person.radius_m[1]:g} m",
+         "babbling.person.PersonConfig.radius_m"),
+    ]
+    return [{"parameter": p, "value": v, "source": s} for p, v, s in rows]
+
+
 __all__ = ["FRACTIONS", "MAP_SIZES", "POINTING", "POINTING_TTEST", "SHORT_TEST_MINUTES",
-           "STRATEGY", "TABLE1", "TEST_MINUTES", "TRAIN_MINUTES"]
+           "STRATEGY", "TABLE1", "TEST_MINUTES", "TRAIN_MINUTES", "unstated"]
