@@ -89,8 +89,13 @@ def _noise(observer: Observer, seq: np.random.SeedSequence, n: int) -> Observati
     """The camera's draws for ``n`` frames, block by block (prefix-stable in ``n``)."""
     blocks = [observer.draw_noise(NOISE_BLOCK, np.random.default_rng(np.random.SeedSequence(
         seq.entropy, spawn_key=(*seq.spawn_key, b)))) for b in range(-(-n // NOISE_BLOCK))]
-    return ObservationNoise(**{f.name: np.concatenate([getattr(b, f.name) for b in blocks])[:n]
+    return ObservationNoise(**{f.name: _joined([getattr(b, f.name) for b in blocks], n)
                                for f in dataclasses.fields(ObservationNoise)})
+
+
+def _joined(parts: list, n: int) -> np.ndarray | None:
+    """The first ``n`` rows of the blocks' draws; None for a draw not made (e.g. no outliers)."""
+    return None if parts[0] is None else np.concatenate(parts)[:n]
 
 
 def _observe(body: Body, cfg: PersonConfig, observer: Observer, seqs: tuple,

@@ -41,6 +41,7 @@ from eval.io import write_json, write_text
 from eval.progress import Progress
 from eval.report import figures
 from eval.report.page import render
+from eval.report.pointing_page import pointing_figures
 from eval.report.tables import claims_markdown, table1_markdown
 from nao_kin.bodies import get_body
 from nao_kin.files import package_version
@@ -243,6 +244,7 @@ def _figures(cfg: ReproduceConfig, body, results: list, cells: list, out: Path
                                f"{m.label} input map over {body.name}'s training marker "
                                f"positions (seed {first.seed})")
     figures.trajectory_figure(first.pointing, out / figs["trajectory"])
+    figs.update(pointing_figures(first.pointing, out))
     pooled = {row_label(c): np.concatenate([r.rows[k].errors.reach_mm for r in results])
               for k, c in enumerate(cells)}
     figures.errors_figure(pooled, out / figs["errors"], len(results))
@@ -305,7 +307,7 @@ def reproduce(
         first.pointing.write_csv(out / "pointing.csv")
         write_json(out / "summary.json", summary)
         write_text(out / "README.md", render(cells, claims, point_summary, figs, meta,
-                                             paper_pointing(body.name), cfg.command()))
+                                             cfg.command()))
         bar.update()
     return ReproduceResult(cells, results, claims, summary, out)
 
@@ -331,16 +333,6 @@ def body_summary(body, cfg: ReproduceConfig) -> dict:
             "person_scale": person_scale(body), "person": person.to_dict(),
             "object": {"marker_side_m": camera.marker_side_m,
                        "depth_max_m": camera.depth_max_m}}
-
-
-def paper_pointing(robot: str) -> dict | None:
-    """The paper's pointing results as the report page takes them (labels, not sizes).
-
-    None for a body other than the Nao: the paper has no figures for it.
-    """
-    if robot != NAO:
-        return None
-    return {"models": {m.label: v for m, v in paper.POINTING.items()}, **paper.POINTING_TTEST}
 
 
 def pointing_text(summary: dict) -> str:

@@ -20,81 +20,12 @@ from eval.report.claims_text import (
     table1_paragraphs,
 )
 from eval.report.names import body_title, is_paper_robot, no_paper_figures, possessive
+from eval.report.pointing_page import pointing_section
 from eval.report.tables import claims_markdown, table1_markdown
 
 
 def _sentence(text: str) -> str:
     return text[:1].upper() + text[1:]
-
-
-def _paper_errors(paper: dict, small: str, large: str) -> str:
-    """``(the paper: 99.93 ± 32.1 and 80.32 ± 33.41 mm)``, or which sizes it lacks."""
-    if paper is None:
-        return ""
-    given = {tag: paper["models"].get(tag) for tag in (small, large)}
-    if all(v is not None for v in given.values()):
-        return "(the paper: " + " and ".join(f"{v[0]} ± {v[1]}" for v in given.values()) + " mm)"
-    parts = [f"{v[0]} ± {v[1]} mm for {tag}" for tag, v in given.items() if v is not None]
-    missing = " and ".join(tag for tag, v in given.items() if v is None)
-    return "(" + "".join(f"the paper: {p}; " for p in parts) + f"{missing}: not in the paper)"
-
-
-def pointing_findings(summary: dict, paper: dict) -> list[str]:
-    """Paragraphs on the pointing experiment.
-
-    Parameters
-    ----------
-    summary : dict
-        :meth:`eval.experiments.pointing.PointingResult.summary`: the models
-        by tag, the IK's tag (``baseline``) and the t-test between the
-        smaller map (``a``) and the larger (``b``).
-        Its ``robot`` names the body and ``baseline_label`` the IK.
-    paper : dict or None
-        The paper's figures: ``models`` (label -> (mean, SD) mm), ``t``, ``df``;
-        None on a body other than the Nao.
-    """
-    m = summary["models"]
-    t = summary["ttest"]
-    small, large, ik = t["a"], t["b"], summary["baseline"]
-    name = summary["baseline_label"]
-    if paper is None:
-        against = f" ({no_paper_figures(summary['robot'])})"
-        t_paper = ""
-    else:
-        against = " " + _paper_errors(paper, small, large)
-        t_paper = (f" (the paper: t({paper['df']}) = {paper['t']})"
-                   if small in paper["models"] and large in paper["models"] else
-                   f" (the paper's t-test compared other sizes than {small} and {large})")
-
-    def mean(tag: str, group: str = "all") -> float:
-        return m[tag][group]["error_mm"]["mean"]
-
-    def sd(tag: str, group: str = "all") -> float:
-        return m[tag][group]["error_mm"]["sd"]
-
-    better = mean(large) < mean(small)
-    beyond = mean(large, "beyond_reach") > mean(large, "within_reach")
-    return [
-        f"**Pointing at a moving object.** Over {summary['n_detected']} detected frames "
-        f"({summary['n_within_reach']} within reach), the mean precision error is "
-        f"{mean(small):.1f} ± {sd(small):.1f} mm for {small} and {mean(large):.1f} ± "
-        f"{sd(large):.1f} mm for {large}{against}; the {name}: {mean(ik):.1f} ± "
-        f"{sd(ik):.1f} mm. The paired t-test gives t({t['df']}) = {t['t']:.2f}, "
-        f"p = {t['p']:.3g}{t_paper}"
-        + (f", the {large} model being the more precise." if better else
-           f", the {large} model not being the more precise."),
-        "**Within reach and beyond.** Within reach the errors are "
-        f"{mean(small, 'within_reach'):.1f} ({small}), "
-        f"{mean(large, 'within_reach'):.1f} ({large}) and "
-        f"{mean(ik, 'within_reach'):.1f} mm (IK); beyond reach "
-        f"{mean(small, 'beyond_reach'):.1f}, {mean(large, 'beyond_reach'):.1f} and "
-        f"{mean(ik, 'beyond_reach'):.1f} mm, where no posture can close the gap and the "
-        f"pointing angle is the fairer measure "
-        f"({m[large]['beyond_reach']['pointing_deg']['mean']:.1f} deg for {large}, "
-        f"{m[ik]['beyond_reach']['pointing_deg']['mean']:.1f} deg for the IK). "
-        + ("As in the paper, objects beyond the arm's reach dominate the error." if beyond
-           else "Unlike the paper, objects beyond the arm's reach do not dominate the error."),
-    ]
 
 
 def _body_paragraph(body: dict) -> str:
@@ -128,7 +59,7 @@ def _sessions(meta: dict) -> str:
 
 
 def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], meta: dict,
-           paper: dict, command: str) -> str:
+           command: str) -> str:
     """The whole report page as Markdown.
 
     Parameters
@@ -138,7 +69,8 @@ def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], m
     claims : list of eval.experiments.claims.Claim
         The paper's claims with their verdicts.
     pointing : dict
-        The first seed's pointing summary (see :func:`pointing_findings`), with its ``seed``.
+        The first seed's pointing summary (see
+        :func:`eval.report.pointing_page.pointing_section`), with its ``seed``.
     figures : dict
         Figure key -> file name: ``lattice_<label>`` per map size,
         ``errors``, ``table1``, ``trajectory``.
@@ -148,8 +80,6 @@ def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], m
         ``arm_reach_m``, ``person_scale``, ``person``), ``unstated`` (the
         settings the paper leaves unstated: ``parameter``, ``value``, ``source``),
         ``rules`` (the claims' rules: ``test``, ``alpha``, ``min_seeds``).
-    paper : dict or None
-        The paper's pointing figures (see :func:`pointing_findings`).
     command : str
         The command line that made the run.
     """
@@ -205,11 +135,9 @@ def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], m
         "",
         f"![errors]({figures['errors']})",
         "",
-        "## The pointing experiment",
-        "",
-        f"Seed {pointing['seed']}'s run (its claim over seeds is tested above).",
-        "",
     ]
-    lines += [p + "\n" for p in pointing_findings(pointing, paper)]
-    lines += [f"![trajectory]({figures['trajectory']})", ""]
+    section = pointing_section(pointing, figures)
+    heading, _, rest = section.partition("\n\n")
+    lines += [heading, "", f"Seed {pointing['seed']}'s run (its claim over seeds is tested "
+              "above).", "", rest]
     return "\n".join(lines)

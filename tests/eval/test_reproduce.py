@@ -171,35 +171,16 @@ def test_other_map_sizes_are_labelled_from_their_size(tmp_path, capsys):
     assert s["figures"]["lattice_12x12"] == "fig_lattice_12x12.png"
     for name in s["figures"].values():
         assert (out / name).stat().st_size > 0, name
-    text = (out / "README.md").read_text() + (out / "table1.md").read_text() + printed
+    from eval.report.pointing_page import WHICH_READING  # quotes the paper's own 5x5 model
+
+    text = ((out / "README.md").read_text().replace(WHICH_READING, "")
+            + (out / "table1.md").read_text() + printed)
     for paper_label in ("5x5", "15x15", "som5", "som15"):  # the old labels
         assert paper_label not in text
     readme = (out / "README.md").read_text()
     assert "reproduce --seeds 0 --map 7x7,12x12" in readme
     assert "7x7 and 12x12: not in the paper" in readme
     assert "![lattice 7x7](fig_lattice_7x7.png) ![lattice 12x12](fig_lattice_12x12.png)" in readme
-
-
-def test_pointing_findings_say_which_sizes_the_paper_lacks():
-    from eval.experiments.reproduce import paper_pointing
-    from eval.report.page import pointing_findings
-
-    def model(mean):
-        group = {"error_mm": {"mean": mean, "sd": 1.0}, "pointing_deg": {"mean": 2.0}}
-        return {"all": group, "within_reach": group, "beyond_reach": group}
-
-    def summary(small, large):
-        return {"n_detected": 10, "n_within_reach": 4, "baseline": "ik", "robot": "nao",
-                "baseline_label": "analytic IK",
-                "models": {large: model(20.0), small: model(30.0), "ik": model(5.0)},
-                "ttest": {"a": small, "b": large, "t": 3.0, "df": 9, "p": 0.01}}
-
-    both = pointing_findings(summary("5x5", "15x15"), paper_pointing("nao"))[0]
-    assert "(the paper: 99.93 ± 32.1 and 80.32 ± 33.41 mm)" in both
-    assert "(the paper: t(1400) = 76.47)" in both and "the 15x15 model being the more" in both
-    mixed = pointing_findings(summary("5x5", "12x12"), paper_pointing("nao"))[0]
-    assert "(the paper: 99.93 ± 32.1 mm for 5x5; 12x12: not in the paper)" in mixed
-    assert "t(1400)" not in mixed and "the 12x12 model being the more precise" in mixed
 
 
 def test_map_sizes_must_differ():
