@@ -1,0 +1,106 @@
+"""``nao-pointing sensitivity``: Table 1 as each unstated setting varies; ``--fit``: paper-fit."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+
+from eval.experiments.paper_fit import FIT_GRID, FIT_SEEDS, JUDGE_SEEDS
+from eval.experiments.sensitivity import axis_names
+
+
+def _span(seeds: tuple[int, ...]) -> str:
+    return f"{seeds[0]}-{seeds[-1]}"
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``sensitivity`` sub-command."""
+    p = sub.add_parser(
+        "sensitivity",
+        help="Table 1 as each setting the paper leaves unstated varies; --fit fits paper-fit",
+        description="Runs Table 1 (5x5 and 15x15 on the first 1%%, 10%%, 100%%; quantization "
+        "and reach) on every seed as each unstated setting varies alone over its range, the "
+        "others at the default preset; writes a CSV, one figure per setting and README.md "
+        "(docs/sensitivity.md). With --fit, instead fits the paper-fit preset: a grid over "
+        f"{', '.join(FIT_GRID)} on seeds {_span(FIT_SEEDS)}, judged on seeds "
+        f"{_span(JUDGE_SEEDS)}, written where the preset reads it.",
+    )
+    p.add_argument("--out", default="sensitivity", help="output folder (default sensitivity/)")
+    p.add_argument("--seeds", default="0-4",
+                   help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
+    p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
+                   help=f"the settings to vary (default all: {','.join(axis_names())})")
+    p.add_argument("--quick", action="store_true",
+                   help="short sessions and training, each setting's two ends only (tests); "
+                   "the numbers are not Table 1's")
+    p.add_argument("--jobs", type=int, default=-1,
+                   help="joblib worker processes (default -1: every core)")
+    p.add_argument("--fit", action="store_true",
+                   help="fit the paper-fit preset instead (ignores --seeds and --only)")
+    p.add_argument("--fit-file", default=None,
+                   help="where --fit writes the fitted values (default: the file the "
+                   "paper-fit preset reads; with --quick: OUT/paper_fit.json)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(func=run)
+
+
+def _jobs(value: int) -> int:
+    from eval.errors import EvalInputError
+
+    if value == 0 or value < -1:
+        raise EvalInputError(f"--jobs must be an integer >= 1 (or -1: all cores), got {value}")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sensitivity measurements (or the fit) and print where the files went."""
+    import time
+    from pathlib import Path
+
+    from eval.experiments.sensitivity import (
+        QUICK,
+        Protocol,
+        run_sensitivity,
+        seed_list,
+        select_axes,
+        write_outputs,
+    )
+
+    protocol = QUICK if args.quick else Protocol()
+    jobs = _jobs(args.jobs)
+    if args.fit:
+        return _fit(args, protocol, jobs)
+    axes = select_axes(args.only)
+    seeds = seed_list(args.seeds)
+    t0 = time.perf_counter()
+    result = run_sensitivity(axes, seeds, protocol=protocol, quick_values=args.quick,
+                             n_jobs=jobs, progress=not args.quiet)
+    wall_s = time.perf_counter() - t0
+    command = "nao-pointing " + " ".join(shlex.quote(a) for a in sys.argv[2:])
+    files = write_outputs(result, Path(args.out), {"command": command.strip(),
+                                                   "wall_s": wall_s, "n_jobs": jobs})
+    print(f"sensitivity: {len(result.rows)} rows from {len(seeds)} seeds in {wall_s:.1f} s; "
+          f"report {files['readme']}")
+    return 0
+
+
+def _fit(args: argparse.Namespace, protocol, jobs: int) -> int:
+    from pathlib import Path
+
+    from eval.experiments.paper_fit import fit_paper, write_fit
+    from eval.experiments.presets import PAPER_FIT_FILE
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    grid = {k: (v[0], v[-1]) for k, v in FIT_GRID.items()} if args.quick else FIT_GRID
+    result = fit_paper(grid, protocol=protocol, n_jobs=jobs, progress=not args.quiet)
+    default_file = out / "paper_fit.json" if args.quick else PAPER_FIT_FILE
+    path = write_fit(result, Path(args.fit_file) if args.fit_file else default_file)
+    judged = result["provenance"]["judged"]
+    values = ", ".join(f"{k} = {v:g}" for k, v in result["values"].items())
+    print(f"paper-fit: {values}; on the judge seeds the largest cell deviation from the "
+          f"paper is {judged['max_abs_relative_error']:.1%} "
+          f"({'within' if judged['passes'] else 'NOT within'} {judged['tolerance']:.0%}); "
+          f"wrote {path}")
+    return 0

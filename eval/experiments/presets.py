@@ -1,0 +1,252 @@
+"""Presets: the settings the paper leaves unstated, in one place, each value with its rationale.
+
+The paper states its map sizes, its iterations, the learning rate and spread
+of the hold phase and the Hebbian rate (:data:`som.PAPER_TRAINING`), but not
+how fast the arm babbled, over which joint ranges, to which end values the
+learning rate and spread anneal, or how noisy the marker was. A
+:class:`Preset` names one choice of each of those; everything it does not
+name stays at the configs' defaults.
+
+- ``default``: the configs' defaults (:class:`babbling.strategies.RandomTargets`,
+  :class:`babbling.ObservationConfig`, :data:`som.PAPER_TRAINING`, the body's
+  babbling ranges), grounded in the robot's published facts; reproduce's
+  numbers.
+- ``paper-fit``: babbling and SOM settings fitted so that Table 1's
+  quantization error matches the paper's. The fitted values are data, read
+  from :data:`PAPER_FIT_FILE`, which ``nao-pointing sensitivity --fit``
+  writes (:func:`eval.experiments.sensitivity.fit_paper`), with the fit's
+  provenance (seeds, objective, bounds) beside them.
+
+Apply a preset to a run::
+
+    preset = get_preset("paper-fit")
+    strategy = preset.strategy(body)            # babble(..., strategy=strategy,
+    config = preset.babbling_config()           #        config=config, body=body)
+    model = train_pair(X, Y, size, training=preset.training(),
+                       association_options=preset.association_options())
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from babbling import BabblingConfig, ObservationConfig
+from babbling.strategies import RandomTargets
+from eval.errors import EvalInputError
+from nao_kin.body import Body
+from som import PAPER_TRAINING, TrainingConfig
+
+_TARGETS = RandomTargets()
+#: The fitted values of ``paper-fit`` with their provenance (``sensitivity --fit`` writes it).
+PAPER_FIT_FILE = Path(__file__).with_name("paper_fit.json")
+#: The format of :data:`PAPER_FIT_FILE`.
+PAPER_FIT_VERSION = 1
+
+#: Each tunable field: (lower bound, upper bound) of a valid value (a bool field: None).
+BOUNDS: dict[str, tuple[float, float] | None] = {
+    "max_speed_rad_s": (0.01, 7.0),
+    "max_accel_rad_s2": (0.05, 100.0),
+    "workspace_scale": (0.1, 3.0),
+    "learning_rate_end": (1e-5, PAPER_TRAINING.learning_rate),
+    "sigma_end": (1e-3, PAPER_TRAINING.sigma),
+    "corner_noise_px": (0.0, 50.0),
+    "standardize": None,
+}
+
+#: Why the default of each field is what it is.
+DEFAULT_RATIONALE: dict[str, str] = {
+    "max_speed_rad_s": "RandomTargets' default: a moderate babble well under the Nao's "
+                       "motor limits (about 7 rad/s); the paper gives no speed",
+    "max_accel_rad_s2": "RandomTargets' default; the paper gives no acceleration",
+    "workspace_scale": "1: the body's babbling ranges (nao_kin's spec: the arm in front of "
+                       "the camera); the paper gives no ranges",
+    "learning_rate_end": "som.PAPER_TRAINING: the paper anneals to an end value it does "
+                         "not print",
+    "sigma_end": "som.PAPER_TRAINING: the paper anneals to an end value it does not print",
+    "corner_noise_px": "ObservationConfig's default: sub-pixel corner noise of a fiducial "
+                       "tracker at the Nao camera's 640x480",
+    "standardize": "off: the maps see raw metres and radians (the authors' library "
+                   "standardizes; the paper does not say)",
+}
+
+
+@dataclass(frozen=True)
+class Preset:
+    """One choice of the unstated settings; validated on construction.
+
+    Attributes
+    ----------
+    name : str
+    max_speed_rad_s : float
+        Babbling joint speed limit (:attr:`RandomTargets.max_speed_rad_s`), every joint.
+    max_accel_rad_s2 : float
+        Babbling joint acceleration limit, every joint.
+    workspace_scale : float
+        The body's babbling ranges scaled about their centres by this
+        factor, clipped to the joint limits (1: the body's ranges).
+    learning_rate_end, sigma_end : float
+        The SOMs' annealing end values (:class:`som.TrainingConfig`).
+    corner_noise_px : float
+        Marker corner noise (:attr:`babbling.ObservationConfig.corner_noise_px`).
+    standardize : bool
+        Standard-score normalisation of both maps' inputs
+        (:class:`som.HebbianAssociation`'s ``standardize``).
+    rationale : dict
+        Why each value is what it is (field name -> text).
+    provenance : dict or None
+        Where fitted values come from (the fit's seeds, objective, bounds, result).
+    """
+
+    name: str
+    max_speed_rad_s: float = float(_TARGETS.max_speed_rad_s)
+    max_accel_rad_s2: float = float(_TARGETS.max_accel_rad_s2)
+    workspace_scale: float = 1.0
+    learning_rate_end: float = PAPER_TRAINING.learning_rate_end
+    sigma_end: float = PAPER_TRAINING.sigma_end
+    corner_noise_px: float = ObservationConfig().corner_noise_px
+    standardize: bool = False
+    rationale: dict = field(default_factory=lambda: dict(DEFAULT_RATIONALE), compare=False)
+    provenance: dict | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        for name, bounds in BOUNDS.items():
+            value = getattr(self, name)
+            if bounds is None:
+                if not isinstance(value, bool):
+                    raise EvalInputError(f"preset {self.name!r}: {name} must be true or false, "
+                                         f"got {value!r}")
+                continue
+            low, high = bounds
+            if (isinstance(value, bool) or not isinstance(value, (int, float))
+                    or not math.isfinite(value) or not low <= value <= high):
+                raise EvalInputError(f"preset {self.name!r}: {name} must be a number in "
+                                     f"[{low:g}, {high:g}], got {value!r}")
+            object.__setattr__(self, name, float(value))
+
+    def values(self) -> dict:
+        """The tunable fields by name (:data:`BOUNDS`'s keys), plain values."""
+        return {name: getattr(self, name) for name in BOUNDS}
+
+    def replace(self, **changes: object) -> Preset:
+        """A copy with some tunable fields changed (validated); named ``NAME+changed``."""
+        unknown = sorted(set(changes) - set(BOUNDS))
+        if unknown:
+            raise EvalInputError(f"unknown preset field(s) {unknown}; valid: {sorted(BOUNDS)}")
+        return dataclasses.replace(self, **changes)
+
+    def ranges_rad(self, body: Body) -> tuple[tuple[float, float], ...] | None:
+        """The babbling ranges: the body's scaled about their centres, clipped to the limits.
+
+        None at scale 1 (the body's own ranges, exactly as the default babbling uses).
+        """
+        if self.workspace_scale == 1.0:
+            return None
+        r = np.asarray(body.babbling_ranges_rad, dtype=float)
+        centre, half = r.mean(axis=1), 0.5 * (r[:, 1] - r[:, 0]) * self.workspace_scale
+        low = np.maximum(centre - half, body.arm_lower)
+        high = np.minimum(centre + half, body.arm_upper)
+        return tuple((float(a), float(b)) for a, b in zip(low, high, strict=True))
+
+    def strategy(self, body: Body) -> RandomTargets:
+        """The paper's babbling strategy with this preset's speed, acceleration and ranges."""
+        return _TARGETS.replace(max_speed_rad_s=self.max_speed_rad_s,
+                                max_accel_rad_s2=self.max_accel_rad_s2,
+                                ranges_rad=self.ranges_rad(body))
+
+    def babbling_config(self) -> BabblingConfig:
+        """The babbling session's config: the defaults with this preset's marker noise."""
+        default = BabblingConfig()
+        return default.replace(observation=default.observation.replace(
+            corner_noise_px=self.corner_noise_px))
+
+    def training(self, n_iterations: int = PAPER_TRAINING.n_iterations) -> TrainingConfig:
+        """The paper's training settings with this preset's end values."""
+        return dataclasses.replace(PAPER_TRAINING, n_iterations=n_iterations,
+                                   learning_rate_end=self.learning_rate_end,
+                                   sigma_end=self.sigma_end)
+
+    def association_options(self) -> dict:
+        """Keyword arguments of :class:`som.HebbianAssociation` beyond the training's."""
+        return {"standardize": self.standardize}
+
+    def to_dict(self) -> dict:
+        """Name, values, rationale and provenance (for JSON)."""
+        return {"name": self.name, "values": self.values(), "rationale": dict(self.rationale),
+                "provenance": self.provenance}
+
+
+DEFAULT = Preset("default")
+
+
+def read_fit(path: str | Path = PAPER_FIT_FILE) -> dict:
+    """The fit file's content: ``{"version", "values", "rationale", "provenance"}``.
+
+    Raises
+    ------
+    EvalInputError
+        If the file is missing, not JSON, or not of :data:`PAPER_FIT_VERSION`;
+        the message says to run ``nao-pointing sensitivity --fit``.
+    """
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise EvalInputError(f"the paper-fit values {str(path)!r} do not exist; run "
+                             "`nao-pointing sensitivity --fit`") from None
+    except (OSError, ValueError) as exc:
+        raise EvalInputError(f"cannot read the paper-fit values {str(path)!r}: {exc}") from None
+    if not isinstance(data, dict) or data.get("version") != PAPER_FIT_VERSION \
+            or not isinstance(data.get("values"), dict):
+        raise EvalInputError(f"{str(path)!r} is not a paper-fit file of version "
+                             f"{PAPER_FIT_VERSION}; rerun `nao-pointing sensitivity --fit`")
+    return data
+
+
+def fitted_preset(path: str | Path = PAPER_FIT_FILE) -> Preset:
+    """``paper-fit``: the default with the fitted values of ``path``.
+
+    Raises
+    ------
+    EvalInputError
+        If the file is unusable (:func:`read_fit`) or names unknown fields or bad values.
+    """
+    data = read_fit(path)
+    rationale = dict(DEFAULT_RATIONALE)
+    rationale.update({k: str(v) for k, v in dict(data.get("rationale") or {}).items()})
+    try:
+        preset = DEFAULT.replace(**data["values"])
+    except TypeError as exc:
+        raise EvalInputError(f"{str(path)!r}: {exc}") from None
+    return dataclasses.replace(preset, name="paper-fit", rationale=rationale,
+                               provenance=data.get("provenance"))
+
+
+_PRESETS = {"default": lambda: DEFAULT, "paper-fit": fitted_preset}
+
+
+def preset_names() -> tuple[str, ...]:
+    """The preset names, ``default`` first."""
+    return tuple(_PRESETS)
+
+
+def get_preset(name: str) -> Preset:
+    """The preset called ``name`` (:func:`preset_names`).
+
+    Raises
+    ------
+    EvalInputError
+        On an unknown name (listing the valid ones), or if ``paper-fit``'s file is unusable.
+    """
+    if name not in _PRESETS:
+        raise EvalInputError(f"unknown preset {name!r}; choose one of {list(preset_names())}")
+    return _PRESETS[name]()
+
+
+__all__ = ["BOUNDS", "DEFAULT", "DEFAULT_RATIONALE", "PAPER_FIT_FILE", "PAPER_FIT_VERSION",
+           "Preset", "fitted_preset", "get_preset", "preset_names", "read_fit"]

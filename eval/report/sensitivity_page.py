@@ -1,0 +1,168 @@
+"""The sensitivity run's figures and page: which unstated setting moves which Table 1 cell.
+
+Takes plain values (the summary rows of
+:func:`eval.experiments.sensitivity.run_sensitivity` and a description of
+each axis) and computes every statement it makes: for each axis, cell and
+measure, the largest change of the cell's mean over the axis' range
+(:func:`effects`) and whether the 95% confidence intervals at the range's two
+ends overlap. It says nothing else.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from eval.report.figures import MAP_COLORS, pyplot, save_figure
+
+#: How the page names the measures.
+MEASURE_NAMES = {"quantization_mm": "quantization (mm)", "reach_mm": "reach (mm)"}
+
+
+def _cell(row: dict) -> str:
+    return f"{row['map']} {row['fraction']:.0%}"
+
+
+def _show(value: object) -> str:
+    return str(value).lower() if isinstance(value, bool) else f"{value:g}"
+
+
+def effects(rows: list[dict], measures: tuple[str, ...]) -> list[dict]:
+    """Per axis, cell and measure: the range of the cell's means and the ends' CIs.
+
+    Parameters
+    ----------
+    rows : list of dict
+        One per axis value and cell (``axis``, ``value``, ``map``,
+        ``fraction`` and ``<measure>_mean``, ``_ci_low``, ``_ci_high``), values
+        in increasing order within an axis.
+    measures : tuple of str
+
+    Returns
+    -------
+    list of dict
+        ``axis``, ``cell``, ``measure``, ``change`` (largest minus smallest
+        mean over the values, mm), ``at_min`` and ``at_max`` (the values
+        where the smallest and largest means are), ``first``/``last``
+        (the means at the range's ends) and ``ends_overlap`` (whether their
+        CIs overlap; None when a CI is undefined).
+    """
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["axis"], _cell(r)), []).append(r)
+    out = []
+    for (axis, cell), group in groups.items():
+        for m in measures:
+            means = [g[f"{m}_mean"] for g in group]
+            lo, hi = min(range(len(means)), key=means.__getitem__), max(
+                range(len(means)), key=means.__getitem__)
+            a, b = group[0], group[-1]
+            ci = [a[f"{m}_ci_low"], a[f"{m}_ci_high"], b[f"{m}_ci_low"], b[f"{m}_ci_high"]]
+            overlap = None if any(math.isnan(v) for v in ci) else (
+                ci[0] <= ci[3] and ci[2] <= ci[1])
+            out.append({"axis": axis, "cell": cell, "measure": m,
+                        "change": means[hi] - means[lo], "at_min": group[lo]["value"],
+                        "at_max": group[hi]["value"], "first": means[0], "last": means[-1],
+                        "ends_overlap": overlap})
+    return out
+
+
+def axis_figure(rows: list[dict], axis: dict, measures: tuple[str, ...], path: Path) -> Path:
+    """One axis: each cell's mean over seeds with its 95% CI, a panel per measure."""
+    plt = pyplot()
+    fig, panels = plt.subplots(1, len(measures), figsize=(5.2 * len(measures), 4.0),
+                               squeeze=False)
+    mine = [r for r in rows if r["axis"] == axis["name"]]
+    values = list(dict.fromkeys(r["value"] for r in mine))
+    switch = all(isinstance(v, bool) for v in values)
+    maps = list(dict.fromkeys(r["map"] for r in mine))
+    fractions = list(dict.fromkeys(r["fraction"] for r in mine))
+    styles = ("-", "--", ":", "-.")
+    for ax, m in zip(panels[0], measures, strict=True):
+        for i, size in enumerate(maps):
+            for j, fraction in enumerate(fractions):
+                cell = [r for r in mine if r["map"] == size and r["fraction"] == fraction]
+                x = [values.index(r["value"]) if switch else r["value"] for r in cell]
+                y = [r[f"{m}_mean"] for r in cell]
+                err = [[r[f"{m}_mean"] - r[f"{m}_ci_low"] for r in cell],
+                       [r[f"{m}_ci_high"] - r[f"{m}_mean"] for r in cell]]
+                ax.errorbar(x, y, yerr=err, color=MAP_COLORS[i % len(MAP_COLORS)],
+                            linestyle=styles[j % len(styles)], marker="o", capsize=3,
+                            label=f"{size} {fraction:.0%}")
+        if switch:
+            ax.set_xticks(range(len(values)), [_show(v) for v in values])
+        elif axis.get("log"):
+            ax.set_xscale("log")
+        ax.axvline(values.index(axis["default"]) if switch else axis["default"],
+                   color="grey", linewidth=0.8, linestyle=":")
+        ax.set_xlabel(f"{axis['name']} ({axis['unit']})" if axis["unit"] else axis["name"])
+        ax.set_ylabel(f"{MEASURE_NAMES.get(m, m)}, mean over seeds, 95% CI")
+        ax.grid(alpha=0.3)
+    panels[0][0].legend(fontsize=8)
+    fig.suptitle(f"Table 1 cells as {axis['name']} varies (dotted: the default)")
+    return save_figure(fig, path)
+
+
+def render(rows: list[dict], axes: list[dict], measures: tuple[str, ...], meta: dict,
+           figures: dict[str, str]) -> str:
+    """The page (Markdown).
+
+    Parameters
+    ----------
+    rows : list of dict
+        As :func:`effects` takes them.
+    axes : list of dict
+        ``name``, ``field``, ``values``, ``default``, ``unit``, ``why`` of each axis run.
+    measures : tuple of str
+    meta : dict
+        ``seeds``, ``protocol`` (dict), ``command``, ``wall_s``, ``n_jobs``.
+    figures : dict
+        Axis name -> figure file name.
+    """
+    seeds = meta["seeds"]
+    lines = ["# Table 1's sensitivity to the settings the paper leaves unstated", "",
+             f"Each setting varied alone, the others at the default preset; Table 1's cells "
+             f"on seeds {', '.join(map(str, seeds))} ({len(seeds)} seeds); every figure is the "
+             "mean over seeds of the per-seed mean over the test session's targets, with its "
+             "95% confidence interval (Student's t over seeds).", "",
+             f"Command: `{meta['command']}`; protocol: {meta['protocol']}; "
+             f"{meta['wall_s']:.0f} s wall time with {meta['n_jobs']} worker process(es).",
+             "", "## The axes", "", "| axis | field | values | default | why |",
+             "| --- | --- | --- | --- | --- |"]
+    for a in axes:
+        values = ", ".join(_show(v) for v in a["values"])
+        unit = f" {a['unit']}" if a["unit"] else ""
+        lines.append(f"| {a['name']} | `{a['field']}` | {values}{unit} | {_show(a['default'])} "
+                     f"| {a['why']} |")
+    lines += ["", "## Which setting moves which cell", "",
+              "Change: the largest minus the smallest of the cell's means over the axis' "
+              "values (mm). Ends: whether the 95% CIs at the range's first and last value "
+              "overlap (\"no\": they are apart).", ""]
+    found = effects(rows, measures)
+    for m in measures:
+        lines += [f"### {MEASURE_NAMES.get(m, m)}", ""]
+        cells = list(dict.fromkeys(e["cell"] for e in found))
+        lines.append("| axis | " + " | ".join(cells) + " |")
+        lines.append("| --- |" + " --- |" * len(cells))
+        for a in axes:
+            entries = {e["cell"]: e for e in found if e["axis"] == a["name"] and e["measure"] == m}
+            lines.append(f"| {a['name']} | " + " | ".join(_effect(entries[c]) for c in cells)
+                         + " |")
+        lines.append("")
+    lines += ["Each cell: change (value of the smallest mean -> value of the largest); ends "
+              "overlap yes/no.", "", "## Figures", ""]
+    for a in axes:
+        lines += [f"![{a['name']}]({figures[a['name']]})", ""]
+    lines += ["## Files", "", "- `sensitivity.csv`: one row per axis value and cell (means "
+              "and CIs over seeds);", "- `sensitivity_seeds.csv`: one row per axis value, "
+              "cell and seed;", "- `sensitivity.json`: the run's settings and the changes "
+              "above;", "- `fig_sensitivity_<axis>.png`: one figure per axis.", ""]
+    return "\n".join(lines)
+
+
+def _effect(e: dict) -> str:
+    overlap = {True: "yes", False: "**no**", None: "n/a"}[e["ends_overlap"]]
+    return f"{e['change']:.1f} ({_show(e['at_min'])} -> {_show(e['at_max'])}); {overlap}"
+
+
+__all__ = ["MEASURE_NAMES", "axis_figure", "effects", "render"]

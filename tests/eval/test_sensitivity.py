@@ -1,0 +1,130 @@
+"""Sensitivity runs on a tiny grid: reproduce's seeding, determinism, the page's statements."""
+
+import math
+
+import numpy as np
+import pytest
+
+from babbling import babble
+from eval.errors import EvalInputError
+from eval.experiments.presets import DEFAULT
+from eval.experiments.sensitivity import (
+    AXES,
+    QUICK,
+    Protocol,
+    mean_ci,
+    run_presets,
+    run_sensitivity,
+    seed_list,
+    select_axes,
+    table1_cells,
+    write_outputs,
+)
+from eval.experiments.table1 import run_table1
+from eval.experiments.training import child_seeds
+from eval.report.sensitivity_page import effects
+from nao_kin.bodies import get_body
+from som import MapSize
+
+TINY = Protocol(train_minutes=1.0, test_minutes=0.5, n_iterations=300,
+                maps=(MapSize(3, 3),), fractions=(0.1, 1.0))
+
+
+def test_every_axis_range_holds_its_default_and_is_increasing():
+    for axis in AXES:
+        assert axis.default() in axis.values, axis.name
+        assert list(axis.values) == sorted(axis.values) and len(set(axis.values)) >= 2
+        assert axis.why
+
+
+def test_select_axes_and_seeds():
+    assert select_axes(None) == AXES
+    assert [a.name for a in select_axes("noise,speed")] == ["speed", "noise"]
+    with pytest.raises(EvalInputError, match="unknown axis.*speed"):
+        select_axes("speed,bogus")
+    assert seed_list("0-4") == (0, 1, 2, 3, 4) and seed_list("3,1") == (3, 1)
+    for bad in ("4-0", "x", "-1"):
+        with pytest.raises(EvalInputError, match="--seeds"):
+            seed_list(bad)
+
+
+def test_mean_ci():
+    mean, low, high = mean_ci([1.0, 2.0, 3.0, 4.0])
+    assert mean == 2.5 and low < mean < high and math.isclose(mean - low, high - mean)
+    assert mean_ci([1.0, 2.0, 3.0, 4.0], level=0.5)[1] > low
+    assert math.isnan(mean_ci([2.0])[1]) and mean_ci([2.0])[0] == 2.0
+
+
+def test_default_cells_are_reproduces_table1():
+    body = get_body("nao")
+    s_train, s_test, s_models, _ = child_seeds(3, 4)
+    train = babble(TINY.train_minutes, seed=s_train, body=body)
+    test = babble(TINY.test_minutes, seed=s_test, body=body)
+    rows, _ = run_table1(body, train, test, maps=TINY.maps, fractions=TINY.fractions,
+                         seed=s_models, training=DEFAULT.training(TINY.n_iterations))
+    cells = table1_cells(DEFAULT, 3, TINY)
+    assert len(cells) == 2
+    for cell, row in zip(cells, rows, strict=False):
+        assert (cell["map"], cell["fraction"], cell["n_train"]) == (row.map, row.fraction,
+                                                                    row.n_train)
+        for m in ("quantization_mm", "reach_mm"):
+            assert cell[m] == row.metrics[m].mean
+
+
+def test_parallel_equals_sequential_and_duplicates_run_once():
+    presets = [DEFAULT, DEFAULT.replace(max_speed_rad_s=0.2), DEFAULT]
+    one = run_presets(presets, (0, 1), TINY, n_jobs=1, progress=False)
+    two = run_presets(presets, (0, 1), TINY, n_jobs=2, progress=False)
+    assert one == two and one[0] == one[2] and one[0] != one[1]
+    assert [c["seed"] for c in one[1]] == [0, 0, 1, 1]
+
+
+def test_a_setting_changes_the_sessions_it_should():
+    slow = table1_cells(DEFAULT.replace(max_speed_rad_s=0.1), 0, TINY)
+    base = table1_cells(DEFAULT, 0, TINY)
+    lr = table1_cells(DEFAULT.replace(learning_rate_end=0.1), 0, TINY)
+    assert [c["n_train"] for c in lr] == [c["n_train"] for c in base]  # same sessions
+    assert lr != base and slow != base
+
+
+def test_tiny_run_writes_csv_figures_and_page(tmp_path):
+    axes = select_axes("speed,standardize")
+    result = run_sensitivity(axes, "0-1", protocol=TINY, quick_values=True, progress=False)
+    assert len(result.rows) == 2 * 2 * 2 and len(result.seed_rows) == 2 * 2 * 2 * 2
+    assert [r["is_default"] for r in result.rows if r["axis"] == "standardize"] == [
+        True, True, False, False]
+    for r in result.rows:
+        assert r["n_seeds"] == 2
+        assert r["quantization_mm_ci_low"] <= r["quantization_mm_mean"] <= r[
+            "quantization_mm_ci_high"]
+    files = write_outputs(result, tmp_path, {"command": "test", "wall_s": 1.0, "n_jobs": 1})
+    for name in ("sensitivity.csv", "sensitivity_seeds.csv", "sensitivity.json", "README.md",
+                 "fig_sensitivity_speed.png", "fig_sensitivity_standardize.png"):
+        assert (tmp_path / name).stat().st_size > 0
+    text = files["readme"].read_text(encoding="utf-8")
+    lines = (tmp_path / "sensitivity.csv").read_text().splitlines()
+    assert len(lines) == 1 + len(result.rows) and lines[0].startswith("axis,field,value")
+    for axis in ("speed", "standardize"):
+        assert f"| {axis} |" in text
+
+
+def _row(axis, value, mean, half, fraction=1.0):
+    return {"axis": axis, "value": value, "map": "5x5", "fraction": fraction,
+            "q_mean": mean, "q_ci_low": mean - half, "q_ci_high": mean + half}
+
+
+def test_effects_are_computed_from_the_rows():
+    rows = [_row("a", 1, 10.0, 1.0), _row("a", 2, 14.0, 1.0), _row("a", 3, 11.5, 1.0),
+            _row("b", 1, 10.0, 2.0), _row("b", 2, 15.0, 2.0)]
+    got = {e["axis"]: e for e in effects(rows, ("q",))}
+    assert got["a"]["change"] == pytest.approx(4.0)
+    assert (got["a"]["at_min"], got["a"]["at_max"]) == (1, 2)
+    assert got["a"]["ends_overlap"] is True  # 9-11 and 10.5-12.5
+    assert got["b"]["ends_overlap"] is False and got["b"]["change"] == pytest.approx(5.0)
+    nan = [_row("c", 1, 1.0, np.nan), _row("c", 2, 2.0, 0.1)]
+    assert effects(nan, ("q",))[0]["ends_overlap"] is None
+
+
+def test_quick_protocol_is_short():
+    assert QUICK.train_minutes < Protocol().train_minutes
+    assert QUICK.n_iterations < Protocol().n_iterations
