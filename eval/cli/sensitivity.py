@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import os
 import shlex
-import sys
 
 from eval.experiments.paper_fit import FIT_GRID, FIT_SEEDS, JUDGE_SEEDS
 from eval.experiments.sensitivity import axis_names
@@ -53,6 +53,19 @@ def _jobs(value: int) -> int:
     return value
 
 
+def _workers(jobs: int) -> int:
+    return (os.cpu_count() or 1) if jobs == -1 else jobs
+
+
+def _command(args: argparse.Namespace) -> str:
+    """The command line of this run (every flag given explicitly)."""
+    flags = ["--out", args.out, "--seeds", args.seeds]
+    if args.only:
+        flags += ["--only", args.only]
+    flags += ["--jobs", str(args.jobs)] + (["--quick"] if args.quick else [])
+    return "nao-pointing sensitivity " + " ".join(shlex.quote(f) for f in flags)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the sensitivity measurements (or the fit) and print where the files went."""
     import time
@@ -77,9 +90,8 @@ def run(args: argparse.Namespace) -> int:
     result = run_sensitivity(axes, seeds, protocol=protocol, quick_values=args.quick,
                              n_jobs=jobs, progress=not args.quiet)
     wall_s = time.perf_counter() - t0
-    command = "nao-pointing " + " ".join(shlex.quote(a) for a in sys.argv[2:])
-    files = write_outputs(result, Path(args.out), {"command": command.strip(),
-                                                   "wall_s": wall_s, "n_jobs": jobs})
+    files = write_outputs(result, Path(args.out), {"command": _command(args),
+                                                   "wall_s": wall_s, "n_jobs": _workers(jobs)})
     print(f"sensitivity: {len(result.rows)} rows from {len(seeds)} seeds in {wall_s:.1f} s; "
           f"report {files['readme']}")
     return 0

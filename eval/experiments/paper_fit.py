@@ -2,13 +2,14 @@
 
 A grid search (:func:`fit_paper`) over at most three preset fields, each
 over a physically plausible range (:data:`FIT_GRID`: the babbling joint
-speed and the workspace scale, which move Table 1 most, see
-``docs/sensitivity.md``). Every grid point runs Table 1 on the fit seeds
-(:data:`FIT_SEEDS`, 100-104); its objective is the largest relative
-deviation of the six cells' mean quantization error from the paper's mean
-(:func:`objective`, ties broken by the sum of squares). The best point is
-then judged, and only judged, on other seeds (:data:`JUDGE_SEEDS`, 0-9):
-each cell's mean within :data:`TOLERANCE` (15%) of the paper's.
+speed and the workspace scale, which move Table 1 most, and the end spread,
+which moves the 5x5 map more than the 15x15; see ``docs/sensitivity.md``).
+Every grid point runs Table 1 on the fit seeds (:data:`FIT_SEEDS`,
+100-104); its objective is the largest relative deviation of the six cells'
+mean quantization error from the paper's mean (:func:`objective`, ties
+broken by the sum of squares). The best point is then judged, and only
+judged, on other seeds (:data:`JUDGE_SEEDS`, 0-9): each cell's mean within
+:data:`TOLERANCE` (15%) of the paper's.
 
 The result, with its provenance (seeds, objective, grid, every point's
 objective, the judgement), is what :func:`write_fit` writes to
@@ -38,12 +39,15 @@ JUDGE_SEEDS = tuple(range(10))
 TOLERANCE = 0.15
 #: The measure fitted: Table 1's (the paper's quantization error).
 MEASURE = "quantization_mm"
-#: The fitted fields and their grids. Speed: 0.05-0.5 rad/s, from a very slow babble to the
-#: default (the motors allow about 7); workspace: 1-1.6 times the body's babbling ranges
-#: about their centres (clipped to the joint limits, which the largest scales reach).
+#: The fitted fields and their grids, each over a physically plausible range. Speed:
+#: 0.1-0.3 rad/s, a slow babble (the default is 0.5; the motors allow about 7), where the
+#: sensitivity runs put the paper's 1% cells. Workspace: 1-1.6 times the body's babbling
+#: ranges about their centres (clipped to the joint limits, which the largest scales reach).
+#: End spread: 0.1 (the default) to 0.7 (the hold phase's, no annealing of the spread).
 FIT_GRID: dict[str, tuple[float, ...]] = {
-    "max_speed_rad_s": (0.05, 0.07, 0.1, 0.14, 0.2, 0.3, 0.5),
-    "workspace_scale": (1.0, 1.15, 1.3, 1.45, 1.6),
+    "max_speed_rad_s": (0.1, 0.15, 0.2, 0.3),
+    "workspace_scale": (1.0, 1.2, 1.4, 1.6),
+    "sigma_end": (0.1, 0.2, 0.35, 0.5, 0.7),
 }
 #: At most this many fields are fitted.
 MAX_FIELDS = 3
