@@ -86,9 +86,8 @@ def check_grid(grid: dict) -> dict[str, tuple[float, ...]]:
         raise EvalInputError(f"the fit takes 1 to {MAX_FIELDS} fields, got {sorted(grid)}")
     out = {}
     for name, values in grid.items():
-        if BOUNDS.get(name, None) is None:
-            valid = sorted(k for k, b in BOUNDS.items() if b is not None)
-            raise EvalInputError(f"cannot fit {name!r}; numeric preset fields: {valid}")
+        if name not in BOUNDS:
+            raise EvalInputError(f"cannot fit {name!r}; numeric preset fields: {list(BOUNDS)}")
         low, high = BOUNDS[name]
         values = tuple(sorted({float(v) for v in values}))
         if not values or values[0] < low or values[-1] > high:

@@ -22,8 +22,7 @@ Apply a preset to a run::
     preset = get_preset("paper-fit")
     strategy = preset.strategy(body)            # babble(..., strategy=strategy,
     config = preset.babbling_config()           #        config=config, body=body)
-    model = train_pair(X, Y, size, training=preset.training(),
-                       association_options=preset.association_options())
+    model = train_pair(X, Y, size, training=preset.training())
 """
 
 from __future__ import annotations
@@ -41,23 +40,36 @@ from babbling.strategies import RandomTargets
 from eval.errors import EvalInputError
 from nao_kin.body import Body
 from som import PAPER_TRAINING, TrainingConfig
+from som.rules import ACTIVATIONS, HEBBIAN_RULES
+from som.schedule import SCHEDULES
 
 _TARGETS = RandomTargets()
+_CAMERA = ObservationConfig()
 #: The fitted values of ``paper-fit`` with their provenance (``sensitivity --fit`` writes it).
 PAPER_FIT_FILE = Path(__file__).with_name("paper_fit.json")
 #: The format of :data:`PAPER_FIT_FILE`.
 PAPER_FIT_VERSION = 1
 
-#: Each tunable field: (lower bound, upper bound) of a valid value (a bool field: None).
-BOUNDS: dict[str, tuple[float, float] | None] = {
+#: The numeric fields: (lower bound, upper bound) of a valid value.
+BOUNDS: dict[str, tuple[float, float]] = {
     "max_speed_rad_s": (0.01, 7.0),
     "max_accel_rad_s2": (0.05, 100.0),
     "workspace_scale": (0.1, 3.0),
     "learning_rate_end": (1e-5, PAPER_TRAINING.learning_rate),
     "sigma_end": (1e-3, PAPER_TRAINING.sigma),
     "corner_noise_px": (0.0, 50.0),
-    "standardize": None,
+    "outlier_rate": (0.0, 0.5),
 }
+#: The fields that name a choice: their valid values (som's own lists).
+OPTIONS: dict[str, tuple[str, ...]] = {
+    "schedule": tuple(SCHEDULES),
+    "activation": tuple(sorted(ACTIVATIONS)),
+    "hebbian_rule": tuple(HEBBIAN_RULES),
+}
+#: The on/off fields.
+SWITCHES = ("standardize",)
+#: Every tunable field of a :class:`Preset`, in order.
+FIELDS = (*BOUNDS, *OPTIONS, *SWITCHES)
 
 #: Why the default of each field is what it is.
 DEFAULT_RATIONALE: dict[str, str] = {
@@ -71,8 +83,16 @@ DEFAULT_RATIONALE: dict[str, str] = {
     "sigma_end": "som.PAPER_TRAINING: the paper anneals to an end value it does not print",
     "corner_noise_px": "ObservationConfig's default: sub-pixel corner noise of a fiducial "
                        "tracker at the Nao camera's 640x480",
-    "standardize": "off: the maps see raw metres and radians (the authors' library "
-                   "standardizes; the paper does not say)",
+    "outlier_rate": "ObservationConfig's default, 0: the paper reports no gross "
+                    "detection outliers and gives no rate",
+    "schedule": "som.PAPER_TRAINING: the paper's hold-then-anneal schedule (the authors' "
+                "library decays as 1/(1 + t/T))",
+    "activation": "som.PAPER_TRAINING: the paper's printed 1/(1 + tanh d) (the authors' "
+                  "library uses 1/(1 + 2 tanh |d|))",
+    "hebbian_rule": "som.PAPER_TRAINING: the paper's positive rule on the winners (Oja's "
+                    "rule is an option of the authors' library)",
+    "standardize": "som.PAPER_TRAINING: off, the maps see raw metres and radians (the "
+                   "authors' library standardizes; the paper does not say)",
 }
 
 
@@ -94,9 +114,15 @@ class Preset:
         The SOMs' annealing end values (:class:`som.TrainingConfig`).
     corner_noise_px : float
         Marker corner noise (:attr:`babbling.ObservationConfig.corner_noise_px`).
+    outlier_rate : float
+        Share of detections that are gross outliers
+        (:attr:`babbling.ObservationConfig.outlier_rate`).
+    schedule, activation, hebbian_rule : str
+        The SOMs' schedule, the units' activation and the links' rule
+        (:class:`som.TrainingConfig`; valid values :data:`OPTIONS`).
     standardize : bool
         Standard-score normalisation of both maps' inputs
-        (:class:`som.HebbianAssociation`'s ``standardize``).
+        (:attr:`som.TrainingConfig.standardize`).
     rationale : dict
         Why each value is what it is (field name -> text).
     provenance : dict or None
@@ -109,20 +135,26 @@ class Preset:
     workspace_scale: float = 1.0
     learning_rate_end: float = PAPER_TRAINING.learning_rate_end
     sigma_end: float = PAPER_TRAINING.sigma_end
-    corner_noise_px: float = ObservationConfig().corner_noise_px
-    standardize: bool = False
+    corner_noise_px: float = _CAMERA.corner_noise_px
+    outlier_rate: float = _CAMERA.outlier_rate
+    schedule: str = PAPER_TRAINING.schedule
+    activation: str = PAPER_TRAINING.activation
+    hebbian_rule: str = PAPER_TRAINING.hebbian_rule
+    standardize: bool = PAPER_TRAINING.standardize
     rationale: dict = field(default_factory=lambda: dict(DEFAULT_RATIONALE), compare=False)
     provenance: dict | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        for name, bounds in BOUNDS.items():
+        for name in SWITCHES:
+            if not isinstance(getattr(self, name), bool):
+                raise EvalInputError(f"preset {self.name!r}: {name} must be true or false, "
+                                     f"got {getattr(self, name)!r}")
+        for name, valid in OPTIONS.items():
+            if getattr(self, name) not in valid:
+                raise EvalInputError(f"preset {self.name!r}: {name} must be one of "
+                                     f"{list(valid)}, got {getattr(self, name)!r}")
+        for name, (low, high) in BOUNDS.items():
             value = getattr(self, name)
-            if bounds is None:
-                if not isinstance(value, bool):
-                    raise EvalInputError(f"preset {self.name!r}: {name} must be true or false, "
-                                         f"got {value!r}")
-                continue
-            low, high = bounds
             if (isinstance(value, bool) or not isinstance(value, (int, float))
                     or not math.isfinite(value) or not low <= value <= high):
                 raise EvalInputError(f"preset {self.name!r}: {name} must be a number in "
@@ -130,14 +162,14 @@ class Preset:
             object.__setattr__(self, name, float(value))
 
     def values(self) -> dict:
-        """The tunable fields by name (:data:`BOUNDS`'s keys), plain values."""
-        return {name: getattr(self, name) for name in BOUNDS}
+        """The tunable fields by name (:data:`FIELDS`), plain values."""
+        return {name: getattr(self, name) for name in FIELDS}
 
     def replace(self, **changes: object) -> Preset:
         """A copy with some tunable fields changed (validated); named ``NAME+changed``."""
-        unknown = sorted(set(changes) - set(BOUNDS))
+        unknown = sorted(set(changes) - set(FIELDS))
         if unknown:
-            raise EvalInputError(f"unknown preset field(s) {unknown}; valid: {sorted(BOUNDS)}")
+            raise EvalInputError(f"unknown preset field(s) {unknown}; valid: {list(FIELDS)}")
         return dataclasses.replace(self, **changes)
 
     def ranges_rad(self, body: Body) -> tuple[tuple[float, float], ...] | None:
@@ -160,20 +192,17 @@ class Preset:
                                 ranges_rad=self.ranges_rad(body))
 
     def babbling_config(self) -> BabblingConfig:
-        """The babbling session's config: the defaults with this preset's marker noise."""
+        """The session's config: the defaults with this preset's marker noise and outliers."""
         default = BabblingConfig()
         return default.replace(observation=default.observation.replace(
-            corner_noise_px=self.corner_noise_px))
+            corner_noise_px=self.corner_noise_px, outlier_rate=self.outlier_rate))
 
     def training(self, n_iterations: int = PAPER_TRAINING.n_iterations) -> TrainingConfig:
-        """The paper's training settings with this preset's end values."""
-        return dataclasses.replace(PAPER_TRAINING, n_iterations=n_iterations,
-                                   learning_rate_end=self.learning_rate_end,
-                                   sigma_end=self.sigma_end)
-
-    def association_options(self) -> dict:
-        """Keyword arguments of :class:`som.HebbianAssociation` beyond the training's."""
-        return {"standardize": self.standardize}
+        """The paper's training settings with this preset's SOM fields (end values, rules)."""
+        return dataclasses.replace(
+            PAPER_TRAINING, n_iterations=n_iterations, learning_rate_end=self.learning_rate_end,
+            sigma_end=self.sigma_end, schedule=self.schedule, activation=self.activation,
+            hebbian_rule=self.hebbian_rule, standardize=self.standardize)
 
     def to_dict(self) -> dict:
         """Name, values, rationale and provenance (for JSON)."""
@@ -248,5 +277,6 @@ def get_preset(name: str) -> Preset:
     return _PRESETS[name]()
 
 
-__all__ = ["BOUNDS", "DEFAULT", "DEFAULT_RATIONALE", "PAPER_FIT_FILE", "PAPER_FIT_VERSION",
-           "Preset", "fitted_preset", "get_preset", "preset_names", "read_fit"]
+__all__ = ["BOUNDS", "DEFAULT", "DEFAULT_RATIONALE", "FIELDS", "OPTIONS", "PAPER_FIT_FILE",
+           "PAPER_FIT_VERSION", "SWITCHES", "Preset", "fitted_preset", "get_preset",
+           "preset_names", "read_fit"]

@@ -80,7 +80,7 @@ class Axis:
     field : str
         The :class:`~eval.experiments.presets.Preset` field it varies.
     values : tuple
-        Its values, increasing (``False, True`` for a switch).
+        Its values: numbers increasing, choices the default first.
     unit : str
     why : str
         Why this range.
@@ -121,8 +121,19 @@ AXES: tuple[Axis, ...] = (
          "phase's 0.7 (no annealing)", log=True),
     Axis("noise", "corner_noise_px", (0.1, 0.3, 1.0, 3.0, 10.0), "px",
          "marker corner noise: from a clean sub-pixel tracker to a poor one", log=True),
+    Axis("outliers", "outlier_rate", (0.0, 0.01, 0.03, 0.1), "",
+         "share of detections that are gross outliers (a wrong marker within an arm's "
+         "reach): none, as the paper reports none, to one in ten"),
     Axis("standardize", "standardize", (False, True), "",
          "standard-score normalisation of the maps' inputs (the authors' library does it)"),
+    Axis("schedule", "schedule", ("paper", "inverse_time"), "",
+         "the paper's hold-then-anneal schedule, or the authors' library's 1/(1 + t/T)"),
+    Axis("activation", "activation", ("tanh", "authors_tanh"), "",
+         "the paper's printed activation, or the authors' library's 1/(1 + 2 tanh |d|) "
+         "(the links and readout only: the quantization cannot change)"),
+    Axis("hebbian_rule", "hebbian_rule", ("positive", "oja"), "",
+         "the paper's positive rule, or Oja's rule (the authors' library's option; the "
+         "links only: the quantization cannot change)"),
 )
 
 
@@ -183,13 +194,12 @@ def table1_cells(preset: Preset, seed: int, protocol: Protocol = Protocol()) -> 
     X_test = babble(protocol.test_minutes, seed=s_test, strategy=strategy, body=body,
                     config=config).X
     model_seeds = iter(child_seeds(s_models, len(protocol.maps) * len(protocol.fractions)))
-    training, options = preset.training(protocol.n_iterations), preset.association_options()
+    training = preset.training(protocol.n_iterations)
     cells = []
     for size in protocol.maps:
         for fraction in protocol.fractions:
             part = train.first_fraction(fraction)
-            model = train_pair(part.X, part.Y, size, seed=next(model_seeds), training=training,
-                               association_options=options)
+            model = train_pair(part.X, part.Y, size, seed=next(model_seeds), training=training)
             summaries = model_errors(body, model, X_test).summaries()
             cells.append({"map": size.label, "fraction": fraction, "seed": seed,
                           "n_train": part.n_detections, "n_test": len(X_test),

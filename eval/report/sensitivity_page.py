@@ -24,7 +24,13 @@ def _cell(row: dict) -> str:
 
 
 def _show(value: object) -> str:
-    return str(value).lower() if isinstance(value, bool) else f"{value:g}"
+    if isinstance(value, bool):
+        return str(value).lower()
+    return f"{value:g}" if isinstance(value, (int, float)) else str(value)
+
+
+def _categorical(values: list) -> bool:
+    return any(isinstance(v, (bool, str)) for v in values)
 
 
 def effects(rows: list[dict], measures: tuple[str, ...]) -> list[dict]:
@@ -74,7 +80,7 @@ def axis_figure(rows: list[dict], axis: dict, measures: tuple[str, ...], path: P
                                squeeze=False)
     mine = [r for r in rows if r["axis"] == axis["name"]]
     values = list(dict.fromkeys(r["value"] for r in mine))
-    switch = all(isinstance(v, bool) for v in values)
+    switch = _categorical(values)
     maps = list(dict.fromkeys(r["map"] for r in mine))
     fractions = list(dict.fromkeys(r["fraction"] for r in mine))
     styles = ("-", "--", ":", "-.")

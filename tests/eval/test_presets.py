@@ -13,6 +13,7 @@ from eval.experiments.paper_fit import FIT_GRID
 from eval.experiments.presets import (
     BOUNDS,
     DEFAULT,
+    FIELDS,
     PAPER_FIT_FILE,
     PAPER_FIT_VERSION,
     Preset,
@@ -30,7 +31,7 @@ def test_default_preset_is_the_configs_defaults():
     assert DEFAULT.babbling_config() == BabblingConfig()
     assert DEFAULT.training() == PAPER_TRAINING
     assert DEFAULT.training(500) == dataclasses.replace(PAPER_TRAINING, n_iterations=500)
-    assert set(DEFAULT.rationale) == set(BOUNDS)
+    assert set(DEFAULT.rationale) == set(FIELDS)
     assert all(DEFAULT.rationale.values())
 
 
@@ -44,7 +45,8 @@ def test_names_and_unknown_name():
 @pytest.mark.parametrize("change", [{"max_speed_rad_s": 0.0}, {"workspace_scale": -1},
                                     {"sigma_end": 2 * PAPER_TRAINING.sigma},
                                     {"corner_noise_px": float("nan")}, {"standardize": 1},
-                                    {"max_accel_rad_s2": True}])
+                                    {"max_accel_rad_s2": True}, {"schedule": "fast"},
+                                    {"activation": None}, {"outlier_rate": 0.9}])
 def test_bad_values_raise(change):
     with pytest.raises(EvalInputError, match=next(iter(change))):
         DEFAULT.replace(**change)
@@ -78,7 +80,7 @@ def test_paper_fit_loads_from_its_file_and_is_valid():
     for name, value in data["values"].items():
         assert getattr(preset, name) == value
         assert name in preset.rationale and "fit" in preset.rationale[name]
-    for name in set(BOUNDS) - set(data["values"]):
+    for name in set(FIELDS) - set(data["values"]):
         assert getattr(preset, name) == getattr(DEFAULT, name)
     prov = preset.provenance
     assert not set(prov["fit_seeds"]) & set(prov["judge_seeds"])

@@ -7,7 +7,7 @@ import pytest
 
 from babbling import babble
 from eval.errors import EvalInputError
-from eval.experiments.presets import DEFAULT
+from eval.experiments.presets import DEFAULT, FIELDS
 from eval.experiments.sensitivity import (
     AXES,
     QUICK,
@@ -30,11 +30,15 @@ TINY = Protocol(train_minutes=1.0, test_minutes=0.5, n_iterations=300,
                 maps=(MapSize(3, 3),), fractions=(0.1, 1.0))
 
 
-def test_every_axis_range_holds_its_default_and_is_increasing():
+def test_every_axis_range_holds_its_default_and_is_ordered():
     for axis in AXES:
         assert axis.default() in axis.values, axis.name
-        assert list(axis.values) == sorted(axis.values) and len(set(axis.values)) >= 2
-        assert axis.why
+        assert len(set(axis.values)) == len(axis.values) >= 2 and axis.why
+        if isinstance(axis.default(), (bool, str)):
+            assert axis.values[0] == axis.default(), axis.name
+        else:
+            assert list(axis.values) == sorted(axis.values), axis.name
+    assert {a.field for a in AXES} == set(FIELDS)
 
 
 def test_select_axes_and_seeds():
@@ -88,10 +92,10 @@ def test_a_setting_changes_the_sessions_it_should():
 
 
 def test_tiny_run_writes_csv_figures_and_page(tmp_path):
-    axes = select_axes("speed,standardize")
+    axes = select_axes("speed,schedule")
     result = run_sensitivity(axes, "0-1", protocol=TINY, quick_values=True, progress=False)
     assert len(result.rows) == 2 * 2 * 2 and len(result.seed_rows) == 2 * 2 * 2 * 2
-    assert [r["is_default"] for r in result.rows if r["axis"] == "standardize"] == [
+    assert [r["is_default"] for r in result.rows if r["axis"] == "schedule"] == [
         True, True, False, False]
     for r in result.rows:
         assert r["n_seeds"] == 2
@@ -99,12 +103,12 @@ def test_tiny_run_writes_csv_figures_and_page(tmp_path):
             "quantization_mm_ci_high"]
     files = write_outputs(result, tmp_path, {"command": "test", "wall_s": 1.0, "n_jobs": 1})
     for name in ("sensitivity.csv", "sensitivity_seeds.csv", "sensitivity.json", "README.md",
-                 "fig_sensitivity_speed.png", "fig_sensitivity_standardize.png"):
+                 "fig_sensitivity_speed.png", "fig_sensitivity_schedule.png"):
         assert (tmp_path / name).stat().st_size > 0
     text = files["readme"].read_text(encoding="utf-8")
     lines = (tmp_path / "sensitivity.csv").read_text().splitlines()
     assert len(lines) == 1 + len(result.rows) and lines[0].startswith("axis,field,value")
-    for axis in ("speed", "standardize"):
+    for axis in ("speed", "schedule"):
         assert f"| {axis} |" in text
 
 
