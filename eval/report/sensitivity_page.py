@@ -168,6 +168,8 @@ def render(rows: list[dict], axes: list[dict], measures: tuple[str, ...], meta: 
 
 def _effect(e: dict) -> str:
     overlap = {True: "yes", False: "**no**", None: "n/a"}[e["ends_overlap"]]
+    if e["change"] == 0:
+        return f"0 (all equal); {overlap}"
     return f"{e['change']:.1f} ({_show(e['at_min'])} -> {_show(e['at_max'])}); {overlap}"
 
 
