@@ -102,6 +102,8 @@ def _fit(args: argparse.Namespace, protocol, jobs: int) -> int:
 
     from eval.experiments.paper_fit import fit_paper, write_fit
     from eval.experiments.presets import PAPER_FIT_FILE
+    from eval.io import write_text
+    from eval.report.sensitivity_page import fit_markdown
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -109,10 +111,11 @@ def _fit(args: argparse.Namespace, protocol, jobs: int) -> int:
     result = fit_paper(grid, protocol=protocol, n_jobs=jobs, progress=not args.quiet)
     default_file = out / "paper_fit.json" if args.quick else PAPER_FIT_FILE
     path = write_fit(result, Path(args.fit_file) if args.fit_file else default_file)
+    page = write_text(out / "paper_fit.md", fit_markdown(result))
     judged = result["provenance"]["judged"]
     values = ", ".join(f"{k} = {v:g}" for k, v in result["values"].items())
     print(f"paper-fit: {values}; on the judge seeds the largest cell deviation from the "
           f"paper is {judged['max_abs_relative_error']:.1%} "
           f"({'within' if judged['passes'] else 'NOT within'} {judged['tolerance']:.0%}); "
-          f"wrote {path}")
+          f"wrote {path} and {page}")
     return 0

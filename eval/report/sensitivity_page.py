@@ -173,4 +173,28 @@ def _effect(e: dict) -> str:
     return f"{e['change']:.1f} ({_show(e['at_min'])} -> {_show(e['at_max'])}); {overlap}"
 
 
-__all__ = ["MEASURE_NAMES", "axis_figure", "effects", "render"]
+def fit_markdown(result: dict) -> str:
+    """The paper-fit page (Markdown) of :func:`eval.experiments.paper_fit.fit_paper`'s result."""
+    prov = result["provenance"]
+    judged = prov["judged"]
+    values = ", ".join(f"`{k}` = {_show(v)}" for k, v in result["values"].items())
+    seeds = prov["judge_seeds"]
+    lines = ["# The paper-fit preset", "",
+             f"Fitted values: {values}. Procedure: {prov['procedure']}; "
+             f"objective: {prov['objective']}; "
+             f"fit seeds {prov['fit_seeds'][0]}-{prov['fit_seeds'][-1]}, "
+             f"{len(prov['points'])} grid points; best objective "
+             f"{prov['best']['max_abs_relative_error']:.1%}.", "",
+             f"Judged on seeds {seeds[0]}-{seeds[-1]} ({len(seeds)} seeds): the largest "
+             f"deviation from the paper is {judged['max_abs_relative_error']:.1%}; every cell "
+             f"within {judged['tolerance']:.0%}: {'yes' if judged['passes'] else 'no'}.", "",
+             "| cell | paper (mm) | mean over seeds (mm) | 95% CI | relative error | within |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for c in judged["cells"]:
+        lines.append(f"| {c['map']} {c['fraction']:.0%} | {c['paper']:.2f} | {c['mean']:.2f} | "
+                     f"[{c['ci_low']:.2f}, {c['ci_high']:.2f}] | {c['relative_error']:+.1%} | "
+                     f"{'yes' if c['within'] else 'no'} |")
+    return "\n".join(lines) + "\n"
+
+
+__all__ = ["MEASURE_NAMES", "axis_figure", "effects", "fit_markdown", "render"]

@@ -37,5 +37,7 @@ def test_quick_fit_writes_into_out_not_the_preset_file(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "paper-fit:" in out and str(tmp_path / "paper_fit.json") in out
     assert PAPER_FIT_FILE.read_bytes() == before
+    page = (tmp_path / "paper_fit.md").read_text(encoding="utf-8")
+    assert page.count("| 5x5 ") == 3 and page.count("| 15x15 ") == 3
     preset = fitted_preset(tmp_path / "paper_fit.json")
     assert preset.provenance["protocol"]["train_minutes"] == 3.0
