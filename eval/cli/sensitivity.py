@@ -7,6 +7,7 @@ import os
 import shlex
 
 from eval.experiments.paper_fit import FIT_GRID, FIT_SEEDS, JUDGE_SEEDS
+from eval.experiments.presets import preset_names
 from eval.experiments.sensitivity import axis_names
 
 
@@ -31,6 +32,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
                    help=f"the settings to vary (default all: {','.join(axis_names())})")
+    p.add_argument("--preset", default="default",
+                   help=f"where the other settings stay ({', '.join(preset_names())}; default "
+                   "default)")
     p.add_argument("--quick", action="store_true",
                    help="short sessions and training, each setting's two ends only (tests); "
                    "the numbers are not Table 1's")
@@ -59,7 +63,7 @@ def _workers(jobs: int) -> int:
 
 def _command(args: argparse.Namespace) -> str:
     """The command line of this run (every flag given explicitly)."""
-    flags = ["--out", args.out, "--seeds", args.seeds]
+    flags = ["--out", args.out, "--seeds", args.seeds, "--preset", args.preset]
     if args.only:
         flags += ["--only", args.only]
     flags += ["--jobs", str(args.jobs)] + (["--quick"] if args.quick else [])
@@ -84,11 +88,14 @@ def run(args: argparse.Namespace) -> int:
     jobs = _jobs(args.jobs)
     if args.fit:
         return _fit(args, protocol, jobs)
+    from eval.experiments.presets import get_preset
+
+    base = get_preset(args.preset)
     axes = select_axes(args.only)
     seeds = seed_list(args.seeds)
     t0 = time.perf_counter()
     result = run_sensitivity(axes, seeds, protocol=protocol, quick_values=args.quick,
-                             n_jobs=jobs, progress=not args.quiet)
+                             base=base, n_jobs=jobs, progress=not args.quiet)
     wall_s = time.perf_counter() - t0
     files = write_outputs(result, Path(args.out), {"command": _command(args),
                                                    "wall_s": wall_s, "n_jobs": _workers(jobs)})

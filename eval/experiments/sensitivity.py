@@ -280,9 +280,11 @@ class SensitivityResult:
         Axis name -> the values run.
     seeds : tuple of int
     protocol : Protocol
+    base : Preset
+        Where the other settings stayed.
     rows : list of dict
         One per axis value and cell: ``axis``, ``field``, ``value``,
-        ``is_default`` and :func:`summarize`'s columns.
+        ``is_base`` (the base preset's value) and :func:`summarize`'s columns.
     seed_rows : list of dict
         One per axis value, cell and seed (``axis``, ``value`` and
         :func:`table1_cells`'s columns).
@@ -292,6 +294,7 @@ class SensitivityResult:
     values: dict
     seeds: tuple[int, ...]
     protocol: Protocol
+    base: Preset
     rows: list = field(repr=False)
     seed_rows: list = field(repr=False)
 
@@ -329,10 +332,10 @@ def run_sensitivity(axes: tuple[Axis, ...] = AXES, seeds: object = "0-4", *,
     rows, seed_rows = [], []
     for (axis, value), cells in zip(plan, per_preset, strict=True):
         head = {"axis": axis.name, "field": axis.field, "value": value,
-                "is_default": value == axis.default()}
+                "is_base": value == getattr(base, axis.field)}
         rows.extend({**head, **r} for r in summarize(cells))
         seed_rows.extend({"axis": axis.name, "value": value, **c} for c in cells)
-    return SensitivityResult(tuple(axes), values, seeds, protocol, rows, seed_rows)
+    return SensitivityResult(tuple(axes), values, seeds, protocol, base, rows, seed_rows)
 
 
 def _csv(rows: list[dict]) -> str:
@@ -355,9 +358,10 @@ def write_outputs(result: SensitivityResult, out_dir: str | Path, meta: dict) ->
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     axes = [{"name": a.name, "field": a.field, "values": list(result.values[a.name]),
-             "default": a.default(), "unit": a.unit, "why": a.why, "log": a.log}
+             "base": getattr(result.base, a.field), "unit": a.unit, "why": a.why, "log": a.log}
             for a in result.axes]
-    meta = {**meta, "seeds": list(result.seeds), "protocol": result.protocol.to_dict()}
+    meta = {**meta, "seeds": list(result.seeds), "protocol": result.protocol.to_dict(),
+            "preset": result.base.name, "base": result.base.values()}
     files = {"csv": write_text(out / "sensitivity.csv", _csv(result.rows)),
              "seeds_csv": write_text(out / "sensitivity_seeds.csv", _csv(result.seed_rows))}
     figures = {}

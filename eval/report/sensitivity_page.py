@@ -99,13 +99,13 @@ def axis_figure(rows: list[dict], axis: dict, measures: tuple[str, ...], path: P
             ax.set_xticks(range(len(values)), [_show(v) for v in values])
         elif axis.get("log"):
             ax.set_xscale("log")
-        ax.axvline(values.index(axis["default"]) if switch else axis["default"],
+        ax.axvline(values.index(axis["base"]) if switch else axis["base"],
                    color="grey", linewidth=0.8, linestyle=":")
         ax.set_xlabel(f"{axis['name']} ({axis['unit']})" if axis["unit"] else axis["name"])
         ax.set_ylabel(f"{MEASURE_NAMES.get(m, m)}, mean over seeds, 95% CI")
         ax.grid(alpha=0.3)
     panels[0][0].legend(fontsize=8)
-    fig.suptitle(f"Table 1 cells as {axis['name']} varies (dotted: the default)")
+    fig.suptitle(f"Table 1 cells as {axis['name']} varies (dotted: the base preset's value)")
     return save_figure(fig, path)
 
 
@@ -118,27 +118,30 @@ def render(rows: list[dict], axes: list[dict], measures: tuple[str, ...], meta: 
     rows : list of dict
         As :func:`effects` takes them.
     axes : list of dict
-        ``name``, ``field``, ``values``, ``default``, ``unit``, ``why`` of each axis run.
+        ``name``, ``field``, ``values``, ``base`` (the base preset's value), ``unit``,
+        ``why`` of each axis run.
     measures : tuple of str
     meta : dict
-        ``seeds``, ``protocol`` (dict), ``command``, ``wall_s``, ``n_jobs``.
+        ``seeds``, ``protocol`` (dict), ``preset`` (the base's name), ``command``,
+        ``wall_s``, ``n_jobs``.
     figures : dict
         Axis name -> figure file name.
     """
     seeds = meta["seeds"]
     lines = ["# Table 1's sensitivity to the settings the paper leaves unstated", "",
-             f"Each setting varied alone, the others at the default preset; Table 1's cells "
+             f"Each setting varied alone, the others at the `{meta['preset']}` preset; "
+             f"Table 1's cells "
              f"on seeds {', '.join(map(str, seeds))} ({len(seeds)} seeds); every figure is the "
              "mean over seeds of the per-seed mean over the test session's targets, with its "
              "95% confidence interval (Student's t over seeds).", "",
              f"Command: `{meta['command']}`; protocol: {meta['protocol']}; "
              f"{meta['wall_s']:.0f} s wall time with {meta['n_jobs']} worker process(es).",
-             "", "## The axes", "", "| axis | field | values | default | why |",
+             "", "## The axes", "", f"| axis | field | values | {meta['preset']} | why |",
              "| --- | --- | --- | --- | --- |"]
     for a in axes:
         values = ", ".join(_show(v) for v in a["values"])
         unit = f" {a['unit']}" if a["unit"] else ""
-        lines.append(f"| {a['name']} | `{a['field']}` | {values}{unit} | {_show(a['default'])} "
+        lines.append(f"| {a['name']} | `{a['field']}` | {values}{unit} | {_show(a['base'])} "
                      f"| {a['why']} |")
     lines += ["", "## Which setting moves which cell", "",
               "Change: the largest minus the smallest of the cell's means over the axis' "

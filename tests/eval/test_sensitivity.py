@@ -105,7 +105,7 @@ def test_tiny_run_writes_csv_figures_and_page(tmp_path):
     axes = select_axes("speed,schedule")
     result = run_sensitivity(axes, "0-1", protocol=TINY, quick_values=True, progress=False)
     assert len(result.rows) == 2 * 2 * 2 and len(result.seed_rows) == 2 * 2 * 2 * 2
-    assert [r["is_default"] for r in result.rows if r["axis"] == "schedule"] == [
+    assert [r["is_base"] for r in result.rows if r["axis"] == "schedule"] == [
         True, True, False, False]
     for r in result.rows:
         assert r["n_seeds"] == 2
@@ -120,6 +120,16 @@ def test_tiny_run_writes_csv_figures_and_page(tmp_path):
     assert len(lines) == 1 + len(result.rows) and lines[0].startswith("axis,field,value")
     for axis in ("speed", "schedule"):
         assert f"| {axis} |" in text
+
+
+def test_other_settings_stay_at_the_base_preset():
+    base = DEFAULT.replace(workspace_scale=1.2, max_speed_rad_s=0.3)
+    result = run_sensitivity(select_axes("speed"), "0", protocol=TINY, base=base,
+                             quick_values=True, progress=False)
+    assert result.base is base and not any(r["is_base"] for r in result.rows)
+    slow = table1_cells(base.replace(max_speed_rad_s=0.05), 0, TINY)
+    assert [c["quantization_mm"] for c in slow] == [
+        r["quantization_mm_mean"] for r in result.rows if r["value"] == 0.05]
 
 
 def _row(axis, value, mean, half, fraction=1.0):

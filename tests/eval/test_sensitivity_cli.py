@@ -13,6 +13,7 @@ from eval.experiments.presets import PAPER_FIT_FILE, fitted_preset
     (["--seeds", "a"], "--seeds"),
     (["--only", "speed,nope"], "unknown axis"),
     (["--jobs", "0"], "--jobs"),
+    (["--preset", "nope"], "unknown preset"),
 ])
 def test_bad_input_is_one_line_and_exit_2(argv, match, capsys, tmp_path):
     assert main(["sensitivity", "--out", str(tmp_path), "--quick", "--quiet", *argv]) == 2
