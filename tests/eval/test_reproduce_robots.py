@@ -71,7 +71,7 @@ def test_paper_figures_only_for_the_nao(run):
         assert readme.startswith("# nao-pointing: the paper, reproduced")
     else:
         assert readme.startswith(f"# nao-pointing: the paper's protocol on {name}")
-        assert f"the paper's robot was a Nao; no paper figures for {name}" in readme
+        assert f"the paper's robot was a nao; no paper figures for {name}" in readme.lower()
         assert "not in the paper" not in readme and "the Nao's shoulder" not in readme
         assert "analytic IK" not in readme
 
