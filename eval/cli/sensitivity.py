@@ -9,6 +9,7 @@ import shlex
 from eval.experiments.paper_fit import FIT_GRID, FIT_SEEDS, JUDGE_SEEDS
 from eval.experiments.presets import preset_names
 from eval.experiments.sensitivity import axis_names
+from eval.experiments.sensitivity_pointing import PERSON_AXES
 
 
 def _span(seeds: tuple[int, ...]) -> str:
@@ -31,7 +32,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", default="0-4",
                    help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
-                   help=f"the settings to vary (default all: {','.join(axis_names())})")
+                   help="the settings to vary (default all: "
+                   f"{','.join((*axis_names(), *(a.name for a in PERSON_AXES)))}; "
+                   f"{', '.join(a.name for a in PERSON_AXES)}: the pointing experiment)")
     p.add_argument("--preset", default="default",
                    help=f"where the other settings stay ({', '.join(preset_names())}; default "
                    "default)")
@@ -80,8 +83,13 @@ def run(args: argparse.Namespace) -> int:
         Protocol,
         run_sensitivity,
         seed_list,
-        select_axes,
         write_outputs,
+    )
+    from eval.experiments.sensitivity_pointing import (
+        mean_task_s,
+        run_pointing_sensitivity,
+        select_all,
+        write_pointing_outputs,
     )
 
     protocol = QUICK if args.quick else Protocol()
@@ -91,16 +99,30 @@ def run(args: argparse.Namespace) -> int:
     from eval.experiments.presets import get_preset
 
     base = get_preset(args.preset)
-    axes = select_axes(args.only)
+    axes, person_axes = select_all(args.only)
     seeds = seed_list(args.seeds)
     t0 = time.perf_counter()
-    result = run_sensitivity(axes, seeds, protocol=protocol, quick_values=args.quick,
-                             base=base, n_jobs=jobs, progress=not args.quiet)
+    result = pointing = None
+    if axes:
+        result = run_sensitivity(axes, seeds, protocol=protocol, quick_values=args.quick,
+                                 base=base, n_jobs=jobs, progress=not args.quiet)
+    if person_axes:
+        pointing = run_pointing_sensitivity(person_axes, seeds, protocol=protocol,
+                                            quick=args.quick, base=base, n_jobs=jobs,
+                                            progress=not args.quiet)
     wall_s = time.perf_counter() - t0
-    files = write_outputs(result, Path(args.out), {"command": _command(args),
-                                                   "wall_s": wall_s, "n_jobs": _workers(jobs)})
-    print(f"sensitivity: {len(result.rows)} rows from {len(seeds)} seeds in {wall_s:.1f} s; "
-          f"report {files['readme']}")
+    meta = {"command": _command(args), "wall_s": wall_s, "n_jobs": _workers(jobs)}
+    files, section = {}, ""
+    if pointing is not None:
+        files, section = write_pointing_outputs(pointing, Path(args.out), meta,
+                                                readme=result is None)
+        times = mean_task_s(pointing)
+        print(f"sensitivity (pointing): {len(pointing.rows)} rows; per seed "
+              f"{times['train_s']:.1f} s training, {times['pointing_s']:.1f} s per run")
+    if result is not None:
+        files.update(write_outputs(result, Path(args.out), meta, extra=section))
+        print(f"sensitivity: {len(result.rows)} rows from {len(seeds)} seeds")
+    print(f"sensitivity: {wall_s:.1f} s; report {files['readme']}")
     return 0
 
 

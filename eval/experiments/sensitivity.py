@@ -347,10 +347,12 @@ def _csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-def write_outputs(result: SensitivityResult, out_dir: str | Path, meta: dict) -> dict[str, Path]:
+def write_outputs(result: SensitivityResult, out_dir: str | Path, meta: dict,
+                  extra: str = "") -> dict[str, Path]:
     """Write the CSVs, one figure per axis, ``sensitivity.json`` and ``README.md``.
 
-    ``meta`` holds ``command``, ``wall_s`` and ``n_jobs`` (for the page). Returns
+    ``meta`` holds ``command``, ``wall_s`` and ``n_jobs`` (for the page);
+    ``extra`` (Markdown) ends the page (the pointing axes' sections). Returns
     name -> path of every file written (atomically).
     """
     from eval.report import sensitivity_page as page
@@ -372,7 +374,8 @@ def write_outputs(result: SensitivityResult, out_dir: str | Path, meta: dict) ->
     files["json"] = write_json(out / "sensitivity.json", {
         **meta, "axes": axes, "effects": page.effects(result.rows, MEASURES)})
     files["readme"] = write_text(out / "README.md",
-                                 page.render(result.rows, axes, MEASURES, meta, figures))
+                                 page.render(result.rows, axes, MEASURES, meta, figures)
+                                 + ("\n" + extra if extra else ""))
     return files
 
 

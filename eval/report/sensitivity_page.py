@@ -200,4 +200,92 @@ def fit_markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["MEASURE_NAMES", "axis_figure", "effects", "fit_markdown", "render"]
+#: How the page names the pointing measures.
+POINTING_NAMES = {
+    "winner_5x5_mm": "winner reading, 5x5 (mm)", "winner_15x15_mm": "winner reading, 15x15 (mm)",
+    "posture_5x5_mm": "posture reading, 5x5 (mm)",
+    "posture_15x15_mm": "posture reading, 15x15 (mm)",
+    "within_reach_share": "share of detected frames within reach (IK)",
+    "within_arm_reach_share": "share of logged frames within the arm's length",
+    "t_winner": "paired t, winner reading", "t_posture": "paired t, posture reading"}
+
+
+def _overlap(a: dict, b: dict) -> bool | None:
+    ci = [a["ci_low"], a["ci_high"], b["ci_low"], b["ci_high"]]
+    return None if any(math.isnan(v) for v in ci) else (ci[0] <= ci[3] and ci[2] <= ci[1])
+
+
+def pointing_effects(rows: list[dict], axis: str) -> list[dict]:
+    """Per pointing measure of ``axis``: its means at the range's ends, the change, the CIs.
+
+    ``rows`` as :func:`eval.experiments.sensitivity_pointing.summarize_pointing`
+    gives them (values increasing). Returns ``measure``, ``first``, ``last``
+    (the means at the first and last value), ``change`` (last minus first),
+    ``spread`` (largest minus smallest mean over the values) and
+    ``ends_overlap`` (None when a CI is undefined).
+    """
+    out = []
+    for m in POINTING_NAMES:
+        group = [r for r in rows if r["axis"] == axis and r["measure"] == m]
+        if not group:
+            continue
+        means = [g["mean"] for g in group]
+        out.append({"measure": m, "first": means[0], "last": means[-1],
+                    "change": means[-1] - means[0], "spread": max(means) - min(means),
+                    "ends_overlap": _overlap(group[0], group[-1])})
+    return out
+
+
+def pointing_figure(rows: list[dict], axis: str, unit: str, path: Path) -> Path:
+    """One pointing axis: the errors (both readings, both maps) and the shares, 95% CIs."""
+    plt = pyplot()
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10.4, 4.0))
+    mine = [r for r in rows if r["axis"] == axis]
+    for panel, measures in ((left, [m for m in POINTING_NAMES if m.endswith("_mm")]),
+                            (right, [m for m in POINTING_NAMES if m.endswith("_share")])):
+        for k, m in enumerate(measures):
+            group = [r for r in mine if r["measure"] == m]
+            err = [[r["mean"] - r["ci_low"] for r in group], [r["ci_high"] - r["mean"]
+                                                             for r in group]]
+            panel.errorbar([r["value"] for r in group], [r["mean"] for r in group], yerr=err,
+                           color=MAP_COLORS[k % len(MAP_COLORS)], marker="o", capsize=3,
+                           linestyle="-" if "posture" in m or "within_reach" in m else "--",
+                           label=POINTING_NAMES[m])
+        panel.axvline(1.0, color="grey", linewidth=0.8, linestyle=":")
+        panel.set_xlabel(f"{axis} ({unit})")
+        panel.grid(alpha=0.3)
+        panel.legend(fontsize=7)
+    left.set_ylabel("mean error over detected frames, mean over seeds, 95% CI")
+    right.set_ylabel("share, mean over seeds, 95% CI")
+    fig.suptitle(f"The pointing experiment as {axis} varies (dotted: the default range)")
+    return save_figure(fig, path)
+
+
+def pointing_section(rows: list[dict], axis: dict, figure: str, n_detected: int) -> str:
+    """The page's section on one pointing axis (Markdown), every number from ``rows``."""
+    found = pointing_effects(rows, axis["name"])
+    seeds = {r["n_seeds"] for r in rows if r["axis"] == axis["name"]}
+    ranges = dict.fromkeys((r["value"], r["radius_low_m"], r["radius_high_m"]) for r in rows
+                           if r["axis"] == axis["name"])
+    spans = ", ".join(f"{_show(v)}: {lo:.3f}-{hi:.3f} m" for v, lo, hi in ranges)
+    lines = [f"## The pointing experiment: `{axis['name']}`", "",
+             f"The person's `{axis['field']}` scaled by {spans} ({axis['why']}); the default "
+             f"preset's 100% models of each seed, trained once; {n_detected} detected frames "
+             f"per run; {min(seeds)} seeds; means over seeds with 95% CIs.", "",
+             f"Over the range ({_show(axis['values'][0])} -> {_show(axis['values'][-1])}):", ""]
+    for e in found:
+        overlap = {True: "overlap", False: "do **not** overlap", None: "are undefined"}[
+            e["ends_overlap"]]
+        fmt = ".3f" if e["measure"].endswith("_share") else ".1f"
+        lines.append(f"- {POINTING_NAMES[e['measure']]}: {e['first']:{fmt}} -> "
+                     f"{e['last']:{fmt}} (change {e['change']:+{fmt}}; spread over the "
+                     f"values {e['spread']:{fmt}}); the ends' CIs {overlap}.")
+    lines += ["", f"![{axis['name']}]({figure})", "",
+              "Files: `sensitivity_pointing.csv` (one row per value and measure: mean and "
+              "CI over seeds), `sensitivity_pointing_seeds.csv` (one row per value and seed, "
+              "with each task's training and run times).", ""]
+    return "\n".join(lines)
+
+
+__all__ = ["MEASURE_NAMES", "POINTING_NAMES", "axis_figure", "effects", "fit_markdown",
+           "pointing_effects", "pointing_figure", "pointing_section", "render"]
