@@ -40,8 +40,8 @@ from eval.experiments.sensitivity import (
     _csv,
     axis_names,
     mean_ci,
-    select_axes,
     seed_list,
+    select_axes,
 )
 from eval.experiments.training import child_seeds, comma_list, map_size, train_pair
 from eval.io import write_text
@@ -49,10 +49,9 @@ from eval.progress import Progress
 from eval.sweep.engine import JoblibEngine
 from nao_kin.bodies import get_body
 
-
 #: The two maps of the pointing experiment: the smaller (logged) and the larger (drives the arm).
 POINTING_MAPS = ("5x5", "15x15")
-#: Both readings of "hand position determined by the SOMs" (:mod:`~eval.experiments.pointing_result`).
+#: Both readings of "hand position determined by the SOMs" (see pointing_result).
 READINGS = ("winner", "posture")
 #: Per seed and scale: each reading's mean error per map (mm), the shares, the t statistics.
 POINTING_MEASURES = (
@@ -141,7 +140,7 @@ def _models(preset: Preset, seed: int, protocol: Protocol) -> dict:
 
 
 def pointing_measures(result) -> dict:
-    """:data:`POINTING_MEASURES` of one :class:`~eval.experiments.pointing_result.PointingResult`."""
+    """:data:`POINTING_MEASURES` of one pointing run (a ``PointingResult``)."""
     s = result.summary()
     out = {f"{r}_{m}_mm": s["readings"][r]["models"][m]["all"]["mean"]
            for r in READINGS for m in POINTING_MAPS}
@@ -204,16 +203,17 @@ class PointingSensitivity:
 
 
 def run_pointing_sensitivity(axes: tuple[PersonAxis, ...] = PERSON_AXES, seeds: object = "0-4",
-                             *, protocol: Protocol = Protocol(), quick: bool = False,
+                             *, protocol: Protocol | None = None, quick: bool = False,
                              base: Preset = DEFAULT, n_jobs: int = 1,
                              progress: bool = True) -> PointingSensitivity:
     """Each pointing axis over its values on every seed, one task (one training) per seed.
 
     With ``quick``: each axis' two ends and :data:`QUICK_DETECTED` detected
     frames per run. Any ``n_jobs`` gives the same rows (each task depends on
-    its seed alone).
+    its seed alone). ``protocol``: the sessions and training (default the paper's).
     """
     seeds = seed_list(seeds)
+    protocol = Protocol() if protocol is None else protocol
     person = PersonConfig(n_detected=QUICK_DETECTED) if quick else PersonConfig()
     values = {a.name: a.quick_values() if quick else a.values for a in axes}
     items = [(i, base, s, a, values[a.name], protocol, person)
