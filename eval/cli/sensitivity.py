@@ -24,7 +24,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Runs Table 1 (5x5 and 15x15 on the first 1%%, 10%%, 100%%; quantization "
         "and reach) on every seed as each unstated setting varies alone over its range, the "
         "others at the default preset; writes a CSV, one figure per setting and README.md "
-        "(docs/sensitivity.md). With --fit, instead fits the paper-fit preset: a grid over "
+        "(docs/sensitivity.md); the person_radius axis runs the pointing experiment as the "
+        "person's distance range scales (sensitivity_pointing.csv). With --fit, instead "
+        "fits the paper-fit preset: a grid over "
         f"{', '.join(FIT_GRID)} on seeds {_span(FIT_SEEDS)}, judged on seeds "
         f"{_span(JUDGE_SEEDS)}, written where the preset reads it.",
     )
