@@ -117,7 +117,7 @@ def select_all(only: object = None) -> tuple[tuple, tuple[PersonAxis, ...]]:
     mine = {a.name for a in PERSON_AXES}
     unknown = [n for n in names if n not in mine and n not in axis_names()]
     if unknown:
-        valid = ",".join((*axis_names(), *mine))
+        valid = ",".join((*axis_names(), *(a.name for a in PERSON_AXES)))
         raise EvalInputError(f"--only: unknown axis {unknown}; valid: {valid}")
     rest = [n for n in names if n not in mine]
     return (select_axes(rest) if rest else ()), tuple(a for a in PERSON_AXES if a.name in names)

@@ -122,3 +122,13 @@ def test_cli_only_person_radius_writes_the_csv_figure_and_page(tmp_path, capsys)
         rows = list(csv.DictReader(f))
     assert {r["measure"] for r in rows} == set(POINTING_MEASURES)
     assert not (tmp_path / "sensitivity.csv").exists()
+
+
+def test_cli_with_a_table1_axis_appends_the_pointing_section(tmp_path, capsys):
+    assert main(["sensitivity", "--out", str(tmp_path), "--quick", "--quiet", "--only",
+                 "noise,person_radius", "--seeds", "0-1", "--jobs", "1"]) == 0
+    capsys.readouterr()
+    text = (tmp_path / "README.md").read_text(encoding="utf-8")
+    assert "| noise |" in text and "## The pointing experiment: `person_radius`" in text
+    assert (tmp_path / "sensitivity.csv").exists()
+    assert (tmp_path / "sensitivity_pointing.csv").exists()
