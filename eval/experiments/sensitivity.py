@@ -338,7 +338,8 @@ def run_sensitivity(axes: tuple[Axis, ...] = AXES, seeds: object = "0-4", *,
     return SensitivityResult(tuple(axes), values, seeds, protocol, base, rows, seed_rows)
 
 
-def _csv(rows: list[dict]) -> str:
+def rows_csv(rows: list[dict]) -> str:
+    """CSV text of ``rows`` (dicts with the same keys; floats to 6 significant digits)."""
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
@@ -364,8 +365,8 @@ def write_outputs(result: SensitivityResult, out_dir: str | Path, meta: dict,
             for a in result.axes]
     meta = {**meta, "seeds": list(result.seeds), "protocol": result.protocol.to_dict(),
             "preset": result.base.name, "base": result.base.values()}
-    files = {"csv": write_text(out / "sensitivity.csv", _csv(result.rows)),
-             "seeds_csv": write_text(out / "sensitivity_seeds.csv", _csv(result.seed_rows))}
+    files = {"csv": write_text(out / "sensitivity.csv", rows_csv(result.rows)),
+             "seeds_csv": write_text(out / "sensitivity_seeds.csv", rows_csv(result.seed_rows))}
     figures = {}
     for a in axes:
         figures[a["name"]] = f"fig_sensitivity_{a['name']}.png"
@@ -380,5 +381,5 @@ def write_outputs(result: SensitivityResult, out_dir: str | Path, meta: dict,
 
 
 __all__ = ["AXES", "MEASURES", "QUICK", "Axis", "Protocol", "SensitivityResult", "axis_names",
-           "mean_ci", "run_presets", "run_sensitivity", "seed_list", "select_axes",
+           "mean_ci", "rows_csv", "run_presets", "run_sensitivity", "seed_list", "select_axes",
            "summarize", "table1_cells", "write_outputs"]

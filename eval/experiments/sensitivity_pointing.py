@@ -37,14 +37,14 @@ from eval.experiments.robots import NAO
 from eval.experiments.sensitivity import (
     AXES,
     Protocol,
-    _csv,
     axis_names,
     mean_ci,
+    rows_csv,
     seed_list,
     select_axes,
 )
 from eval.experiments.training import child_seeds, comma_list, map_size, train_pair
-from eval.io import write_text
+from eval.io import write_json, write_text
 from eval.progress import Progress
 from eval.sweep.engine import JoblibEngine
 from nao_kin.bodies import get_body
@@ -231,7 +231,7 @@ def run_pointing_sensitivity(axes: tuple[PersonAxis, ...] = PERSON_AXES, seeds: 
 
 def write_pointing_outputs(result: PointingSensitivity, out_dir: str | Path, meta: dict,
                            readme: bool) -> tuple[dict[str, Path], str]:
-    """Write ``sensitivity_pointing.csv``, ``sensitivity_pointing_seeds.csv``, one figure per axis.
+    """Write the pointing CSVs, ``sensitivity_pointing.json`` and one figure per axis.
 
     With ``readme``, also ``README.md`` (the pointing section alone: no
     Table 1 axis was run). Returns the files written and the page's section
@@ -241,9 +241,9 @@ def write_pointing_outputs(result: PointingSensitivity, out_dir: str | Path, met
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    files = {"pointing_csv": write_text(out / "sensitivity_pointing.csv", _csv(result.rows)),
+    files = {"pointing_csv": write_text(out / "sensitivity_pointing.csv", rows_csv(result.rows)),
              "pointing_seeds_csv": write_text(out / "sensitivity_pointing_seeds.csv",
-                                              _csv(result.seed_rows))}
+                                              rows_csv(result.seed_rows))}
     sections = []
     for a in result.axes:
         name = f"fig_sensitivity_{a.name}.png"
@@ -252,6 +252,12 @@ def write_pointing_outputs(result: PointingSensitivity, out_dir: str | Path, met
             "name": a.name, "field": a.field, "values": list(result.values[a.name]),
             "unit": a.unit, "why": a.why}, name, result.person.n_detected))
     text = "\n".join(sections)
+    files["pointing_json"] = write_json(out / "sensitivity_pointing.json", {
+        **meta, "seeds": list(result.seeds), "person": result.person.to_dict(),
+        "axes": [{"name": a.name, "field": a.field, "values": list(result.values[a.name]),
+                  "unit": a.unit, "why": a.why} for a in result.axes],
+        "effects": {a.name: page.pointing_effects(result.rows, a.name) for a in result.axes},
+        "task_s": mean_task_s(result)})
     if readme:
         head = (f"# The pointing experiment's sensitivity to the person's distances\n\n"
                 f"Seeds {', '.join(map(str, result.seeds))}; command: `{meta['command']}`; "

@@ -1,6 +1,7 @@
 """The pointing axis of ``sensitivity``: the person's distance range, on a tiny setting."""
 
 import csv
+import json
 import math
 
 import numpy as np
@@ -122,6 +123,8 @@ def test_cli_only_person_radius_writes_the_csv_figure_and_page(tmp_path, capsys)
         rows = list(csv.DictReader(f))
     assert {r["measure"] for r in rows} == set(POINTING_MEASURES)
     assert not (tmp_path / "sensitivity.csv").exists()
+    effects = json.loads((tmp_path / "sensitivity_pointing.json").read_text())["effects"]
+    assert {e["measure"] for e in effects["person_radius"]} == set(POINTING_MEASURES)
 
 
 def test_cli_with_a_table1_axis_appends_the_pointing_section(tmp_path, capsys):
@@ -132,3 +135,9 @@ def test_cli_with_a_table1_axis_appends_the_pointing_section(tmp_path, capsys):
     assert "| noise |" in text and "## The pointing experiment: `person_radius`" in text
     assert (tmp_path / "sensitivity.csv").exists()
     assert (tmp_path / "sensitivity_pointing.csv").exists()
+
+
+def test_parallel_equals_sequential(quick):
+    two = run_pointing_sensitivity(seeds="0-1", protocol=TINY, quick=True, progress=False,
+                                   n_jobs=2)
+    assert _numbers(two.seed_rows) == _numbers(quick.seed_rows) and two.rows == quick.rows
