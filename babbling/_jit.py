@@ -16,3 +16,13 @@ OPTIONS = {"cache": True, "fastmath": False}
 def jit(function):
     """Compile ``function`` with :data:`OPTIONS` (``numba.njit``)."""
     return numba.njit(**OPTIONS)(function)
+
+
+def jit_inline(function):
+    """:func:`jit`, inlined into its callers in numba's IR (``inline="always"``).
+
+    For the small dispatchers of the tracking loop: inlined, their branch on
+    the kind of head is loop-invariant, so the compiler can hoist it out of
+    the loop over the frames.
+    """
+    return numba.njit(inline="always", **OPTIONS)(function)

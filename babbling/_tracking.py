@@ -28,7 +28,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from babbling._jit import jit
+from babbling._jit import jit, jit_inline
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry, head_pose_chain, look_at_chain
 
@@ -123,7 +123,7 @@ class TrackingParams(NamedTuple):
     has_normal: bool
 
 
-@jit
+@jit_inline
 def head_pose(yaw, pitch, neck, end_R, end_t, R, t):  # pragma: no cover - jitted
     """The closed form's ``T_base_cam`` at one head posture, into ``R`` (3, 3) and ``t`` (3,)."""
     cy, sy = math.cos(yaw), math.sin(yaw)
@@ -143,7 +143,7 @@ def head_pose(yaw, pitch, neck, end_R, end_t, R, t):  # pragma: no cover - jitte
     t[2] = neck[2] + m20 * e0 + m21 * e1 + m22 * e2
 
 
-@jit
+@jit_inline
 def look_at(px, py, pz, neck, center, axis, lower, upper):  # pragma: no cover - jitted
     """Closed-form head angles ``(yaw, pitch)`` centring the point ``p``, clipped to the limits.
 
@@ -187,7 +187,7 @@ def look_at(px, py, pz, neck, center, axis, lower, upper):  # pragma: no cover -
     return yaw, pitch
 
 
-@jit
+@jit_inline
 def camera_pose(kind, pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t):
     """``T_base_cam`` of any kind of head at one posture, into ``R`` (3, 3) and ``t`` (3,)."""
     if kind == CLOSED_FORM:
@@ -199,7 +199,7 @@ def camera_pose(kind, pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t):
         t[:] = end_t
 
 
-@jit
+@jit_inline
 def gaze_target(kind, px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, center, axis, lower,
                 upper, pan, tilt):
     """The head angles centring ``p`` (from the current ``pan``, ``tilt``), within the limits."""
