@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from eval.cli._options import DeprecatedAlias, add_map_option, add_robot_option, default_help
+from eval.experiments.presets import preset_names
 from eval.experiments.reproduce import ReproduceConfig
 from eval.experiments.seed_run import seeds_text
 
@@ -52,6 +53,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=default_help("frames the pointing experiment logs over its "
                                      f"{_DEFAULT.person.duration_s:g} s",
                                      _DEFAULT.person.n_frames, "the paper's t(1400)"))
+    names = preset_names()
+    p.add_argument("--preset", default=_DEFAULT.preset, metavar="NAME",
+                   help=f"the settings the paper leaves unstated: one of {', '.join(names)} "
+                   f"(default {_DEFAULT.preset}; docs/sensitivity.md)")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
@@ -64,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     config = ReproduceConfig(seeds=args.seeds, robot=args.robot, train_minutes=args.train_minutes,
                              test_minutes=args.test_minutes, n_iterations=args.iterations,
                              maps=map_sizes(args.map, "--map"),
-                             person=_DEFAULT.person.replace(n_frames=args.pointing_frames))
+                             person=_DEFAULT.person.replace(n_frames=args.pointing_frames),
+                             preset=args.preset)
     result = reproduce(config, args.out, progress=not args.quiet, jobs=args.jobs)
     print(stdout_text(result), end="")
     return 0

@@ -33,6 +33,7 @@ from eval.errors import EvalInputError
 from eval.experiments.claims import RULES, counts, pointing_claims, table1_claims
 from eval.experiments.over_seeds import aggregate, cells_csv, seeds_csv
 from eval.experiments.pointing import arm_reach_m, person_for, person_scale, pointing_observation
+from eval.experiments.presets import get_preset
 from eval.experiments.robots import NAO, ik_label, robot_name
 from eval.experiments.seed_run import DEFAULT_SEEDS, parse_seeds, run_seed, seeds_text
 from eval.experiments.table1 import FIRST, row_label
@@ -80,6 +81,11 @@ class ReproduceConfig:
         The pointing experiment's object motion (about 2.5 min, 1,400 frames)
         at the Nao's scale; scaled to another body's arm by
         :func:`~eval.experiments.pointing.person_for`.
+    preset : str
+        The unstated settings (a name of
+        :func:`~eval.experiments.presets.preset_names`; default ``"default"``,
+        the configs' defaults): the babbling strategy and session config and
+        the training settings of every seed (:mod:`eval.experiments.presets`).
     """
 
     seeds: tuple[int, ...] = DEFAULT_SEEDS
@@ -90,9 +96,13 @@ class ReproduceConfig:
     fractions: tuple[float, ...] = paper.FRACTIONS
     n_iterations: int = PAPER_TRAINING.n_iterations
     person: PersonConfig = field(default_factory=PersonConfig)
+    preset: str = "default"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seeds", parse_seeds(self.seeds))
+        if not isinstance(self.preset, str):
+            raise EvalInputError(f"preset must be a preset's name, got {self.preset!r}")
+        get_preset(self.preset)
         robot_name(self.robot)
         for name in ("train_minutes", "test_minutes"):
             v = getattr(self, name)
@@ -111,8 +121,8 @@ class ReproduceConfig:
 
     @property
     def training(self) -> TrainingConfig:
-        """The paper's training settings with :attr:`n_iterations`."""
-        return TrainingConfig(n_iterations=self.n_iterations)
+        """The preset's training settings with :attr:`n_iterations` (default: the paper's)."""
+        return get_preset(self.preset).training(self.n_iterations)
 
     def command(self) -> str:
         """The ``nao-pointing reproduce`` command line of this config (flags that differ only).
@@ -124,6 +134,8 @@ class ReproduceConfig:
         flags = [f"--seeds {seeds_text(self.seeds)}"]
         if self.robot != default.robot:
             flags.append(f"--robot {self.robot}")
+        if self.preset != default.preset:
+            flags.append(f"--preset {self.preset}")
         for flag, name in (("--map", "maps"), ("--train-minutes", "train_minutes"),
                            ("--test-minutes", "test_minutes"), ("--iterations", "n_iterations")):
             value = getattr(self, name)
@@ -289,6 +301,7 @@ def reproduce(
             "body": body_summary(body, cfg),
             "unstated": paper.unstated(body, cfg.training, cfg.person),
             "rules": asdict(RULES),
+            "preset": get_preset(cfg.preset).to_dict(),
         }
         summary = {
             **meta,

@@ -24,6 +24,7 @@ import numpy as np
 from babbling import babble
 from eval.errors import EvalInputError
 from eval.experiments.pointing import PointingResult, run_pointing
+from eval.experiments.presets import get_preset
 from eval.experiments.stats import Summary
 from eval.experiments.table1 import Table1Row, run_table1
 from eval.experiments.training import child_seeds
@@ -135,15 +136,19 @@ def run_seed(config, seed: int, keep: bool = False) -> SeedResult:
     Parameters
     ----------
     config : eval.experiments.reproduce.ReproduceConfig
-        Everything but the seed (its ``seeds`` are not read).
+        Everything but the seed (its ``seeds`` are not read); its ``preset``
+        gives the sessions' strategy and config, its ``training`` the models'.
     seed : int
     keep : bool
         Keep the models and the training positions (for the figures).
     """
     seeds = dict(zip(CHILD_SEEDS, child_seeds(seed, len(CHILD_SEEDS)), strict=True))
     body = get_body(config.robot)
-    train = babble(config.train_minutes, seed=seeds["train"], body=body)
-    test = babble(config.test_minutes, seed=seeds["test"], body=body)
+    preset = get_preset(config.preset)
+    train, test = (babble(minutes, seed=seeds[which], body=body, strategy=preset.strategy(body),
+                          config=preset.babbling_config())
+                   for which, minutes in (("train", config.train_minutes),
+                                          ("test", config.test_minutes)))
     rows, models = run_table1(body, train, test, maps=config.maps, fractions=config.fractions,
                               seed=seeds["models"], training=config.training,
                               control_seed=seeds["control"])
