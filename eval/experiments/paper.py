@@ -57,7 +57,8 @@ def _deg(joints, values) -> str:
                      for name, (lo, hi) in zip(joints, values, strict=True)) + " deg"
 
 
-def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> list[dict]:
+def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None,
+             preset=None) -> list[dict]:
     """The settings the paper leaves unstated, with our defaults, read from the configs.
 
     Each is a dict: ``parameter`` (what it is), ``value`` (ours, as text with
@@ -71,11 +72,15 @@ def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> li
     training : som.TrainingConfig
     person : babbling.person.PersonConfig, optional
         The pointing experiment's object motion (default: its defaults).
+    preset : eval.experiments.presets.Preset, optional
+        Whose babbling strategy and marker noise ran (default: the configs'
+        defaults); a value it changes names the preset as its source.
     """
     from babbling.person import PersonConfig
 
-    strategy = RandomTargets()
-    obs = BabblingConfig().observation
+    strategy = RandomTargets() if preset is None else preset.strategy(body)
+    obs = (BabblingConfig() if preset is None else preset.babbling_config()).observation
+    ranges = body.babbling_ranges_rad if strategy.ranges_rad is None else strategy.ranges_rad
     person = PersonConfig() if person is None else person
     accel = strategy.max_accel_rad_s2
     standardize = inspect.signature(HebbianAssociation).parameters["standardize"].default
@@ -84,8 +89,9 @@ def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> li
          "babbling.strategies.RandomTargets.max_speed_rad_s"),
         ("babbling joint acceleration limit", "none" if accel is None else f"{accel} rad/s²",
          "babbling.strategies.RandomTargets.max_accel_rad_s2"),
-        ("babbling joint ranges", _deg(body.arm_joints, body.babbling_ranges_rad),
-         f"get_body({body.name!r}).babbling_ranges_rad"),
+        ("babbling joint ranges", _deg(body.arm_joints, ranges),
+         f"get_body({body.name!r}).babbling_ranges_rad" if strategy.ranges_rad is None else
+         f"get_body({body.name!r}).babbling_ranges_rad scaled by workspace_scale"),
         ("SOM end learning rate", f"{training.learning_rate_end:g}",
          "som.PAPER_TRAINING.learning_rate_end"),
         ("SOM end sigma", f"{training.sigma_end:g}", "som.PAPER_TRAINING.sigma_end"),
@@ -101,6 +107,8 @@ def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None) -> li
          f"{person.radius_m[0]:g}-{person.radius_m[1]:g} m",
          "babbling.person.PersonConfig.radius_m"),
     ]
+    if preset is not None and preset.name != "default":
+        rows = [(p, v, f"{s} (preset {preset.name!r})") for p, v, s in rows]
     return [{"parameter": p, "value": v, "source": s} for p, v, s in rows]
 
 

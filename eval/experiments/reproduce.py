@@ -299,7 +299,8 @@ def reproduce(
             "versions": versions(),
             "sessions": {str(r.seed): r.sessions for r in results},
             "body": body_summary(body, cfg),
-            "unstated": paper.unstated(body, cfg.training, cfg.person),
+            "unstated": paper.unstated(body, cfg.training, cfg.person,
+                                       get_preset(cfg.preset)),
             "rules": asdict(RULES),
             "preset": get_preset(cfg.preset).to_dict(),
         }
@@ -319,10 +320,23 @@ def reproduce(
         write_text(out / "table1.md", table1_markdown(cells))
         first.pointing.write_csv(out / "pointing.csv")
         write_json(out / "summary.json", summary)
-        write_text(out / "README.md", render(cells, claims, point_summary, figs, meta,
+        write_text(out / "README.md", render(cells, claims, point_summary, figs,
+                                             {**meta, "presets": presets_compared()},
                                              cfg.command()))
         bar.update()
     return ReproduceResult(cells, results, claims, summary, out)
+
+
+def presets_compared() -> dict:
+    """``default`` and ``paper-fit`` as :meth:`Preset.to_dict` (the page's "Two presets").
+
+    An unusable fit file gives ``{"error": message}`` for ``paper-fit``.
+    """
+    try:
+        fit = get_preset("paper-fit").to_dict()
+    except EvalInputError as exc:
+        fit = {"error": str(exc)}
+    return {"default": get_preset("default").to_dict(), "paper-fit": fit}
 
 
 def _pointing_brief(result) -> dict:

@@ -21,6 +21,7 @@ from eval.report.claims_text import (
 )
 from eval.report.names import body_title, is_paper_robot, no_paper_figures, possessive
 from eval.report.pointing_page import pointing_section
+from eval.report.presets_text import presets_section
 from eval.report.tables import claims_markdown, table1_markdown
 
 
@@ -79,7 +80,10 @@ def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], m
         ``test`` minutes and detections), ``body`` (``robot``, ``baseline``,
         ``arm_reach_m``, ``person_scale``, ``person``), ``unstated`` (the
         settings the paper leaves unstated: ``parameter``, ``value``, ``source``),
-        ``rules`` (the claims' rules: ``test``, ``alpha``, ``min_seeds``).
+        ``rules`` (the claims' rules: ``test``, ``alpha``, ``min_seeds``),
+        ``preset`` (the run's, :meth:`~eval.experiments.presets.Preset.to_dict`;
+        with it the page has the "Two presets" section,
+        :func:`~eval.report.presets_text.presets_section`).
     command : str
         The command line that made the run.
     """
@@ -136,6 +140,8 @@ def render(cells: list, claims: list, pointing: dict, figures: dict[str, str], m
         f"![errors]({figures['errors']})",
         "",
     ]
+    if "preset" in meta:
+        lines += [presets_section(cells, meta)]
     section = pointing_section(pointing, figures)
     heading, _, rest = section.partition("\n\n")
     lines += [heading, "", f"Seed {pointing['seed']}'s run (its claim over seeds is tested "
