@@ -21,8 +21,8 @@ _NAMES = {
                         "our default babbles at", "rad/s"),
     "max_accel_rad_s2": ("the original robot accelerated its joints at up to",
                          "our default at", "rad/s²"),
-    "learning_rate_end": ("its maps annealed their learning rate to", "ours to", ""),
-    "sigma_end": ("its maps annealed their neighbourhood spread to", "ours to", "units"),
+    "learning_rate_end": ("its maps annealed their learning rate to", "ours anneal to", ""),
+    "sigma_end": ("its maps annealed their neighbourhood spread to", "ours anneal to", "units"),
     "corner_noise_px": ("its marker corners were as noisy as", "ours", "px"),
     "outlier_rate": ("its share of gross detection outliers was", "ours", ""),
 }
@@ -145,10 +145,14 @@ def presets_section(cells: list, meta: dict) -> str:
         lines += ["", "The paper-fit preset was fitted against the paper's figures, the "
                   "Nao's; on this body there are none to set beside this run."]
     elif judged.get("cells"):
+        rows = _rows(cells, judged, run_name)
+        table = rows if len(rows) > 2 else [
+            "This run has none of the paper's map sizes, so none of its cells to set beside "
+            "the fit's."]
         lines += ["", f"Table 1's quantization cells, mean over seeds [95% CI], against the "
                   f"paper: this run beside the paper-fit preset's judgement as "
                   f"paper_fit.json stores it (seeds {seeds}, seeds the fit did not see), "
-                  "deviation = mean / paper - 1.", "", *_rows(cells, judged, run_name)]
+                  "deviation = mean / paper - 1.", "", *table]
         if run_name != "default":
             lines += ["", "The default preset's Table 1 over seeds is stored nowhere this page "
                       "can read, so it is not shown: `nao-pointing reproduce` (the default "
