@@ -3,6 +3,7 @@
 import csv
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -74,7 +75,7 @@ def test_one_seed_has_no_interval_and_says_so(run):
         assert r["reach_mm_seed_mean"] == r["reach_mm_pooled_mean"]  # one seed: the same
     text = "".join((run.out_dir / n).read_text() for n in ("table1.csv", "summary.json",
                                                               "table1.md", "README.md"))
-    assert "nan" not in text.lower().replace("nao-pointing", "")
+    assert not re.search(r"\bnan\b", text.lower())  # a NaN value (not "provenance")
     s = json.loads((run.out_dir / "summary.json").read_text())
     assert {c["verdict"] for c in s["claims"]} == {"not testable"}
     assert all(c["p"] is None and c["t"] is None for c in s["claims"])
