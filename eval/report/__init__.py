@@ -7,6 +7,8 @@
   finding built from the numbers it states (:func:`render`);
 - :mod:`~eval.report.claims_text`: its findings on Table 1 and the paper's
   claims, built from the claims' verdicts alone;
+- :mod:`~eval.report.presets_text`: its "Two presets" section, the run's
+  Table 1 beside the paper-fit preset's stored judgement, and what the fit implies;
 - :mod:`~eval.report.names`: how the pages name a body, and what they say
   of the paper's figures for a body other than the Nao;
 - :mod:`~eval.report.scene`: a dataset, a model and a pointing run drawn into
