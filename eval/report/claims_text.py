@@ -134,7 +134,8 @@ def against_the_paper(cells: list, unstated: list[dict], robot: str) -> str:
         text += f"{_and(missing)}: not in the paper, so there is no figure to compare with. "
     settings = _and([f"{u['parameter']} ({u['value']}; `{u['source']}`)" for u in unstated])
     return (text + "The paper leaves settings unstated that our synthetic experience needs; "
-            f"our defaults for them are choices, not the paper's: {settings}. This page does "
+            f"the values this run used for them (our defaults, or its preset's where the source "
+            f"says so) are choices, not the paper's: {settings}. This page does "
             "not say which of them explains a difference from the paper: "
             "`nao-pointing sensitivity` measures how each moves Table 1 "
             "([docs/sensitivity.md](../docs/sensitivity.md)).")
