@@ -1,14 +1,22 @@
-"""Atomic file writes for the reports, through :func:`nao_kin.files.atomic_write`.
+"""Atomic file writes for the reports, and result folders written all or nothing.
 
 Readers see the old file or the new one, never half of one (a temporary file
-beside the target, flushed to disk, renamed over it); files get the mode the
-process umask gives. A file-system error becomes an :class:`~eval.errors.EvalFileError`
-naming the path.
+beside the target, flushed to disk, renamed over it; through
+:func:`nao_kin.files.atomic_write`); files get the mode the process umask
+gives. A file-system error becomes an :class:`~eval.errors.EvalFileError`
+naming the path. A folder of results (``reproduce``, ``study``,
+``sensitivity``) is built beside its place and swapped in whole, with a
+manifest written last (:class:`ResultFolder`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
 import json
+import os
+import secrets
+import shutil
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO
@@ -54,4 +62,166 @@ def _nan_to_none(value: object) -> object:
     return value
 
 
-__all__ = ["atomic_write", "write_json", "write_text"]
+#: The manifest's file name in a result folder; written last.
+MANIFEST = "MANIFEST.json"
+#: The manifest's ``format``: what marks a folder as one of ours.
+MANIFEST_FORMAT = "nao-pointing result folder"
+
+
+def _is_ours(folder: Path) -> bool:
+    """Whether ``folder`` holds a manifest written by :class:`ResultFolder`."""
+    try:
+        data = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, dict) and data.get("format") == MANIFEST_FORMAT
+
+
+def check_output_folder(path: str | Path, force: bool = False) -> Path:
+    """Check that a result folder can be (re)written at ``path``, before any computing.
+
+    Accepted: a missing path whose nearest existing ancestor is a writable
+    folder, an empty folder, a folder holding our manifest (an earlier run),
+    and with ``force`` any other writable folder.
+
+    Returns
+    -------
+    Path
+        ``path`` made absolute.
+
+    Raises
+    ------
+    EvalFileError
+        For an existing file, a path under a file, a folder that cannot be
+        written, or a non-empty folder without our manifest (unless ``force``);
+        the message names the path and what to do.
+    """
+    out = Path(os.path.abspath(path))
+    shown = str(path)
+    if out.parent == out:
+        raise EvalFileError(f"cannot write results into the root folder {shown!r}; "
+                            "name a folder under it")
+    if out.is_symlink():
+        raise EvalFileError(f"output folder {shown!r} is a symbolic link; name the folder "
+                            "itself")
+    if out.exists() and not out.is_dir():
+        raise EvalFileError(f"output folder {shown!r} is an existing file; "
+                            "name a folder (new or of an earlier run)")
+    ancestor = out.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise EvalFileError(f"output folder {shown!r} lies under the file {str(ancestor)!r}; "
+                            "name a folder elsewhere")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise EvalFileError(f"cannot write into {str(ancestor)!r} (permission denied), which "
+                            f"is to hold the output folder {shown!r}; choose another --out")
+    if out.is_dir():
+        if not os.access(out, os.W_OK | os.X_OK | os.R_OK):
+            raise EvalFileError(f"output folder {shown!r} cannot be written (permission "
+                                "denied); choose another --out")
+        if any(out.iterdir()) and not _is_ours(out) and not force:
+            raise EvalFileError(f"output folder {shown!r} is not empty and holds no {MANIFEST} "
+                                "of an earlier run; choose another --out, or pass --force to "
+                                "replace it")
+    return out
+
+
+def _manifest(folder: Path, command: str) -> dict:
+    """The manifest of ``folder``: every file (sorted, POSIX paths) with size and SHA-256."""
+    entries = []
+    for file in sorted(p for p in folder.rglob("*") if p.is_file()):
+        digest = hashlib.sha256()
+        with open(file, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                digest.update(block)
+        entries.append({"path": file.relative_to(folder).as_posix(),
+                        "bytes": file.stat().st_size, "sha256": digest.hexdigest()})
+    return {"format": MANIFEST_FORMAT, "command": command,
+            "version": files.package_version(), "files": entries}
+
+
+class ResultFolder:
+    """A folder of results written all or nothing, with a manifest written last.
+
+    Construct it before any computing: it checks the path
+    (:func:`check_output_folder`). ``with folder as tmp:`` gives a fresh
+    temporary folder beside the target (``.NAME.tmp-XXXX``, the umask's mode)
+    to write the files into; on a clean exit :data:`MANIFEST` (files, sizes,
+    SHA-256, ``command``, the package version) is written into it, the old
+    folder (if any) is renamed aside, the new one renamed into place and the
+    old one removed. On any exception (``KeyboardInterrupt`` included) the
+    temporary folder is removed and the old folder is left as it was.
+
+    Parameters
+    ----------
+    path : str or Path
+        The result folder.
+    command : str
+        The command line that made the results (for the manifest).
+    force : bool
+        Replace a non-empty folder that holds no manifest of ours.
+
+    Attributes
+    ----------
+    path : Path
+        The folder, absolute.
+    """
+
+    def __init__(self, path: str | Path, command: str, force: bool = False) -> None:
+        self.shown = str(path)
+        self.path = check_output_folder(path, force)
+        self.command = str(command)
+        self.force = bool(force)
+        self._tmp: Path | None = None
+
+    def __enter__(self) -> Path:
+        check_output_folder(self.shown, self.force)
+        try:
+            os.makedirs(self.path.parent, exist_ok=True)
+            tmp = self.path.with_name(f".{self.path.name}.tmp-{secrets.token_hex(4)}")
+            os.mkdir(tmp)
+        except OSError as exc:
+            raise EvalFileError(f"cannot create the output folder {self.shown!r}: "
+                                f"{exc.strerror or exc}") from exc
+        self._tmp = tmp
+        return tmp
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        tmp, self._tmp = self._tmp, None
+        if exc_type is None:
+            try:
+                manifest = _manifest(tmp, self.command)
+                write_json(tmp / MANIFEST, manifest)
+                check_output_folder(self.shown, self.force)
+                self._swap(tmp)
+                return False
+            except BaseException:
+                shutil.rmtree(tmp, ignore_errors=True)
+                raise
+        shutil.rmtree(tmp, ignore_errors=True)
+        return False
+
+    def _swap(self, tmp: Path) -> None:
+        """Put ``tmp`` in place of :attr:`path`; the old folder is renamed aside, then removed."""
+        old = None
+        try:
+            if self.path.exists():
+                old = self.path.with_name(f".{self.path.name}.old-{secrets.token_hex(4)}")
+                os.rename(self.path, old)
+            try:
+                os.rename(tmp, self.path)
+            except BaseException:
+                if old is not None:
+                    os.rename(old, self.path)
+                raise
+        except OSError as exc:
+            raise EvalFileError(f"cannot move the results into {self.shown!r}: "
+                                f"{exc.strerror or exc}") from exc
+        if old is not None:
+            with contextlib.suppress(OSError):
+                shutil.rmtree(old)
+
+
+__all__ = ["MANIFEST", "MANIFEST_FORMAT", "ResultFolder", "atomic_write", "check_output_folder",
+           "write_json", "write_text"]

@@ -29,7 +29,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "baseline, the person's distances scale with its arm, and there are no paper "
         "figures to compare with.",
     )
-    p.add_argument("--out", default="report", help="output folder (default: report/)")
+    p.add_argument("--out", default="report",
+                   help="output folder (default: report/), written all or nothing with a "
+                   "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
+    p.add_argument("--force", action="store_true",
+                   help="replace a non-empty --out folder that holds no MANIFEST.json")
     p.add_argument("--seeds", default=seeds_text(_DEFAULT.seeds), metavar="SEEDS",
                    help=default_help("the seeds: a range 0-9, a list 0,3,5 or one seed 7",
                                      seeds_text(_DEFAULT.seeds)))
@@ -71,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
                              maps=map_sizes(args.map, "--map"),
                              person=_DEFAULT.person.replace(n_frames=args.pointing_frames),
                              preset=args.preset)
-    result = reproduce(config, args.out, progress=not args.quiet, jobs=args.jobs)
+    result = reproduce(config, args.out, progress=not args.quiet, jobs=args.jobs,
+                       force=args.force)
     print(stdout_text(result), end="")
     return 0

@@ -22,6 +22,7 @@ from __future__ import annotations
 import importlib.metadata
 import os
 import platform
+import shlex
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -38,7 +39,7 @@ from eval.experiments.robots import NAO, ik_label, robot_name
 from eval.experiments.seed_run import DEFAULT_SEEDS, parse_seeds, run_seed, seeds_text
 from eval.experiments.table1 import FIRST, row_label
 from eval.experiments.training import map_sizes, size_labels
-from eval.io import write_json, write_text
+from eval.io import ResultFolder, write_json, write_text
 from eval.progress import Progress
 from eval.report import figures
 from eval.report.page import render
@@ -266,22 +267,26 @@ def _figures(cfg: ReproduceConfig, body, results: list, cells: list, out: Path
 
 def reproduce(
     config: ReproduceConfig | None = None, out_dir: str | Path = "report", *,
-    progress: bool = True, jobs: int | None = None,
+    progress: bool = True, jobs: int | None = None, force: bool = False,
 ) -> ReproduceResult:
-    """Run every seed and write the report into ``out_dir`` (created if missing).
+    """Run every seed and write the report into ``out_dir``, all or nothing.
 
     Files: ``table1.csv`` (over seeds), ``table1_seeds.csv`` (every seed's
     rows), ``table1.md``, ``pointing.csv`` (the first seed's frames),
     ``summary.json`` (with the ``claims``), ``fig_lattice_<map>.png``,
     ``fig_pointing_trajectory.png``, ``fig_errors.png``,
-    ``fig_table1_seeds.png`` and ``README.md``; each written atomically.
+    ``fig_table1_seeds.png``, ``README.md`` and ``MANIFEST.json`` (written
+    last). ``out_dir`` is checked before any computing
+    (:class:`eval.io.ResultFolder`: a new folder, an empty one, or one of an
+    earlier run; ``force`` replaces any other folder); the files are built in
+    a temporary folder beside it and swapped in at the end, so an interrupt
+    leaves the old folder as it was.
     ``jobs``: worker processes (None: every core; see :func:`run_seeds`).
     Progress: one bar over the seeds, on stderr.
     """
     cfg = ReproduceConfig() if config is None else config
     n_jobs = resolve_jobs(jobs, len(cfg.seeds))
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    folder = ResultFolder(out_dir, f"{cfg.command()} --out {shlex.quote(str(out_dir))}", force)
     body = get_body(cfg.robot)
     bar = Progress(len(cfg.seeds) + 1, f"reproduce, {len(cfg.seeds)} seed(s)", enabled=progress)
     with bar:
@@ -289,42 +294,51 @@ def reproduce(
         per_seed = [r.rows for r in results]
         cells = aggregate(per_seed)
         claims = claims_of(cfg, cells, results)
-        first = results[0]
-        figs = _figures(cfg, body, results, cells, out)
-        point_summary = {"seed": first.seed, **first.pointing.summary()}
-        meta = {
-            "seeds": list(cfg.seeds),
-            "child_seeds": {str(r.seed): r.child_seeds for r in results},
-            "config": cfg.to_dict(),
-            "versions": versions(),
-            "sessions": {str(r.seed): r.sessions for r in results},
-            "body": body_summary(body, cfg),
-            "unstated": paper.unstated(body, cfg.training, cfg.person,
-                                       get_preset(cfg.preset)),
-            "rules": asdict(RULES),
-            "preset": get_preset(cfg.preset).to_dict(),
-        }
-        summary = {
-            **meta,
-            "claims": [c.to_dict() for c in claims],
-            "claim_counts": counts(claims),
-            "table1": [c.to_json() for c in cells],
-            "table1_seeds": [{"seed": r.seed, **row.to_record()}
-                             for r in results for row in r.rows],
-            "pointing": point_summary,
-            "pointing_seeds": [_pointing_brief(r) for r in results],
-            "figures": figs,
-        }
-        write_text(out / "table1.csv", cells_csv(cells))
-        write_text(out / "table1_seeds.csv", seeds_csv(list(cfg.seeds), per_seed))
-        write_text(out / "table1.md", table1_markdown(cells))
-        first.pointing.write_csv(out / "pointing.csv")
-        write_json(out / "summary.json", summary)
-        write_text(out / "README.md", render(cells, claims, point_summary, figs,
-                                             {**meta, "presets": presets_compared()},
-                                             cfg.command()))
+        with folder as out:
+            figs, summary = _write(cfg, body, results, cells, claims, out)
         bar.update()
-    return ReproduceResult(cells, results, claims, summary, out)
+    return ReproduceResult(cells, results, claims, summary, Path(out_dir))
+
+
+def _write(cfg: ReproduceConfig, body, results: list, cells: list, claims: list, out: Path
+           ) -> tuple[dict, dict]:
+    """Write the report's files into ``out``; the figures' names and summary.json's content."""
+    first = results[0]
+    per_seed = [r.rows for r in results]
+    figs = _figures(cfg, body, results, cells, out)
+    point_summary = {"seed": first.seed, **first.pointing.summary()}
+    meta = {
+        "seeds": list(cfg.seeds),
+        "child_seeds": {str(r.seed): r.child_seeds for r in results},
+        "config": cfg.to_dict(),
+        "versions": versions(),
+        "sessions": {str(r.seed): r.sessions for r in results},
+        "body": body_summary(body, cfg),
+        "unstated": paper.unstated(body, cfg.training, cfg.person,
+                                   get_preset(cfg.preset)),
+        "rules": asdict(RULES),
+        "preset": get_preset(cfg.preset).to_dict(),
+    }
+    summary = {
+        **meta,
+        "claims": [c.to_dict() for c in claims],
+        "claim_counts": counts(claims),
+        "table1": [c.to_json() for c in cells],
+        "table1_seeds": [{"seed": r.seed, **row.to_record()}
+                         for r in results for row in r.rows],
+        "pointing": point_summary,
+        "pointing_seeds": [_pointing_brief(r) for r in results],
+        "figures": figs,
+    }
+    write_text(out / "table1.csv", cells_csv(cells))
+    write_text(out / "table1_seeds.csv", seeds_csv(list(cfg.seeds), per_seed))
+    write_text(out / "table1.md", table1_markdown(cells))
+    first.pointing.write_csv(out / "pointing.csv")
+    write_json(out / "summary.json", summary)
+    write_text(out / "README.md", render(cells, claims, point_summary, figs,
+                                         {**meta, "presets": presets_compared()},
+                                         cfg.command()))
+    return figs, summary
 
 
 def presets_compared() -> dict:

@@ -47,3 +47,85 @@ def test_a_missing_folder_is_an_eval_error_naming_the_path(tmp_path):
     with pytest.raises(EvalFileError, match="missing/table1.csv.*create the folder") as info:
         write_text(target, "x")
     assert isinstance(info.value, EvalError) and isinstance(info.value.__cause__, OSError)
+
+
+def _files(folder):
+    return {p.relative_to(folder).as_posix(): p.read_bytes()
+            for p in folder.rglob("*") if p.is_file()}
+
+
+def test_result_folder_swaps_in_whole_with_a_manifest(tmp_path):
+    from eval.io import MANIFEST, ResultFolder
+
+    out = tmp_path / "a" / "run"
+    with ResultFolder(out, "nao-pointing x --out a/run") as tmp:
+        assert tmp.parent == out.parent and tmp.name.startswith(".run.tmp-")
+        write_text(tmp / "t.txt", "one\n")
+        (tmp / "sub").mkdir()
+        write_text(tmp / "sub" / "u.txt", "two\n")
+    manifest = json.loads((out / MANIFEST).read_text())
+    assert [e["path"] for e in manifest["files"]] == ["sub/u.txt", "t.txt"]
+    assert manifest["command"] == "nao-pointing x --out a/run"
+    assert sorted(p.name for p in out.parent.iterdir()) == ["run"]
+    with ResultFolder(out, "again") as tmp:  # ours: replaced without --force
+        write_text(tmp / "v.txt", "three\n")
+    assert sorted(_files(out)) == [MANIFEST, "v.txt"]
+
+
+def test_result_folder_failure_leaves_the_old_folder(tmp_path):
+    from eval.io import ResultFolder
+
+    out = tmp_path / "run"
+    with ResultFolder(out, "first") as tmp:
+        write_text(tmp / "t.txt", "old\n")
+    before = _files(out)
+    for exc in (KeyboardInterrupt, RuntimeError):
+        with pytest.raises(exc), ResultFolder(out, "second") as tmp:
+            write_text(tmp / "t.txt", "new\n")
+            raise exc
+        assert _files(out) == before
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_result_folder_gets_the_umask_mode(tmp_path):
+    from eval.io import ResultFolder
+
+    old = os.umask(0o027)
+    try:
+        with ResultFolder(tmp_path / "run", "x") as tmp:
+            write_text(tmp / "t.txt", "x")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "run").stat().st_mode) == 0o750
+    assert stat.S_IMODE((tmp_path / "run" / "MANIFEST.json").stat().st_mode) == 0o640
+
+
+def test_result_folder_refuses_what_is_not_ours(tmp_path):
+    from eval.io import ResultFolder, check_output_folder
+
+    (tmp_path / "f").write_text("x")
+    (tmp_path / "foreign").mkdir()
+    (tmp_path / "foreign" / "notes").write_text("keep me")
+    (tmp_path / "empty").mkdir()
+    for path in (tmp_path / "f", tmp_path / "f" / "sub", tmp_path / "foreign"):
+        with pytest.raises(EvalFileError, match=str(path)):
+            ResultFolder(path, "x")
+    assert check_output_folder(tmp_path / "empty") == tmp_path / "empty"
+    assert check_output_folder(tmp_path / "foreign", force=True) == tmp_path / "foreign"
+    (tmp_path / "link").symlink_to(tmp_path / "empty")
+    with pytest.raises(EvalFileError, match="symbolic link"):
+        check_output_folder(tmp_path / "link")
+    assert (tmp_path / "foreign" / "notes").read_text() == "keep me"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_result_folder_refuses_a_read_only_parent(tmp_path):
+    from eval.io import check_output_folder
+
+    (tmp_path / "ro").mkdir()
+    os.chmod(tmp_path / "ro", 0o500)
+    try:
+        with pytest.raises(EvalFileError, match="permission denied"):
+            check_output_folder(tmp_path / "ro" / "run")
+    finally:
+        os.chmod(tmp_path / "ro", 0o700)
