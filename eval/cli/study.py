@@ -22,7 +22,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "readouts against that body's own IK. Writes tables, figures, results.json and "
         "README.md.",
     )
-    p.add_argument("--out", default="study", help="output folder (default: study/)")
+    p.add_argument("--out", default="study",
+                   help="output folder (default: study/), written all or nothing with a "
+                   "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
+    p.add_argument("--force", action="store_true",
+                   help="replace a non-empty --out folder that holds no MANIFEST.json")
     p.add_argument("--seed", type=int, default=_DEFAULT.seed,
                    help=default_help("the one seed", _DEFAULT.seed))
     add_robot_option(p)
@@ -49,5 +53,6 @@ def run(args: argparse.Namespace) -> int:
     cfg = StudyConfig(seed=args.seed, robot=args.robot, bodies=args.bodies,
                       train_minutes=args.minutes, maps=map_sizes(args.map, "--map"),
                       n_iterations=args.iterations)
-    print(stdout_text(run_study(cfg, args.out, progress=not args.quiet)), end="")
+    print(stdout_text(run_study(cfg, args.out, progress=not args.quiet, force=args.force)),
+          end="")
     return 0

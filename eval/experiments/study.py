@@ -27,6 +27,7 @@ findings) is :mod:`eval.report.study_page`.
 
 from __future__ import annotations
 
+import shlex
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -40,7 +41,7 @@ from eval.experiments.readouts import readout_errors
 from eval.experiments.robots import NAO, robot_name, robot_names
 from eval.experiments.stats import Summary
 from eval.experiments.training import child_seeds, map_sizes, train_pair
-from eval.io import write_json, write_text
+from eval.io import ResultFolder, write_json, write_text
 from eval.progress import Progress
 from eval.report.study_page import findings, render, tables_markdown, write_figures
 from nao_kin.bodies import available_bodies, get_body
@@ -131,6 +132,18 @@ class StudyConfig:
         """Plain dict (for results.json); map sizes as labels."""
         return {**asdict(self), "bodies": list(self.bodies), "maps": [m.label for m in self.maps]}
 
+    def command(self, out_dir: str | Path) -> str:
+        """The ``nao-pointing study`` command line of this config writing into ``out_dir``.
+
+        The settings without a flag (test session, sample counts, test targets)
+        are in results.json.
+        """
+        return shlex.join(["nao-pointing", "study", "--out", str(out_dir), "--seed",
+                           str(self.seed), "--robot", self.robot, "--bodies",
+                           ",".join(self.bodies), "--minutes", f"{self.train_minutes:g}",
+                           "--map", ",".join(m.label for m in self.maps),
+                           "--iterations", str(self.n_iterations)])
+
 
 def _mean(values: np.ndarray) -> float:
     return float(np.mean(values))
@@ -192,8 +205,13 @@ def compare_body(name: str, cfg: StudyConfig, size: MapSize, seed: int) -> dict:
             "reach_mm": {k: v.to_dict() for k, v in r.summaries().items()}}
 
 
-def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True) -> dict:
+def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True, *,
+              force: bool = False) -> dict:
     """Run every comparison for every size, write tables, figures and ``README.md``.
+
+    ``out_dir`` is checked before any computing and written all or nothing,
+    with a ``MANIFEST.json`` (:class:`eval.io.ResultFolder`; ``force``
+    replaces a non-empty folder that holds no manifest).
 
     Returns
     -------
@@ -203,8 +221,7 @@ def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True) -> d
         study body's training coverage) and, by map label, ``maps[label]`` with
         ``readouts``, ``growth``, ``goal`` and ``bodies[name]``.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    folder = ResultFolder(out_dir, cfg.command(out_dir), force)
     s_train, s_goal, s_test, s_uniform, s_models, s_bodies = child_seeds(cfg.seed, 6)
     body = get_body(cfg.robot)
     results: dict = {"config": cfg.to_dict(), "goal_mm": GOAL_MM,
@@ -235,10 +252,11 @@ def run_study(cfg: StudyConfig, out_dir: str | Path, progress: bool = True) -> d
                 bar.label = f"study: {size.label} {name:<8}"
                 where[name] = step()
                 bar.update(1)
-    figures = write_figures(results, out)
-    write_json(out / "results.json", results)
-    write_text(out / "tables.md", tables_markdown(results))
-    write_text(out / "README.md", render(results, figures))
+    with folder as out:
+        figures = write_figures(results, out)
+        write_json(out / "results.json", results)
+        write_text(out / "tables.md", tables_markdown(results))
+        write_text(out / "README.md", render(results, figures))
     return results
 
 

@@ -60,7 +60,7 @@ def seen_config(monkeypatch):
 
     seen = {}
 
-    def fake(cfg, out, progress):
+    def fake(cfg, out, progress, **kwargs):
         seen["cfg"] = cfg
         raise EvalInputError("stop here")
 
@@ -112,3 +112,44 @@ def test_config_checks():
     assert StudyConfig().robot == "nao"
     assert StudyConfig().to_dict()["bodies"] == ["pr2", "romeo", "talos", "tiago"]
     assert StudyConfig(bodies="").bodies == () == StudyConfig(bodies=()).bodies
+
+
+def test_study_output_is_checked_first_and_written_all_or_nothing(tmp_path, monkeypatch):
+    """A foreign folder is refused before any babbling; an interrupt leaves the old run."""
+    import importlib
+
+    from eval.errors import EvalFileError
+    from eval.io import MANIFEST
+
+    study = importlib.import_module("eval.experiments.study")
+    cfg = StudyConfig(train_minutes=0.5, test_minutes=0.2, maps="5x5", n_iterations=400,
+                      sample_counts=(100, 300), n_test=100, n_ik=3, bodies="")
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "notes.txt").write_text("keep me\n")
+    babble = study.babble
+
+    def no_babbling(*args, **kwargs):
+        raise AssertionError("computed before the output folder was checked")
+
+    monkeypatch.setattr(study, "babble", no_babbling)
+    with pytest.raises(EvalFileError, match="--force"):
+        run_study(cfg, tmp_path / "mine", progress=False)
+    with pytest.raises(EvalFileError, match="existing file"):
+        run_study(cfg, tmp_path / "mine" / "notes.txt", progress=False)
+    monkeypatch.setattr(study, "babble", babble)
+    out = tmp_path / "run"
+    run_study(cfg, out, progress=False)
+    manifest = json.loads((out / MANIFEST).read_text())
+    assert {e["path"] for e in manifest["files"]} == {p.name for p in out.iterdir()} - {MANIFEST}
+    assert manifest["command"].startswith("nao-pointing study --out ")
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(study, "tables_markdown", interrupted)  # after figures and results.json
+    with pytest.raises(KeyboardInterrupt):
+        run_study(cfg, out, progress=False)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "run"]
+    assert (tmp_path / "mine" / "notes.txt").read_text() == "keep me\n"
