@@ -30,7 +30,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         f"{', '.join(FIT_GRID)} on seeds {_span(FIT_SEEDS)}, judged on seeds "
         f"{_span(JUDGE_SEEDS)}, written where the preset reads it.",
     )
-    p.add_argument("--out", default="sensitivity", help="output folder (default sensitivity/)")
+    p.add_argument("--out", default="sensitivity",
+                   help="output folder (default sensitivity/), written all or nothing with a "
+                   "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
+    p.add_argument("--force", action="store_true",
+                   help="replace a non-empty --out folder that holds no MANIFEST.json")
     p.add_argument("--seeds", default="0-4",
                    help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
@@ -72,6 +76,10 @@ def _command(args: argparse.Namespace) -> str:
     if args.only:
         flags += ["--only", args.only]
     flags += ["--jobs", str(args.jobs)] + (["--quick"] if args.quick else [])
+    if args.fit:
+        flags = ["--out", args.out, "--fit", "--jobs", str(args.jobs)]
+        flags += (["--fit-file", args.fit_file] if args.fit_file else [])
+        flags += (["--quick"] if args.quick else [])
     return "nao-pointing sensitivity " + " ".join(shlex.quote(f) for f in flags)
 
 
@@ -93,6 +101,7 @@ def run(args: argparse.Namespace) -> int:
         select_all,
         write_pointing_outputs,
     )
+    from eval.io import ResultFolder
 
     protocol = QUICK if args.quick else Protocol()
     jobs = _jobs(args.jobs)
@@ -103,6 +112,7 @@ def run(args: argparse.Namespace) -> int:
     base = get_preset(args.preset)
     axes, person_axes = select_all(args.only)
     seeds = seed_list(args.seeds)
+    folder = ResultFolder(args.out, _command(args), args.force)
     t0 = time.perf_counter()
     result = pointing = None
     if axes:
@@ -115,16 +125,18 @@ def run(args: argparse.Namespace) -> int:
     wall_s = time.perf_counter() - t0
     meta = {"command": _command(args), "wall_s": wall_s, "n_jobs": _workers(jobs)}
     files, section = {}, ""
+    with folder as out:
+        if pointing is not None:
+            files, section = write_pointing_outputs(pointing, out, meta, readme=result is None)
+        if result is not None:
+            files.update(write_outputs(result, out, meta, extra=section))
     if pointing is not None:
-        files, section = write_pointing_outputs(pointing, Path(args.out), meta,
-                                                readme=result is None)
         times = mean_task_s(pointing)
         print(f"sensitivity (pointing): {len(pointing.rows)} rows; per seed "
               f"{times['train_s']:.1f} s training, {times['pointing_s']:.1f} s per run")
     if result is not None:
-        files.update(write_outputs(result, Path(args.out), meta, extra=section))
         print(f"sensitivity: {len(result.rows)} rows from {len(seeds)} seeds")
-    print(f"sensitivity: {wall_s:.1f} s; report {files['readme']}")
+    print(f"sensitivity: {wall_s:.1f} s; report {Path(args.out) / files['readme'].name}")
     return 0
 
 
@@ -133,16 +145,22 @@ def _fit(args: argparse.Namespace, protocol, jobs: int) -> int:
 
     from eval.experiments.paper_fit import fit_paper, write_fit
     from eval.experiments.presets import PAPER_FIT_FILE
-    from eval.io import write_text
+    from eval.io import ResultFolder, write_text
     from eval.report.sensitivity_page import fit_markdown
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    folder = ResultFolder(args.out, _command(args), args.force)
     grid = {k: (v[0], v[-1]) for k, v in FIT_GRID.items()} if args.quick else FIT_GRID
     result = fit_paper(grid, protocol=protocol, n_jobs=jobs, progress=not args.quiet)
-    default_file = out / "paper_fit.json" if args.quick else PAPER_FIT_FILE
-    path = write_fit(result, Path(args.fit_file) if args.fit_file else default_file)
-    page = write_text(out / "paper_fit.md", fit_markdown(result))
+    with folder as out:
+        target = Path(args.fit_file) if args.fit_file else None
+        if target is not None and Path(os.path.abspath(target)).parent == folder.path:
+            target = out / target.name  # inside --out: into the new folder, not the old
+        default_file = out / "paper_fit.json" if args.quick else PAPER_FIT_FILE
+        path = write_fit(result, target or default_file)
+        write_text(out / "paper_fit.md", fit_markdown(result))
+    if path.parent == out:
+        path = Path(args.out) / path.name
+    page = Path(args.out) / "paper_fit.md"
     judged = result["provenance"]["judged"]
     values = ", ".join(f"{k} = {v:g}" for k, v in result["values"].items())
     print(f"paper-fit: {values}; on the judge seeds the largest cell deviation from the "
