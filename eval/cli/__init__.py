@@ -5,20 +5,53 @@ Each sub-command lives in its own module of this package (``babble``,
 ``view``) and exposes ``register(subparsers)``, which adds its parser and sets
 ``func`` to a callable taking the parsed arguments and returning an exit
 status. A command parses its flags, calls the library and prints: results on
-stdout, progress on stderr. :func:`main` maps the packages' own exceptions to
-a one-line message and exit status 2. Modules starting with ``_`` are helpers
-shared by the commands (:mod:`eval.cli._options`).
+stdout, progress on stderr. :func:`main` is the one boundary: a bad flag (the
+parser's error) and the packages' own exceptions are one line starting
+``nao-pointing: error:`` and exit status 2; Ctrl-C at any moment is one line
+and exit status 130; any other exception is an internal error, one line naming
+the file that holds its traceback and exit status 1 (``--debug`` shows the
+traceback instead). Modules starting with ``_`` are helpers shared by the
+commands (:mod:`eval.cli._options`).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
+import signal
 import sys
+import tempfile
+import traceback
 from collections.abc import Sequence
+from typing import TextIO
 
+#: Exit status of a bad input (a flag, a file, a value the packages refuse).
 EXIT_USAGE = 2
+#: Exit status of an unexpected internal error.
+EXIT_INTERNAL = 1
+#: Exit status after Ctrl-C (128 + SIGINT), as a shell reports it.
+EXIT_INTERRUPTED = 130
+#: The prefix of the file an internal error's traceback is written to (in the temp folder).
+TRACEBACK_PREFIX = "nao-pointing-traceback-"
+
+
+class CliParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr and exit status 2.
+
+    argparse prints the usage and then the error; here the error alone, with a
+    pointer to ``--help``, so that every bad input reads the same.
+    """
+
+    def error(self, message: str) -> None:  # noqa: D102 (argparse's)
+        see = f"; see {self.prog} --help"
+        self.exit(EXIT_USAGE, f"nao-pointing: error: {one_line(message)}{see}\n")
+
+
+def one_line(text: object) -> str:
+    """``str(text)`` with its whitespace runs (newlines included) made single spaces."""
+    return " ".join(str(text).split())
 
 
 def _package_errors() -> tuple[type[BaseException], ...]:
@@ -39,12 +72,20 @@ def command_names() -> tuple[str, ...]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every sub-command of :func:`command_names`."""
-    parser = argparse.ArgumentParser(
+    from nao_kin.files import package_version
+
+    parser = CliParser(
         prog="nao-pointing",
         description="Pointing from motor babbling on a body with an arm and a head camera "
         "(the Nao of the paper, or another of the registry: --robot): babble, train, "
         "evaluate, reproduce the paper, benchmark and view.",
     )
+    parser.add_argument("--version", action="version",
+                        version=f"nao-pointing {package_version()}",
+                        help="print the version and exit")
+    parser.add_argument("--debug", action="store_true",
+                        help="on an internal error, show the traceback (by default it is "
+                        "written to a file in the temporary folder)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name in command_names():
@@ -52,18 +93,112 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+def report_internal_error(exc: BaseException, *, debug: bool = False,
+                          stream: TextIO | None = None) -> int:
+    """Report an unexpected exception in one line; returns :data:`EXIT_INTERNAL`.
+
+    Parameters
+    ----------
+    exc : BaseException
+        The exception (with its traceback).
+    debug : bool
+        Print the full traceback on ``stream`` instead of writing it to a file.
+    stream : file, optional
+        Where the line goes; ``sys.stderr`` by default.
+
+    Notes
+    -----
+    Without ``debug`` the traceback goes to a new file
+    ``nao-pointing-traceback-*.txt`` of :func:`tempfile.gettempdir` and the
+    line ``nao-pointing: internal error: TYPE: MESSAGE (full traceback in PATH)``
+    names it. If that file cannot be written the line says so and suggests
+    ``--debug``.
+    """
+    stream = sys.stderr if stream is None else stream
+    text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    what = f"{type(exc).__name__}: {one_line(exc)}" if str(exc) else type(exc).__name__
+    if debug:
+        stream.write(text)
+        print(f"nao-pointing: internal error: {what}", file=stream)
+        return EXIT_INTERNAL
     try:
-        return int(args.func(args) or 0)
-    except _package_errors() as exc:
-        print(f"nao-pointing: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("nao-pointing: interrupted", file=sys.stderr)
-        return 130
+        fd, path = tempfile.mkstemp(prefix=TRACEBACK_PREFIX, suffix=".txt", text=True)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        where = f"full traceback in {path}"
+    except OSError as write_error:
+        where = f"the traceback could not be written ({one_line(write_error)}); rerun with --debug"
+    print(f"nao-pointing: internal error: {what} ({where})", file=stream)
+    return EXIT_INTERNAL
 
 
-__all__ = ["EXIT_USAGE", "build_parser", "command_names", "main"]
+def report_interrupt(stream: TextIO | None = None) -> int:
+    """Say ``nao-pointing: interrupted``; returns :data:`EXIT_INTERRUPTED`.
+
+    A second Ctrl-C while the program winds down is ignored from here on, so
+    that it cannot print a traceback of its own.
+    """
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread: nothing to silence
+        pass
+    print("nao-pointing: interrupted", file=sys.stderr if stream is None else stream)
+    return EXIT_INTERRUPTED
+
+
+def _check_version_alone(parser: argparse.ArgumentParser, argv: Sequence[str]) -> None:
+    """Refuse ``--version`` beside anything but ``--debug`` (argparse would print and exit 0)."""
+    top = []
+    for token in argv:
+        if not token.startswith("-"):
+            top.append(token)  # the command (or a stray word): nothing after it is ours
+            break
+        top.append(token)
+    if "--version" in top:
+        others = [t for t in argv if t not in ("--version", "--debug")]
+        if others:
+            parser.error(f"--version takes no command or argument, got {' '.join(others)}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (see the module's docstring).
+
+    ``SystemExit`` from the parser (``--help``, ``--version``, a bad flag:
+    already one line) passes through.
+    """
+    args_list = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in args_list
+    try:
+        try:
+            parser = build_parser()
+            _check_version_alone(parser, args_list)
+            args = parser.parse_args(args_list)
+            return int(args.func(args) or 0)
+        except KeyboardInterrupt:
+            return report_interrupt()
+        except Exception as exc:
+            try:
+                ours = isinstance(exc, _package_errors())
+            except Exception:  # the packages cannot even be imported: internal
+                ours = False
+            if not ours:
+                return report_internal_error(exc, debug=debug)
+            print(f"nao-pointing: error: {one_line(exc)}", file=sys.stderr)
+            return EXIT_USAGE
+    except KeyboardInterrupt:  # a Ctrl-C while reporting
+        return report_interrupt()
+
+
+__all__ = [
+    "EXIT_INTERNAL",
+    "EXIT_INTERRUPTED",
+    "EXIT_USAGE",
+    "TRACEBACK_PREFIX",
+    "CliParser",
+    "build_parser",
+    "command_names",
+    "main",
+    "one_line",
+    "report_internal_error",
+    "report_interrupt",
+]

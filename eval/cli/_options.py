@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 
 from som import MapSize
 
@@ -129,6 +129,41 @@ def add_dataset_option(parser: argparse.ArgumentParser) -> None:
                         help="Parquet dataset (nao-pointing babble)")
 
 
+def comma_choices(choices: Sequence[str], what: str) -> Callable[[str], list[str]]:
+    """An argparse ``type`` for ``NAME[,NAME...]`` whose names must be among ``choices``.
+
+    Parameters
+    ----------
+    choices : sequence of str
+        The valid names (read from a registry, never typed out).
+    what : str
+        What a name is, for the message (e.g. ``"benchmark"``).
+
+    Returns
+    -------
+    callable
+        Text -> the names in the order given, without repeats; an empty list
+        or an unknown name raises ``argparse.ArgumentTypeError`` naming the
+        valid choices (the parser then names the flag: one line, exit status 2).
+    """
+    valid = tuple(choices)
+
+    def parse(text: str) -> list[str]:
+        names = list(dict.fromkeys(s.strip() for s in text.split(",") if s.strip()))
+        if not names:
+            raise argparse.ArgumentTypeError(
+                f"expected one or more {what} names separated by commas; choose from "
+                f"{', '.join(valid)}")
+        unknown = [n for n in names if n not in valid]
+        if unknown:
+            raise argparse.ArgumentTypeError(
+                f"unknown {what}(s) {', '.join(map(repr, unknown))}; choose from "
+                f"{', '.join(valid)}")
+        return names
+
+    return parse
+
+
 def default_help(text: str, value: object, note: str = "") -> str:
     """``"TEXT (default VALUE, NOTE)"``: a help text whose default is printed from the value."""
     shown = f"{value:g}" if isinstance(value, float) else str(value)
@@ -141,6 +176,7 @@ __all__ = [
     "add_dataset_option",
     "add_map_option",
     "add_robot_option",
+    "comma_choices",
     "default_help",
     "resolve_robot",
 ]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from eval.cli._options import comma_choices
 from eval.progress import status
 
 
@@ -16,8 +17,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Times each hot path (FK, babbling, SOM training, IK, ...) beside the "
         "obvious alternative in the same run, on the same data, and prints rates and ratios.",
     )
-    p.add_argument("--only", default=None,
-                   help="comma-separated benchmark names (default: all)")
+    from eval.bench import modules
+
+    names = tuple(modules())
+    p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
+                   type=comma_choices(names, "benchmark"),
+                   help=f"benchmarks to run, comma-separated: {', '.join(names)} "
+                   "(default: all)")
     p.add_argument("--quick", action="store_true",
                    help="small sizes, for a smoke test (figures are not meaningful)")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -28,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the benchmarks and print the table (or JSON) on stdout."""
     from eval.bench import format_table, run_all
 
-    only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
+    only = args.only  # checked by the parser: known names, or None for all
     status("nao-pointing bench: timing (this takes a little while) ...")
     rows = run_all(only=only, quick=args.quick)
     if args.json:

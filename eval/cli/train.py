@@ -36,8 +36,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--iterations", type=int, default=PAPER_TRAINING.n_iterations,
                    help=default_help("online iterations", PAPER_TRAINING.n_iterations,
                                      "the paper's"))
-    p.add_argument("--readout", default="winner", choices=sorted(MODEL_READOUTS),
-                   help="readout (default winner, the paper's)")
+    readouts = sorted(MODEL_READOUTS)
+    p.add_argument("--readout", default="winner", choices=readouts,
+                   help=f"readout of the output map: one of {', '.join(readouts)} "
+                   "(default winner, the paper's)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.set_defaults(func=run)
 

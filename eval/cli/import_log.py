@@ -1,0 +1,85 @@
+"""``nao-pointing import-log``: a real robot's CSV log saved as a babbling dataset (Parquet)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from eval.cli._options import DEFAULT_ROBOT, add_robot_option
+
+
+def _delimiter(text: str) -> str:
+    """An argparse ``type``: one character (``\\t`` spelled out is a tab)."""
+    value = "\t" if text in ("\\t", "tab") else text
+    if len(value) != 1 or value in "\r\n\"":
+        raise argparse.ArgumentTypeError(
+            f"expected one character (e.g. , ; or \\t for a tab), got {text!r}")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``import-log`` sub-command."""
+    from babbling.logs import ANGLE_UNITS, LENGTH_UNITS, csv_columns
+
+    example = csv_columns(("JOINT",))
+    p = sub.add_parser(
+        "import-log",
+        help="save a real robot's CSV babbling log as a dataset (Parquet) for train and evaluate",
+        description="Reads a robot's CSV log (one header row, then one row per frame) and "
+        "saves it as a babbling dataset, checked like a synthetic one (shapes, finite "
+        "values, increasing time, units, the body's joint limits). Columns: "
+        f"{example['marker_x']}, {example['marker_y']}, {example['marker_z']} (the marker in "
+        f"the body's base frame) and {example['JOINT']} for each arm joint of the body; "
+        f"optional: {example['t']} (s, increasing) and {example['detected']} (0/1). "
+        "See docs/babbling.md.",
+    )
+    p.add_argument("log", metavar="LOG.csv", help="the CSV log to read")
+    p.add_argument("--out", required=True, metavar="F",
+                   help="dataset file to write (.parquet), atomically")
+    add_robot_option(p)
+    p.add_argument("--delimiter", type=_delimiter, default=",", metavar="C",
+                   help="the column separator: one character, \\t for a tab (default ,)")
+    p.add_argument("--angle-unit", choices=list(ANGLE_UNITS), default="rad",
+                   help="unit of the joint columns (default rad)")
+    p.add_argument("--length-unit", choices=list(LENGTH_UNITS), default="m",
+                   help="unit of the marker columns (default m)")
+    p.set_defaults(func=run)
+
+
+def check_out(out: str) -> Path:
+    """The output path, refused before any reading if it cannot be a dataset file.
+
+    Raises
+    ------
+    EvalInputError
+        If it is a folder, its folder does not exist, or it does not end in ``.parquet``.
+    """
+    from eval.errors import EvalInputError
+
+    path = Path(out)
+    if path.suffix != ".parquet":
+        raise EvalInputError(f"--out {out!r}: a dataset file ends in .parquet")
+    if path.is_dir():
+        raise EvalInputError(f"--out {out!r} is a folder; name a .parquet file")
+    if not path.parent.is_dir():
+        raise EvalInputError(f"--out {out!r}: the folder {str(path.parent)!r} does not exist")
+    return path
+
+
+def run(args: argparse.Namespace) -> int:
+    """Read the log for the body, save the dataset, print a one-line summary."""
+    import numpy as np
+
+    from babbling import BabblingDataset, BodyLayout
+    from nao_kin.bodies import get_body
+
+    out = check_out(args.out)
+    body = get_body(args.robot or DEFAULT_ROBOT)
+    data = BabblingDataset.from_csv(
+        args.log, delimiter=args.delimiter, layout=BodyLayout.of(body),
+        limits_rad=np.column_stack([body.arm_lower, body.arm_upper]),
+        angle_unit=args.angle_unit, length_unit=args.length_unit)
+    path = data.save(out)
+    print(f"imported {data.n_frames:,} frames ({data.n_detections:,} detections) of body "
+          f"{body.name} from {args.log}; wrote {path}")
+    return 0
