@@ -21,7 +21,6 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     names = tuple(modules())
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
-                   type=comma_choices(names, "benchmark"),
                    help=f"benchmarks to run, comma-separated: {', '.join(names)} "
                    "(default: all)")
     p.add_argument("--quick", action="store_true",
@@ -32,9 +31,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks and print the table (or JSON) on stdout."""
-    from eval.bench import format_table, run_all
+    from eval.bench import format_table, modules, run_all
+    from eval.errors import EvalInputError
 
-    only = args.only  # checked by the parser: known names, or None for all
+    only = None
+    if args.only is not None:  # checked here, before any timing: a status 2, not an exit
+        try:
+            only = comma_choices(tuple(modules()), "benchmark")(args.only)
+        except argparse.ArgumentTypeError as exc:
+            raise EvalInputError(f"argument --only: {exc}") from None
     status("nao-pointing bench: timing (this takes a little while) ...")
     rows = run_all(only=only, quick=args.quick)
     if args.json:

@@ -7,6 +7,14 @@ from pathlib import Path
 
 from eval.cli._options import DEFAULT_ROBOT, add_robot_option
 
+#: The library's hints in Python spelling -> the flags of this command.
+_FLAG_SPELLINGS = {
+    "pass angle_unit='deg'": "pass --angle-unit deg",
+    "pass length_unit='mm'": "pass --length-unit mm",
+    "Map your names with columns={'marker_x': 'your_name', ...}":
+        "rename the log's columns to these names",
+}
+
 
 def _delimiter(text: str) -> str:
     """An argparse ``type``: one character (``\\t`` spelled out is a tab)."""
@@ -66,19 +74,30 @@ def check_out(out: str) -> Path:
     return path
 
 
+def _in_flags(message: str) -> str:
+    """The library's message with its Python hints spelled as this command's flags."""
+    for python, flag in _FLAG_SPELLINGS.items():
+        message = message.replace(python, flag)
+    return message
+
+
 def run(args: argparse.Namespace) -> int:
     """Read the log for the body, save the dataset, print a one-line summary."""
     import numpy as np
 
     from babbling import BabblingDataset, BodyLayout
+    from babbling.errors import BabblingError
     from nao_kin.bodies import get_body
 
     out = check_out(args.out)
     body = get_body(args.robot or DEFAULT_ROBOT)
-    data = BabblingDataset.from_csv(
-        args.log, delimiter=args.delimiter, layout=BodyLayout.of(body),
-        limits_rad=np.column_stack([body.arm_lower, body.arm_upper]),
-        angle_unit=args.angle_unit, length_unit=args.length_unit)
+    try:
+        data = BabblingDataset.from_csv(
+            args.log, delimiter=args.delimiter, layout=BodyLayout.of(body),
+            limits_rad=np.column_stack([body.arm_lower, body.arm_upper]),
+            angle_unit=args.angle_unit, length_unit=args.length_unit)
+    except BabblingError as exc:
+        raise type(exc)(_in_flags(str(exc))) from None
     path = data.save(out)
     print(f"imported {data.n_frames:,} frames ({data.n_detections:,} detections) of body "
           f"{body.name} from {args.log}; wrote {path}")

@@ -283,3 +283,13 @@ def test_bad_input_is_one_line_exit_2(tmp_path, inputs, name, argv):
     assert "Traceback" not in result.stderr
     assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
     assert sorted(inputs.iterdir()) == inputs_before
+
+
+@pytest.mark.parametrize(("log", "flag"), [("mm.csv", "--length-unit mm"),
+                                           ("deg.csv", "--angle-unit deg")])
+def test_import_log_hints_name_the_flags(tmp_path, inputs, log, flag):
+    result = cli("import-log", str(inputs / log), "--out", str(tmp_path / "s.parquet"),
+                 cwd=tmp_path)
+    assert result.returncode == EXIT_USAGE
+    assert flag in result.stderr and "_unit=" not in result.stderr
+    assert not list(tmp_path.iterdir())
