@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from eval.cli._options import comma_choices
 from eval.progress import status
 
 
@@ -16,8 +17,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Times each hot path (FK, babbling, SOM training, IK, ...) beside the "
         "obvious alternative in the same run, on the same data, and prints rates and ratios.",
     )
-    p.add_argument("--only", default=None,
-                   help="comma-separated benchmark names (default: all)")
+    from eval.bench import modules
+
+    names = tuple(modules())
+    p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
+                   help=f"benchmarks to run, comma-separated: {', '.join(names)} "
+                   "(default: all)")
     p.add_argument("--quick", action="store_true",
                    help="small sizes, for a smoke test (figures are not meaningful)")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
@@ -26,9 +31,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks and print the table (or JSON) on stdout."""
-    from eval.bench import format_table, run_all
+    from eval.bench import format_table, modules, run_all
+    from eval.errors import EvalInputError
 
-    only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
+    only = None
+    if args.only is not None:  # checked here, before any timing: a status 2, not an exit
+        try:
+            only = comma_choices(tuple(modules()), "benchmark")(args.only)
+        except argparse.ArgumentTypeError as exc:
+            raise EvalInputError(f"argument --only: {exc}") from None
     status("nao-pointing bench: timing (this takes a little while) ...")
     rows = run_all(only=only, quick=args.quick)
     if args.json:
