@@ -130,6 +130,38 @@ def test_ctrl_c_is_one_line_and_exit_130(tmp_path, delay_s):
     assert [line for line in err.splitlines() if line.strip()] == ["nao-pointing: interrupted"]
 
 
+_SWALLOWED_INTERRUPT = """
+import ctypes, signal, sys
+import eval.cli as cli
+
+def command(args):
+    # What numba's compiler does when Ctrl-C lands in one of its ctypes callbacks:
+    # the KeyboardInterrupt is "ignored" (an unraisable report) and an unrelated
+    # error follows.
+    callback = ctypes.CFUNCTYPE(None)(lambda: signal.raise_signal(signal.SIGINT))
+    callback()
+    raise RuntimeError("no compiled object yet")
+
+class Parser:
+    def parse_args(self, argv):
+        class Args:
+            func = staticmethod(command)
+        return Args()
+
+cli.build_parser = lambda: Parser()
+sys.exit(cli.main([]))
+"""
+
+
+def test_ctrl_c_swallowed_by_a_library_is_still_the_interrupt(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    result = subprocess.run([sys.executable, "-c", _SWALLOWED_INTERRUPT], cwd=tmp_path,
+                            env=env, capture_output=True, text=True, timeout=60)
+    assert result.returncode == EXIT_INTERRUPTED, result.stderr
+    assert [line for line in result.stderr.splitlines() if line.strip()] == [
+        "nao-pointing: interrupted"]
+
+
 # ----------------------------------------------------------------- import-log
 @pytest.fixture(scope="module")
 def babbled() -> BabblingDataset:
