@@ -26,6 +26,7 @@ import dataclasses
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import pinocchio as pin
@@ -111,6 +112,20 @@ class Body(ABC):
     def has_head(self) -> bool:
         """Whether the camera is moved by head joints (and can track)."""
         return self.n_head > 0
+
+    #: Whether :meth:`solve_ik` is a closed form (cheap per call: the pointing
+    #: experiment solves once per frame) rather than an iterative solver
+    #: (solved in batches). A class attribute: the solver is the class's.
+    ik_closed_form: ClassVar[bool] = False
+
+    @property
+    def rest_posture_rad(self) -> np.ndarray:
+        """The arm's posture before any target, shape ``(n_arm,)`` rad.
+
+        The middle of the babbling ranges (the numerical IK's default start);
+        a body with a posture of its own overrides it.
+        """
+        return self.babbling_ranges_rad.mean(axis=1)
 
     # ----------------------------------------------------------------- checks
     def check_arm(self, q_arm: object, clip: bool = False) -> np.ndarray:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 
@@ -14,6 +15,7 @@ from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry
 from nao_kin.gaze import look_at as _look_at
+from nao_kin.ik.analytic import REST_POSTURE
 from nao_kin.ik.analytic import reachable as _reachable
 from nao_kin.ik.analytic import solve_ik as _solve_ik
 from nao_kin.loading import build_model, joint_limits
@@ -45,6 +47,12 @@ class NaoModel(Body):
     """
 
     _gaze: GazeGeometry = field(default=None, repr=False)
+    ik_closed_form: ClassVar[bool] = True
+
+    @property
+    def rest_posture_rad(self) -> np.ndarray:
+        """:data:`nao_kin.ik.analytic.REST_POSTURE`, the analytic IK's default preferred posture."""
+        return REST_POSTURE
 
     @classmethod
     def load(cls, urdf_path: str | Path | None = None) -> NaoModel:

@@ -22,8 +22,6 @@ from eval.experiments.training import comma_list
 from nao_kin.bodies import available_bodies
 from nao_kin.bodies.registry import NAO
 from nao_kin.body import Body
-from nao_kin.ik import REST_POSTURE
-from nao_kin.model import NaoModel
 
 #: The baseline's name for the Nao (a closed form) and for the other bodies.
 ANALYTIC_IK = "analytic IK"
@@ -58,25 +56,23 @@ def robot_names(value: object, name: str = "robots") -> tuple[str, ...]:
 
 
 def has_closed_form_ik(body: Body) -> bool:
-    """Whether ``body``'s IK is the Nao's closed form (cheap per call) rather than numerical."""
-    return isinstance(body, NaoModel)
+    """Whether ``body``'s IK is a closed form (cheap per call): :attr:`Body.ik_closed_form`."""
+    return body.ik_closed_form
 
 
 def ik_label(body: Body) -> str:
-    """:data:`ANALYTIC_IK` for the Nao, :data:`NUMERICAL_IK` for the other bodies."""
+    """:data:`ANALYTIC_IK` for a closed-form IK (the Nao's), :data:`NUMERICAL_IK` otherwise."""
     return ANALYTIC_IK if has_closed_form_ik(body) else NUMERICAL_IK
 
 
 def rest_posture(body: Body) -> np.ndarray:
-    """The arm's posture before any target, shape ``(n_arm,)`` rad.
+    """The arm's posture before any target, :attr:`Body.rest_posture_rad`, shape ``(n_arm,)`` rad.
 
     The Nao: :data:`nao_kin.ik.REST_POSTURE` (the analytic IK's default
     preferred posture); other bodies: the middle of their babbling ranges
     (the numerical IK's default start).
     """
-    if has_closed_form_ik(body):
-        return REST_POSTURE
-    return body.babbling_ranges_rad.mean(axis=1)
+    return body.rest_posture_rad
 
 
 __all__ = ["ANALYTIC_IK", "NAO", "NUMERICAL_IK", "has_closed_form_ik", "ik_label", "rest_posture",

@@ -167,3 +167,12 @@ def test_package_level_ik_refuses_what_is_not_a_body():
         solve_ik("romeo", [0.3, 0.2, 0.0])
     with pytest.raises(InputError, match="Body"):
         pointing_angle_deg(None, [0.0] * 4, [0.3, 0.2, 0.0])
+
+
+@pytest.mark.parametrize("name", available_bodies())
+def test_rest_posture_is_within_the_arm_limits(name):
+    body = get_body(name)
+    q = body.rest_posture_rad
+    assert q.shape == (body.n_arm,)
+    body.check_arm(q)  # raises if outside the limits
+    assert body.ik_closed_form == (name == "nao")
