@@ -19,9 +19,7 @@ Nao's, are not compared.
 
 from __future__ import annotations
 
-import importlib.metadata
 import os
-import platform
 import shlex
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -31,22 +29,31 @@ import numpy as np
 import eval.experiments.paper as paper
 from babbling.person import PersonConfig
 from eval.errors import EvalInputError
-from eval.experiments.claims import RULES, counts, pointing_claims, table1_claims
-from eval.experiments.over_seeds import aggregate, cells_csv, seeds_csv
-from eval.experiments.pointing import arm_reach_m, person_for, person_scale, pointing_observation
+from eval.experiments.claims import pointing_claims, table1_claims
+from eval.experiments.over_seeds import aggregate
 from eval.experiments.presets import get_preset
-from eval.experiments.robots import NAO, ik_label, robot_name
-from eval.experiments.seed_run import DEFAULT_SEEDS, parse_seeds, run_seed, seeds_text
-from eval.experiments.table1 import FIRST, row_label
+from eval.experiments.reproduce_report import (
+    WRITE_STAGES,
+    body_summary,
+    presets_compared,
+    versions,
+    write_report,
+)
+from eval.experiments.robots import NAO, robot_name
+from eval.experiments.seed_run import (
+    DEFAULT_SEEDS,
+    parse_seeds,
+    run_seed,
+    seed_stages,
+    seeds_text,
+    stage_names,
+)
+from eval.experiments.table1 import FIRST
 from eval.experiments.training import map_sizes, size_labels
-from eval.io import ResultFolder, write_json, write_text
+from eval.io import ResultFolder
 from eval.progress import Progress
-from eval.report import figures
-from eval.report.page import render
-from eval.report.pointing_page import pointing_figures
 from eval.report.tables import claims_markdown, table1_markdown
 from nao_kin.bodies import get_body
-from nao_kin.files import package_version
 from som import PAPER_TRAINING, MapSize, TrainingConfig
 
 
@@ -155,17 +162,6 @@ class ReproduceConfig:
         return d
 
 
-def versions() -> dict[str, str]:
-    """Versions of the packages that made the numbers."""
-    out = {"python": platform.python_version(), "nao-pointing": package_version()}
-    for dist in ("numpy", "scipy", "numba", "pin", "matplotlib", "pyarrow"):
-        try:
-            out[dist] = importlib.metadata.version(dist)
-        except importlib.metadata.PackageNotFoundError:
-            out[dist] = "not installed"
-    return out
-
-
 @dataclass(frozen=True)
 class ReproduceResult:
     """What a run produced.
@@ -209,20 +205,24 @@ def resolve_jobs(jobs: int | None, n_tasks: int) -> int:
     return max(1, min(int(jobs), n_tasks))
 
 
-def run_seeds(cfg: ReproduceConfig, *, jobs: int | None = None, on_seed=None) -> list:
+def run_seeds(cfg: ReproduceConfig, *, jobs: int | None = None, on_seed=None,
+              on_stage=None) -> list:
     """Every seed of ``cfg`` run (:func:`run_seed`), in seed order, over ``jobs`` processes.
 
     joblib's loky processes, each resolving the body by its name; with one
     job everything runs in this process. Each seed's results depend on its
     seed only, so any ``jobs`` gives the same results. The first seed keeps
     its models and training positions (for the figures). ``on_seed`` is
-    called with each seed as its results arrive (progress).
+    called with each seed as its results arrive (progress); ``on_stage``,
+    with one job only, with the name of each stage of each seed as it starts
+    (:func:`~eval.experiments.seed_run.stage_names`).
     """
     from joblib import Parallel, delayed
 
     n_jobs = resolve_jobs(jobs, len(cfg.seeds))
     first = cfg.seeds[0]
-    tasks = (delayed(run_seed)(cfg, seed, seed == first) for seed in cfg.seeds)
+    stages = on_stage if n_jobs == 1 else None
+    tasks = (delayed(run_seed)(cfg, seed, seed == first, stages) for seed in cfg.seeds)
     out = []
     for result in Parallel(n_jobs=n_jobs, backend="loky", return_as="generator")(tasks):
         out.append(result)
@@ -241,28 +241,6 @@ def claims_of(cfg: ReproduceConfig, cells: list, results: list) -> list:
     point = {tag: {m: np.array([r.pointing_means[tag][m] for r in results])
                    for m in results[0].pointing_means[tag]} for tag in (small, large)}
     return claims + pointing_claims(point, small, large)
-
-
-def _figures(cfg: ReproduceConfig, body, results: list, cells: list, out: Path
-             ) -> dict[str, str]:
-    """Draw the figures: the first seed's lattices and trajectory; Table 1 over seeds."""
-    first = results[0]
-    full = max(cfg.fractions)
-    figs = {**{f"lattice_{m.label}": f"fig_lattice_{m.label}.png" for m in cfg.maps},
-            "trajectory": "fig_pointing_trajectory.png", "errors": "fig_errors.png",
-            "table1": "fig_table1_seeds.png"}
-    for m in cfg.maps:
-        figures.lattice_figure(first.models[(m, full)], first.train_X,
-                               out / figs[f"lattice_{m.label}"],
-                               f"{m.label} input map over {body.name}'s training marker "
-                               f"positions (seed {first.seed})")
-    figures.trajectory_figure(first.pointing, out / figs["trajectory"])
-    figs.update(pointing_figures(first.pointing, out))
-    pooled = {row_label(c): np.concatenate([r.rows[k].errors.reach_mm for r in results])
-              for k, c in enumerate(cells)}
-    figures.errors_figure(pooled, out / figs["errors"], len(results))
-    figures.table1_figure(cells, out / figs["table1"])
-    return figs
 
 
 def reproduce(
@@ -288,92 +266,57 @@ def reproduce(
     n_jobs = resolve_jobs(jobs, len(cfg.seeds))
     folder = ResultFolder(out_dir, f"{cfg.command()} --out {shlex.quote(str(out_dir))}", force)
     body = get_body(cfg.robot)
-    bar = Progress(len(cfg.seeds) + 1, f"reproduce, {len(cfg.seeds)} seed(s)", enabled=progress)
-    with bar:
-        results = run_seeds(cfg, jobs=n_jobs, on_seed=lambda _: bar.update())
-        per_seed = [r.rows for r in results]
-        cells = aggregate(per_seed)
+    per_seed_stages = seed_stages(cfg)
+    total = len(cfg.seeds) * per_seed_stages + len(WRITE_STAGES) + 2
+    with Progress(total, _start_label(cfg, n_jobs), enabled=progress) as bar:
+        stage = _Stages(bar)
+        results = run_seeds(cfg, jobs=n_jobs, on_stage=stage,
+                            on_seed=None if n_jobs == 1 else _seed_done(bar, cfg, n_jobs))
+        stage("testing the claims over the seeds")
+        cells = aggregate([r.rows for r in results])
         claims = claims_of(cfg, cells, results)
         with folder as out:
-            figs, summary = _write(cfg, body, results, cells, claims, out)
-        bar.update()
+            figs, summary = write_report(cfg, body, results, cells, claims, out, stage=stage)
+            stage("writing MANIFEST.json and moving the folder into place")
+        stage.finish()
     return ReproduceResult(cells, results, claims, summary, Path(out_dir))
 
 
-def _write(cfg: ReproduceConfig, body, results: list, cells: list, claims: list, out: Path
-           ) -> tuple[dict, dict]:
-    """Write the report's files into ``out``; the figures' names and summary.json's content."""
-    first = results[0]
-    per_seed = [r.rows for r in results]
-    figs = _figures(cfg, body, results, cells, out)
-    point_summary = {"seed": first.seed, **first.pointing.summary()}
-    meta = {
-        "seeds": list(cfg.seeds),
-        "child_seeds": {str(r.seed): r.child_seeds for r in results},
-        "config": cfg.to_dict(),
-        "versions": versions(),
-        "sessions": {str(r.seed): r.sessions for r in results},
-        "body": body_summary(body, cfg),
-        "unstated": paper.unstated(body, cfg.training, cfg.person,
-                                   get_preset(cfg.preset)),
-        "rules": asdict(RULES),
-        "preset": get_preset(cfg.preset).to_dict(),
-    }
-    summary = {
-        **meta,
-        "claims": [c.to_dict() for c in claims],
-        "claim_counts": counts(claims),
-        "table1": [c.to_json() for c in cells],
-        "table1_seeds": [{"seed": r.seed, **row.to_record()}
-                         for r in results for row in r.rows],
-        "pointing": point_summary,
-        "pointing_seeds": [_pointing_brief(r) for r in results],
-        "figures": figs,
-    }
-    write_text(out / "table1.csv", cells_csv(cells))
-    write_text(out / "table1_seeds.csv", seeds_csv(list(cfg.seeds), per_seed))
-    write_text(out / "table1.md", table1_markdown(cells))
-    first.pointing.write_csv(out / "pointing.csv")
-    write_json(out / "summary.json", summary)
-    write_text(out / "README.md", render(cells, claims, point_summary, figs,
-                                         {**meta, "presets": presets_compared()},
-                                         cfg.command()))
-    return figs, summary
+def _start_label(cfg: ReproduceConfig, n_jobs: int) -> str:
+    """The bar's first label (with one job, the first seed's first stage replaces it)."""
+    if n_jobs == 1:
+        return stage_names(cfg, cfg.seeds[0])[0]
+    return f"{len(cfg.seeds)} seed(s) over {n_jobs} processes: running"
 
 
-def presets_compared() -> dict:
-    """``default`` and ``paper-fit`` as :meth:`Preset.to_dict` (the page's "Two presets").
+class _Stages:
+    """Names each stage on the bar as it starts; the stage before it counts as done then."""
 
-    An unusable fit file gives ``{"error": message}`` for ``paper-fit``.
-    """
-    try:
-        fit = get_preset("paper-fit").to_dict()
-    except EvalInputError as exc:
-        fit = {"error": str(exc)}
-    return {"default": get_preset("default").to_dict(), "paper-fit": fit}
+    def __init__(self, bar: Progress) -> None:
+        self.bar = bar
+        self.running = False
 
+    def __call__(self, name: str) -> None:
+        self.bar.stage(name, 1 if self.running else 0)
+        self.running = True
 
-def _pointing_brief(result) -> dict:
-    """A seed's pointing experiment in brief: frames, detections, its t-test, its means."""
-    s = result.pointing.summary()
-    return {"seed": result.seed, "n_frames": s["n_frames"], "n_detected": s["n_detected"],
-            "n_within_reach": s["n_within_reach"], "ttest": s["ttest"],
-            "means": result.pointing_means}
+    def finish(self) -> None:
+        """Count the last stage as done."""
+        self.bar.update(1 if self.running else 0)
+        self.running = False
 
 
-def body_summary(body, cfg: ReproduceConfig) -> dict:
-    """What summary.json says of the body: its name, its IK, its reach, the person's motion.
+def _seed_done(bar: Progress, cfg: ReproduceConfig, n_jobs: int):
+    """With several jobs, a seed's stages all count as done when its results arrive."""
+    done: list[int] = []
+    n = seed_stages(cfg)
 
-    ``person`` is the motion the experiment ran (:func:`person_for`), the
-    config's ``person`` scaled by ``person_scale``, and ``object`` the tag's
-    side and the detector's farthest depth (:func:`pointing_observation`).
-    """
-    person = person_for(body, cfg.person)
-    camera = pointing_observation(body)
-    return {"robot": body.name, "baseline": ik_label(body), "arm_reach_m": arm_reach_m(body),
-            "person_scale": person_scale(body), "person": person.to_dict(),
-            "object": {"marker_side_m": camera.marker_side_m,
-                       "depth_max_m": camera.depth_max_m}}
+    def seed_done(seed: int) -> None:
+        done.append(seed)
+        bar.stage(f"{len(done)} of {len(cfg.seeds)} seed(s) done over {n_jobs} processes "
+                  f"(seed {seed} last)", n)
+
+    return seed_done
 
 
 def pointing_text(summary: dict) -> str:
@@ -407,3 +350,7 @@ def stdout_text(result: ReproduceResult) -> str:
         + pointing_text(result.summary["pointing"]) + "\n"
         + f"\nReport written to {result.out_dir}/README.md\n"
     )
+
+
+__all__ = ["ReproduceConfig", "ReproduceResult", "body_summary", "claims_of", "presets_compared",
+           "reproduce", "resolve_jobs", "run_seeds", "stdout_text", "versions"]

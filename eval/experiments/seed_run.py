@@ -17,6 +17,7 @@ a run on that seed alone, whichever process ran it.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -130,8 +131,9 @@ def _session(data, minutes: float) -> dict:
             "detection_rate": data.detection_rate}
 
 
-def run_seed(config, seed: int, keep: bool = False) -> SeedResult:
-    """Run one seed of the reproduction (no files, no progress).
+def run_seed(config, seed: int, keep: bool = False,
+             on_stage: Callable[[str], None] | None = None) -> SeedResult:
+    """Run one seed of the reproduction (no files).
 
     Parameters
     ----------
@@ -141,17 +143,27 @@ def run_seed(config, seed: int, keep: bool = False) -> SeedResult:
     seed : int
     keep : bool
         Keep the models and the training positions (for the figures).
+    on_stage : callable, optional
+        Called with the name of each stage as it starts (progress), as many
+        times as :func:`seed_stages` says: the two sessions, each model, the
+        IK's test, the pointing experiment.
     """
     seeds = dict(zip(CHILD_SEEDS, child_seeds(seed, len(CHILD_SEEDS)), strict=True))
     body = get_body(config.robot)
     preset = get_preset(config.preset)
-    train, test = (babble(minutes, seed=seeds[which], body=body, strategy=preset.strategy(body),
-                          config=preset.babbling_config())
-                   for which, minutes in (("train", config.train_minutes),
-                                          ("test", config.test_minutes)))
+    stage = on_stage or (lambda name: None)
+    names = iter(stage_names(config, seed))
+    sessions = []
+    for which, minutes in (("train", config.train_minutes), ("test", config.test_minutes)):
+        stage(next(names))
+        sessions.append(babble(minutes, seed=seeds[which], body=body,
+                               strategy=preset.strategy(body), config=preset.babbling_config()))
+    train, test = sessions
+    stage(next(names))
     rows, models = run_table1(body, train, test, maps=config.maps, fractions=config.fractions,
                               seed=seeds["models"], training=config.training,
-                              control_seed=seeds["control"])
+                              control_seed=seeds["control"],
+                              on_step=lambda done: stage(next(names)))
     full = max(config.fractions)
     large, small = models[(config.maps[-1], full)], models[(config.maps[0], full)]
     pointing = run_pointing(body, large, small, person=config.person, seed=seeds["pointing"])
@@ -160,6 +172,20 @@ def run_seed(config, seed: int, keep: bool = False) -> SeedResult:
                       rows, pointing, pointing_means(pointing, {pointing.maps[0]: large,
                                                                 pointing.maps[1]: small}),
                       models if keep else {}, train.X if keep else None)
+
+
+def stage_names(config, seed: int) -> list[str]:
+    """The names :func:`run_seed` reports for ``seed``, in order (see its ``on_stage``)."""
+    models = [f"seed {seed}: training {m.label} on {f:.0%}" for m in config.maps
+              for f in config.fractions]
+    return [f"seed {seed}: babbling the training session ({config.train_minutes:g} min)",
+            f"seed {seed}: babbling the test session ({config.test_minutes:g} min)", *models,
+            f"seed {seed}: testing the IK", f"seed {seed}: pointing experiment"]
+
+
+def seed_stages(config) -> int:
+    """How many stages :func:`run_seed` reports for one seed of ``config``."""
+    return len(stage_names(config, 0))
 
 
 def pointing_means(result: PointingResult, models: dict) -> dict:
@@ -176,4 +202,4 @@ def pointing_means(result: PointingResult, models: dict) -> dict:
 
 
 __all__ = ["CHILD_SEEDS", "DEFAULT_SEEDS", "SeedResult", "parse_seeds", "pointing_means",
-           "run_seed", "seeds_text"]
+           "run_seed", "seed_stages", "seeds_text", "stage_names"]

@@ -34,7 +34,7 @@ def cached(earlier, monkeypatch):
     """reproduce with the seeds' results of ``earlier`` (only the write phase runs)."""
     calls = []
 
-    def run_seeds(cfg, *, jobs=None, on_seed=None):
+    def run_seeds(cfg, *, jobs=None, on_seed=None, on_stage=None):
         calls.append(cfg)
         return earlier[1]
 
