@@ -4,8 +4,11 @@ The body is ``--robot``, or the one the dataset and the model name (they
 must agree), or the Nao when nothing names one. Live (the default) it prints
 the viewer's URL on stdout and serves until interrupted; SIGINT, SIGTERM and
 SIGHUP close the viewer, which stops its meshcat server, and exit with 128 +
-the signal number. With ``--static`` it writes one self-contained HTML file,
-prints its path and exits. What each input draws: :mod:`eval.report.scene`.
+the signal number. With ``--static`` it starts no server and opens no port:
+the scene is recorded in memory and written as one self-contained HTML file
+(atomically, with the umask's mode), whose path is printed; a file that is
+not a page of this viewer is refused unless ``--force``. What each input
+draws: :mod:`eval.report.scene`.
 """
 
 from __future__ import annotations
@@ -43,7 +46,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--pointing", type=Path, default=None, metavar="DIR",
                    help="a folder with the pointing.csv of `nao-pointing reproduce`")
     p.add_argument("--static", type=Path, default=None, metavar="OUT.html",
-                   help="write the scene as one self-contained HTML file and exit")
+                   help="write the scene as one self-contained HTML file and exit (no "
+                   "server is started); an existing file that is not such a page is refused "
+                   "unless --force")
+    p.add_argument("--force", action="store_true",
+                   help="with --static, replace an existing file that is not a viewer page")
     p.add_argument("--open", action="store_true", help="open the live viewer in a web browser")
     p.set_defaults(func=run)
 
@@ -98,14 +105,19 @@ def run(args: argparse.Namespace) -> int:
     try:
         from eval.report.scene import build_scene
         from nao_kin.viewer import ArmViewer
+        from nao_kin.viewer.static_html import check_target
 
-        body, dataset, model = load_inputs(args)
-        status(f"nao-pointing view: starting the meshcat server for {body.name} ...")
-        viewer = ArmViewer(body, open=args.open and args.static is None)
-        build_scene(viewer, dataset, model, args.pointing, trajectories=args.trajectories)
         if args.static is not None:
+            check_target(args.static, args.force, "--force")
+        body, dataset, model = load_inputs(args)
+        if args.static is not None:
+            viewer = ArmViewer(body, serve=False)
+            build_scene(viewer, dataset, model, args.pointing, trajectories=args.trajectories)
             print(viewer.save_static(args.static), flush=True)
             return 0
+        status(f"nao-pointing view: starting the meshcat server for {body.name} ...")
+        viewer = ArmViewer(body, open=args.open)
+        build_scene(viewer, dataset, model, args.pointing, trajectories=args.trajectories)
         print(viewer.url, flush=True)
         status("nao-pointing view: serving; press Ctrl-C to stop")
         while True:

@@ -61,6 +61,10 @@ class ArmViewer(Canvas):
         Open :attr:`url` in the default web browser.
     timeout_s : float
         How long to wait for the server to start and to answer each command.
+    serve : bool
+        False: start no server and open no port; the scene is kept in memory
+        for :meth:`static_html` and :meth:`save_static` only (``zmq_url`` and
+        ``open`` must then be left unset; :attr:`url` is None).
 
     Attributes
     ----------
@@ -90,11 +94,14 @@ class ArmViewer(Canvas):
         open: bool = False,
         *,
         timeout_s: float = 30.0,
+        serve: bool = True,
     ) -> None:
         if body is not None and not isinstance(body, Body):
             raise InputError(f"body must be a nao_kin Body (e.g. NaoModel.load()), "
                              f"got {type(body).__name__}")
         timeout_s = vs.check_positive(timeout_s, "timeout_s")
+        if not serve and open:
+            raise InputError("a viewer without a server (serve=False) has no page to open")
         self.body = NaoModel.load() if body is None else body
         self._robot = RobotDrawing(self.body)
         self.q_arm = np.clip(np.zeros(self.body.n_arm), self.body.arm_lower, self.body.arm_upper)
@@ -102,7 +109,7 @@ class ArmViewer(Canvas):
                               self.body.head_upper)
         self._animated = False
         self._robot.placements(self.body.full_configuration(self.q_arm, self.q_head))
-        super().__init__(Overview(self._robot), zmq_url, timeout_s)
+        super().__init__(Overview(self._robot), zmq_url, timeout_s, serve)
         try:
             with self._link.talk() as vis:
                 self._robot.draw(vis)

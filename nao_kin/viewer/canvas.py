@@ -33,6 +33,8 @@ class Canvas:
     zmq_url : str or None
         A running server's address; None starts an embedded one.
     timeout_s : float
+    serve : bool
+        False: no server; the scene is kept in memory for :meth:`static_html`.
 
     Raises
     ------
@@ -41,10 +43,11 @@ class Canvas:
         answers at ``zmq_url``.
     """
 
-    def __init__(self, overview: Overview, zmq_url: str | None, timeout_s: float) -> None:
+    def __init__(self, overview: Overview, zmq_url: str | None, timeout_s: float,
+                 serve: bool = True) -> None:
         self._overview = overview
         self._ready = False  # the camera and legend go out once the scene is set up
-        self._link = Connection(zmq_url, timeout_s)
+        self._link = Connection(zmq_url, timeout_s, serve)
         try:
             with self._link.talk() as vis:
                 overview.set_stage(vis)
@@ -54,13 +57,14 @@ class Canvas:
 
     # ----------------------------------------------------------------- access
     @property
-    def url(self) -> str:
-        """The page to open in a browser."""
+    def url(self) -> str | None:
+        """The page to open in a browser (None without a server)."""
         return self._link.web_url
 
     @property
-    def zmq_url(self) -> str:
-        """Where scene commands go (another client can draw into the same scene)."""
+    def zmq_url(self) -> str | None:
+        """Where scene commands go (another client can draw into the same scene; None
+        without a server)."""
         return self._link.zmq_url
 
     @property

@@ -1,9 +1,12 @@
-"""The link to a meshcat server: an embedded one or a running one, and its failures as ViewerError.
+"""The link to a meshcat server (embedded or running) or to none, and its failures as ViewerError.
 
 :class:`Connection` starts an embedded :class:`~nao_kin.viewer.server.MeshcatServer`
 (serving meshcat's page with the legend script) or checks that a server
 answers at a given address, then holds the ``meshcat.Visualizer`` that sends
-scene commands there, with timeouts on its socket. :meth:`Connection.talk`
+scene commands there, with timeouts on its socket. With ``serve=False`` the
+visualizer records the scene in memory instead
+(:class:`~nao_kin.viewer.recorder.SceneRecorder`: no server, no port, no
+socket), for a static page only. :meth:`Connection.talk`
 turns a closed link and a server that stopped answering into
 :class:`~nao_kin.errors.ViewerError`.
 """
@@ -13,8 +16,9 @@ from __future__ import annotations
 import contextlib
 import sys
 
-from nao_kin.errors import ViewerError
+from nao_kin.errors import InputError, ViewerError
 from nao_kin.viewer.legend import with_legend
+from nao_kin.viewer.recorder import SceneRecorder
 from nao_kin.viewer.server import MeshcatServer, meshcat_page, probe, set_timeouts
 
 #: What to install when meshcat is missing.
@@ -30,12 +34,16 @@ class Connection:
         None starts an embedded server (stopped by :meth:`close`).
     timeout_s : float
         How long to wait for the server to start and to answer each command.
+    serve : bool
+        False: no server at all; the scene is recorded for a static page
+        (``zmq_url`` must then be None; :attr:`web_url` is None).
 
     Attributes
     ----------
     vis : meshcat.Visualizer
         The scene's root (``/meshcat``).
-    zmq_url, web_url : str
+    zmq_url, web_url : str or None
+        None without a server.
     server : MeshcatServer or None
         The embedded server.
 
@@ -46,7 +54,7 @@ class Connection:
         answers at ``zmq_url``.
     """
 
-    def __init__(self, zmq_url: str | None, timeout_s: float) -> None:
+    def __init__(self, zmq_url: str | None, timeout_s: float, serve: bool = True) -> None:
         try:
             import meshcat
             from meshcat.visualizer import ViewerWindow
@@ -55,6 +63,13 @@ class Connection:
         self.server: MeshcatServer | None = None
         self._window = None
         self.closed = False
+        if not serve:
+            if zmq_url is not None:
+                raise InputError("a viewer without a server (serve=False) takes no zmq_url")
+            self._window = SceneRecorder()
+            self.zmq_url = self.web_url = None
+            self.vis = meshcat.Visualizer(window=self._window)
+            return
         try:
             if zmq_url is None:
                 self.server = MeshcatServer(timeout_s, index_html=with_legend(meshcat_page()))
@@ -93,7 +108,7 @@ class Connection:
     def close(self) -> None:
         """Disconnect and stop the embedded server (reaped). Idempotent."""
         self.closed = True
-        if self._window is not None:
+        if self._window is not None and not isinstance(self._window, SceneRecorder):
             self._window.zmq_socket.close(linger=0)
         if self.server is not None:
             self.server.stop()

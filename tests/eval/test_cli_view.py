@@ -90,6 +90,58 @@ def test_static_writes_the_page_and_prints_its_path(tmp_path, capsys):
     assert "/meshcat/overlays/frustum/lines" in objs
 
 
+@pytest.fixture
+def no_server(monkeypatch):
+    """Make any meshcat server, ZMQ socket or live window raise."""
+    import meshcat.visualizer
+    import zmq
+
+    from nao_kin.viewer import connection
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a server, a window or a socket was made")
+
+    monkeypatch.setattr(connection, "MeshcatServer", refuse)
+    monkeypatch.setattr(meshcat.visualizer, "ViewerWindow", refuse)
+    monkeypatch.setattr(meshcat.visualizer, "start_zmq_server_as_subprocess", refuse)
+    monkeypatch.setattr(zmq.Context, "socket", refuse)
+
+
+def test_static_starts_no_server_and_writes_a_whole_page(tmp_path, capsys, no_server):
+    out = tmp_path / "view.html"
+    old_umask = os.umask(0o022)
+    try:
+        assert main(["view", "--static", str(out)]) == 0
+    finally:
+        os.umask(old_umask)
+    captured = capsys.readouterr()
+    assert captured.out.strip() == str(out) and "http" not in captured.out + captured.err
+    html = out.read_text()
+    assert html.lstrip().startswith("<!DOCTYPE html>") and html.rstrip().endswith("</html>")
+    assert "MeshCat.Viewer" in html and "nao-legend" in html
+    assert "/meshcat/nao/visuals/LBicep_0/shape" in objects(out)
+    assert out.stat().st_mode & 0o777 == 0o644
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["view.html"]  # no temporary left
+
+
+def test_static_refuses_a_file_that_is_not_a_page_of_ours_unless_forced(tmp_path, capsys,
+                                                                          no_server):
+    notes = tmp_path / "notes.html"
+    notes.write_text("<p>a researcher's notes</p>\n")
+    assert main(["view", "--static", str(notes)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--force" in err and str(notes) in err
+    assert notes.read_text() == "<p>a researcher's notes</p>\n"
+    (tmp_path / "folder.html").mkdir()
+    assert main(["view", "--static", str(tmp_path / "folder.html")]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    assert main(["view", "--static", str(notes), "--force"]) == 0
+    assert "MeshCat.Viewer" in notes.read_text()
+    capsys.readouterr()
+    assert main(["view", "--static", str(notes), "--robot", "pr2"]) == 0  # ours now: replaced
+    assert any(p.startswith("/meshcat/pr2/visuals/") for p in objects(notes))
+
+
 @pytest.mark.parametrize("tags", [TAGS, OLD_TAGS], ids=["labels", "old-tags"])
 def test_pointing_run_is_animated_with_target_and_ray(tmp_path, tags):
     q = write_pointing_csv(tmp_path, tags=tags)
