@@ -130,7 +130,8 @@ def check_output_folder(path: str | Path, force: bool = False) -> Path:
 def _manifest(folder: Path, command: str) -> dict:
     """The manifest of ``folder``: every file (sorted, POSIX paths) with size and SHA-256."""
     entries = []
-    for file in sorted(p for p in folder.rglob("*") if p.is_file()):
+    markers = {folder / m for m in _MARKERS}
+    for file in sorted(p for p in folder.rglob("*") if p.is_file() and p not in markers):
         digest = hashlib.sha256()
         with open(file, "rb") as f:
             for block in iter(lambda: f.read(1 << 20), b""):
@@ -141,17 +142,143 @@ def _manifest(folder: Path, command: str) -> dict:
             "version": files.package_version(), "files": entries}
 
 
+#: In a temporary result folder while it is being built (removed once the manifest is in).
+INCOMPLETE = ".nao-pointing-incomplete"
+#: In a folder of ours that is being deleted (removed last, so a kill leaves it marked).
+DISCARD = ".nao-pointing-discard"
+_MARKERS = (INCOMPLETE, DISCARD)
+
+
+def _mark(folder: Path, marker: str) -> None:
+    """Write ``marker`` into ``folder``: our format and this process's id."""
+    (folder / marker).write_text(json.dumps({"format": MANIFEST_FORMAT, "pid": os.getpid()}),
+                                 encoding="utf-8")
+
+
+def _marker_pid(folder: Path) -> int | None:
+    """The process id a marker of ``folder`` names (None: no marker of ours)."""
+    for marker in _MARKERS:
+        try:
+            data = json.loads((folder / marker).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        if isinstance(data, dict) and data.get("format") == MANIFEST_FORMAT:
+            pid = data.get("pid")
+            return pid if isinstance(pid, int) else 0
+    return None
+
+
+def _alive(pid: int) -> bool:
+    """Whether another process ``pid`` runs (a run still building its folder)."""
+    if pid <= 0 or pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True
+    return True
+
+
+def _discard(folder: Path) -> None:
+    """Delete a folder of ours, :data:`DISCARD` written first and removed last.
+
+    A kill part-way leaves the folder marked, so the next run still knows it
+    for ours (:func:`clean_leftovers`).
+    """
+    with contextlib.suppress(OSError):
+        if not (folder / DISCARD).exists():
+            _mark(folder, DISCARD)
+    for entry in list(folder.iterdir()) if folder.is_dir() else []:
+        if entry.name == DISCARD:
+            continue
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry, ignore_errors=True)
+        else:
+            with contextlib.suppress(OSError):
+                entry.unlink()
+    with contextlib.suppress(OSError):
+        (folder / DISCARD).unlink()
+    with contextlib.suppress(OSError):
+        folder.rmdir()
+
+
+def leftovers(path: str | Path) -> tuple[list[Path], list[Path]]:
+    """Folders a killed run left beside the result folder ``path``: temporary and old ones.
+
+    Names ``.NAME.tmp-*`` (a new result being built) and ``.NAME.old-*`` (the
+    previous result moved aside), sorted newest first.
+    """
+    out = Path(os.path.abspath(path))
+    if not out.parent.is_dir():
+        return [], []
+
+    def named(kind: str) -> list[Path]:
+        found = [p for p in out.parent.glob(f".{glob_escape(out.name)}.{kind}-*")
+                 if p.is_dir() and not p.is_symlink()]
+        return sorted(found, key=lambda p: p.stat().st_mtime, reverse=True)
+
+    return named("tmp"), named("old")
+
+
+def glob_escape(name: str) -> str:
+    """``name`` with glob's special characters taken literally."""
+    return "".join(f"[{c}]" if c in "*?[" else c for c in name)
+
+
+def _ours(folder: Path) -> bool:
+    """A leftover of ours: our manifest or marker, or nothing at all; not a live run's."""
+    pid = _marker_pid(folder)
+    if pid is not None:
+        return not _alive(pid)
+    try:
+        return _is_ours(folder) or not any(folder.iterdir())
+    except OSError:
+        return False
+
+
+def clean_leftovers(path: str | Path) -> list[Path]:
+    """Undo what a killed run left beside the result folder ``path``; the folders removed.
+
+    If ``path`` is missing and an old result was moved aside (a kill between
+    the two renames of the swap), the newest such folder is moved back
+    first (and its :data:`DISCARD` mark removed). Then the temporary and old
+    folders of ours (:func:`leftovers` that hold our manifest or one of our
+    markers, or are empty; not one a running process is building) are
+    deleted. Anything else is left alone: a user's files are never deleted.
+    """
+    out = Path(os.path.abspath(path))
+    tmps, olds = leftovers(out)
+    if olds and not os.path.lexists(out):
+        with contextlib.suppress(OSError):
+            os.rename(olds[0], out)
+            with contextlib.suppress(OSError):
+                (out / DISCARD).unlink()
+            olds = olds[1:]
+    removed = []
+    for folder in tmps + olds:
+        if _ours(folder):
+            _discard(folder)
+            removed.append(folder)
+    return removed
+
+
 class ResultFolder:
     """A folder of results written all or nothing, with a manifest written last.
 
-    Construct it before any computing: it checks the path
-    (:func:`check_output_folder`). ``with folder as tmp:`` gives a fresh
-    temporary folder beside the target (``.NAME.tmp-XXXX``, the umask's mode)
-    to write the files into; on a clean exit :data:`MANIFEST` (files, sizes,
-    SHA-256, ``command``, the package version) is written into it, the old
-    folder (if any) is renamed aside, the new one renamed into place and the
-    old one removed. On any exception (``KeyboardInterrupt`` included) the
-    temporary folder is removed and the old folder is left as it was.
+    Construct it before any computing: it cleans what a killed run left
+    (:func:`clean_leftovers`: an old result moved aside is moved back, our
+    temporary folders deleted) and checks the path
+    (:func:`check_output_folder`). ``with folder as tmp:`` cleans again,
+    then gives a fresh temporary folder beside the target
+    (``.NAME.tmp-XXXX``, the umask's mode, marked :data:`INCOMPLETE` while
+    it is built) to write the files into; on a clean
+    exit :data:`MANIFEST` (files, sizes, SHA-256, ``command``, the package
+    version) is written into it, the mark removed, the old folder (if any)
+    renamed aside (``.NAME.old-XXXX``), the new one renamed into place and
+    the old one deleted. On any exception (``KeyboardInterrupt`` included)
+    the temporary folder is deleted and the old folder is left as it was.
 
     Parameters
     ----------
@@ -170,12 +297,16 @@ class ResultFolder:
 
     def __init__(self, path: str | Path, command: str, force: bool = False) -> None:
         self.shown = str(path)
+        with contextlib.suppress(OSError):
+            clean_leftovers(path)
         self.path = check_output_folder(path, force)
         self.command = str(command)
         self.force = bool(force)
         self._tmp: Path | None = None
 
     def __enter__(self) -> Path:
+        with contextlib.suppress(OSError):
+            clean_leftovers(self.path)
         check_output_folder(self.shown, self.force)
         try:
             os.makedirs(self.path.parent, exist_ok=True)
@@ -184,6 +315,11 @@ class ResultFolder:
         except OSError as exc:
             raise EvalFileError(f"cannot create the output folder {self.shown!r}: "
                                 f"{exc.strerror or exc}") from exc
+        try:
+            _mark(tmp, INCOMPLETE)
+        except BaseException:
+            _discard(tmp)
+            raise
         self._tmp = tmp
         return tmp
 
@@ -193,17 +329,18 @@ class ResultFolder:
             try:
                 manifest = _manifest(tmp, self.command)
                 write_json(tmp / MANIFEST, manifest)
+                os.unlink(tmp / INCOMPLETE)
                 check_output_folder(self.shown, self.force)
                 self._swap(tmp)
                 return False
             except BaseException:
-                shutil.rmtree(tmp, ignore_errors=True)
+                _discard(tmp)
                 raise
-        shutil.rmtree(tmp, ignore_errors=True)
+        _discard(tmp)
         return False
 
     def _swap(self, tmp: Path) -> None:
-        """Put ``tmp`` in place of :attr:`path`; the old folder is renamed aside, then removed."""
+        """Put ``tmp`` in place of :attr:`path`; the old folder is renamed aside, then deleted."""
         old = None
         try:
             if self.path.exists():
@@ -219,9 +356,8 @@ class ResultFolder:
             raise EvalFileError(f"cannot move the results into {self.shown!r}: "
                                 f"{exc.strerror or exc}") from exc
         if old is not None:
-            with contextlib.suppress(OSError):
-                shutil.rmtree(old)
+            _discard(old)
 
 
-__all__ = ["MANIFEST", "MANIFEST_FORMAT", "ResultFolder", "atomic_write", "check_output_folder",
-           "write_json", "write_text"]
+__all__ = ["DISCARD", "INCOMPLETE", "MANIFEST", "MANIFEST_FORMAT", "ResultFolder", "atomic_write",
+           "check_output_folder", "clean_leftovers", "leftovers", "write_json", "write_text"]

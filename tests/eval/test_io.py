@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import stat
+import subprocess
 
 import pytest
 
@@ -129,3 +131,107 @@ def test_result_folder_refuses_a_read_only_parent(tmp_path):
             check_output_folder(tmp_path / "ro" / "run")
     finally:
         os.chmod(tmp_path / "ro", 0o700)
+
+
+# ------------------------------------------------------- what a killed run leaves
+def _dead_pid() -> int:
+    proc = subprocess.Popen(["true"])
+    proc.wait()
+    return proc.pid
+
+
+def _marker(folder, name, pid):
+    from eval.io import MANIFEST_FORMAT
+
+    (folder / name).write_text(json.dumps({"format": MANIFEST_FORMAT, "pid": pid}))
+
+
+def _earlier_run(out, text="old\n"):
+    from eval.io import ResultFolder
+
+    with ResultFolder(out, "first") as tmp:
+        write_text(tmp / "t.txt", text)
+    return _files(out)
+
+
+def test_the_next_run_removes_our_leftovers_and_nothing_else(tmp_path):
+    from eval.io import DISCARD, INCOMPLETE, MANIFEST, ResultFolder, clean_leftovers
+
+    out = tmp_path / "run"
+    before = _earlier_run(out)
+    killed = tmp_path / ".run.tmp-0badcafe"  # killed while writing its files
+    killed.mkdir()
+    _marker(killed, INCOMPLETE, _dead_pid())
+    write_text(killed / "fig.png", "half")
+    swapped = tmp_path / ".run.tmp-1badcafe"  # killed after its manifest, before the swap
+    shutil.copytree(out, swapped)
+    deleting = tmp_path / ".run.old-2badcafe"  # killed while deleting the replaced run
+    deleting.mkdir()
+    _marker(deleting, DISCARD, _dead_pid())
+    (tmp_path / ".run.tmp-3badcafe").mkdir()  # killed between its last two steps: empty
+    mine = tmp_path / ".run.tmp-mine"  # a user's folder of the same shape: kept
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep me")
+    building = tmp_path / ".run.tmp-4badcafe"  # another run, alive, building its folder
+    building.mkdir()
+    _marker(building, INCOMPLETE, os.getppid())
+    other = tmp_path / ".runs.tmp-5badcafe"  # another output's
+    shutil.copytree(out, other)
+    removed = clean_leftovers(out)
+    assert sorted(p.name for p in removed) == sorted([killed.name, swapped.name, deleting.name,
+                                                      ".run.tmp-3badcafe"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["run", mine.name, building.name, other.name])
+    assert (mine / "notes.txt").read_text() == "keep me" and _files(out) == before
+    with ResultFolder(out, "second") as tmp:
+        write_text(tmp / "t.txt", "new\n")
+    assert (out / "t.txt").read_text() == "new\n" and (out / MANIFEST).exists()
+    assert building.exists() and other.exists() and mine.exists()
+
+
+def test_an_old_run_moved_aside_is_moved_back_before_anything_else(tmp_path):
+    from eval.io import DISCARD, ResultFolder
+
+    out = tmp_path / "run"
+    before = _earlier_run(out)
+    aside = tmp_path / ".run.old-0badcafe"  # killed between the two renames of the swap
+    os.rename(out, aside)
+    _marker(aside, DISCARD, _dead_pid())  # even if its deletion had been about to start
+    new = tmp_path / ".run.tmp-1badcafe"
+    new.mkdir()
+    folder = ResultFolder(out, "second")  # before any computing: the old run is back
+    assert _files(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+    with pytest.raises(KeyboardInterrupt), folder as tmp:
+        write_text(tmp / "t.txt", "new\n")
+        raise KeyboardInterrupt
+    assert _files(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_a_foreign_folder_moved_aside_with_force_is_moved_back_too(tmp_path):
+    from eval.io import ResultFolder
+
+    out = tmp_path / "mine"
+    aside = tmp_path / ".mine.old-0badcafe"
+    aside.mkdir()
+    (aside / "notes.txt").write_text("keep me")  # no manifest: never deleted, only moved back
+    ResultFolder(out, "x", force=True)
+    assert (out / "notes.txt").read_text() == "keep me"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine"]
+
+
+def test_result_folder_with_umask_022_is_0755_and_its_files_0644(tmp_path):
+    from eval.io import ResultFolder
+
+    old = os.umask(0o022)
+    try:
+        with ResultFolder(tmp_path / "run", "x") as tmp:
+            (tmp / "sub").mkdir()
+            write_text(tmp / "sub" / "t.txt", "x")
+    finally:
+        os.umask(old)
+    modes = {p.relative_to(tmp_path).as_posix(): stat.S_IMODE(p.stat().st_mode)
+             for p in [tmp_path / "run", *(tmp_path / "run").rglob("*")]}
+    assert modes == {"run": 0o755, "run/sub": 0o755, "run/sub/t.txt": 0o644,
+                     "run/MANIFEST.json": 0o644}
