@@ -10,7 +10,8 @@ from eval.cli.babble import head_lines
 from nao_kin.bodies import available_bodies, get_body
 
 
-def test_babble_writes_a_dataset_and_a_summary(tmp_path, capsys):
+def test_babble_writes_a_dataset_and_a_summary(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr("eval.progress.is_terminal", lambda stream: True)  # as on a terminal
     out = tmp_path / "train.parquet"
     assert main(["babble", "--minutes", "1", "--seed", "3", "--out", str(out)]) == 0
     captured = capsys.readouterr()
@@ -21,7 +22,7 @@ def test_babble_writes_a_dataset_and_a_summary(tmp_path, capsys):
                   "detection rate", "workspace (mm)", "occupied voxels", str(out)):
         assert words in text
     assert len(text.splitlines()) <= 24
-    assert "babbling" in captured.err and "[" in captured.err  # the progress bar
+    assert "babbling: saving" in captured.err and "%|" in captured.err  # the progress bar
     assert "[" not in text
 
 

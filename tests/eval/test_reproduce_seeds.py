@@ -143,12 +143,15 @@ def test_the_random_control():
     assert not np.array_equal(idx, other)
 
 
-def test_one_bar_over_seeds_on_stderr(tmp_path, capsys):
+def test_one_bar_over_seeds_on_stderr(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr("eval.progress.is_terminal", lambda stream: True)  # as on a terminal
     assert main(["reproduce", "--seeds", "0,1", "--jobs", "1", "--out", str(tmp_path),
                  "--train-minutes", "1", "--test-minutes", "0.5", "--map", "3x3,4x4",
                  "--iterations", "500", "--pointing-frames", "100"]) == 0
     captured = capsys.readouterr()
-    assert "reproduce, 2 seed(s)" in captured.err and "seed(s) [" not in captured.out
+    assert "seed 1: training 4x4 on 100%" in captured.err and "writing the report" in captured.err
+    assert "seed 0: babbling" in captured.err.split("\r")[1]  # the bar opens on the first stage
+    assert "seed 0:" not in captured.out and "%|" not in captured.out
     assert "Table 1, robot nao, 2 seed(s) (0,1" in captured.out
     s = json.loads((tmp_path / "summary.json").read_text())
     assert {c["verdict"] for c in s["claims"]} == {"not testable"}
