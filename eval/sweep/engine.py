@@ -12,12 +12,14 @@ alone (see :mod:`eval.sweep.cell`).
 
 from __future__ import annotations
 
+import functools
 import os
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 
 from eval.errors import EvalError, EvalInputError
 from eval.sweep.cell import warm_up
+from eval.sweep.watchdog import watch_parent, watched
 from nao_kin.files import package_version
 
 
@@ -58,8 +60,9 @@ class JoblibEngine:
             return
         from joblib import Parallel, delayed
 
+        me = os.getpid()  # the workers end with this process (eval.sweep.watchdog)
         results = Parallel(n_jobs=self.n_jobs, return_as="generator_unordered")(
-            delayed(fn)(item) for item in items)
+            delayed(watched)(fn, me, item) for item in items)
         try:
             for result in results:  # noqa: UP028 (`yield from` would close joblib first)
                 yield result
@@ -135,6 +138,8 @@ class DaskEngine:
                 self._cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1,
                                              processes=True, dashboard_address=":0")
                 self.client = Client(self._cluster)
+                # the local workers end with this process (eval.sweep.watchdog)
+                self.client.run(watch_parent, os.getpid())
             else:
                 self.client = Client(self.scheduler, timeout=self.timeout_s)
         except OSError as exc:
@@ -185,6 +190,8 @@ class DaskEngine:
 
         if self.client is None:
             raise EvalError("use the DaskEngine inside a `with` block")
+        if self._cluster is not None:  # a local worker restarted by its nanny is watched too
+            fn = functools.partial(watched, fn, os.getpid())
         futures = self.client.map(fn, list(items), pure=False)
         try:
             for future in as_completed(futures):

@@ -14,6 +14,7 @@ axis existed and stores written then stay valid.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import itertools
 import json
@@ -29,6 +30,7 @@ from babbling import ObservationConfig
 from eval.errors import EvalInputError
 from eval.experiments.robots import NAO, robot_name
 from eval.experiments.training import comma_list, map_size
+from eval.sweep.bounds import check_plan
 from som import PAPER_TRAINING, MapSize
 
 #: Bumped when the meaning of a cell changes (what it babbles, trains or measures),
@@ -83,15 +85,16 @@ def _map(value: object, name: str) -> str:
     return map_size(value, name).label
 
 
-def _seeds(value: object, name: str) -> list[int]:
-    """One seed, or an inclusive range ``"A-B"``."""
+def _seeds(value: object, name: str) -> range:
+    """One seed, or an inclusive range ``"A-B"``, as a ``range`` (nothing materialized)."""
     if isinstance(value, str) and "-" in value.strip()[1:]:
         a, _, b = value.strip().partition("-")
         lo, hi = _integer(a, name, 0), _integer(b, name, 0)
         if hi < lo:
             raise EvalInputError(f"{name}: range {value!r} is empty; write LOW-HIGH")
-        return list(range(lo, hi + 1))
-    return [_integer(value, name, 0)]
+        return range(lo, hi + 1)
+    seed = _integer(value, name, 0)
+    return range(seed, seed + 1)
 
 
 #: Each axis: (the Cell field it fills, the parser of one item).
@@ -108,11 +111,27 @@ AXES: dict[str, tuple[str, Callable[[object, str], object]]] = {
 }
 
 
-def parse_axis(name: str, value: object) -> tuple:
+def _items(name: str, value: object, shown: str) -> list:
+    """The parsed items of an axis (seed ranges left as ``range``); checks the name."""
+    if name not in AXES:
+        raise EvalInputError(f"unknown sweep axis {name!r}; valid: {sorted(AXES)}")
+    parse = AXES[name][1]
+    return [parse(item, shown) for item in comma_list(value, shown)]
+
+
+def parse_axis(name: str, value: object, shown: str | None = None) -> tuple:
     """The canonical values of axis ``name`` from a comma list, a sequence or one value.
 
     Duplicates (after canonicalization: ``1`` and ``1.0`` minutes are one
     value) are dropped, first occurrence kept.
+
+    Parameters
+    ----------
+    name : str
+        The axis (a :class:`SweepGrid` field).
+    value : str, sequence or scalar
+    shown : str, optional
+        What the messages call the axis (e.g. the flag ``"--noise"``); default ``name``.
 
     Raises
     ------
@@ -120,16 +139,19 @@ def parse_axis(name: str, value: object) -> tuple:
         On an unknown axis, an empty list or an invalid value (the message
         names the axis and the valid range or choices).
     """
-    if name not in AXES:
-        raise EvalInputError(f"unknown sweep axis {name!r}; valid: {sorted(AXES)}")
-    parse = AXES[name][1]
-    out: list = []
-    for item in comma_list(value, name):
-        parsed = parse(item, name)
-        for v in parsed if isinstance(parsed, list) else [parsed]:
-            if v not in out:
-                out.append(v)
+    out: dict = {}
+    for parsed in _items(name, value, shown or name):
+        out.update(dict.fromkeys(parsed if isinstance(parsed, range) else [parsed]))
     return tuple(out)
+
+
+def axis_length(name: str, value: object, shown: str | None = None) -> int:
+    """How many values axis ``name`` takes, at most, without materializing seed ranges.
+
+    Validates ``value`` as :func:`parse_axis` does; repeated values are
+    counted each time (an upper bound, exact when there are none).
+    """
+    return sum(len(p) if isinstance(p, range) else 1 for p in _items(name, value, shown or name))
 
 
 @dataclass(frozen=True)
@@ -192,9 +214,9 @@ class Cell:
         return json.dumps(d, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
                           allow_nan=False)
 
-    @property
+    @functools.cached_property
     def key(self) -> str:
-        """SHA-256 (64 hex digits) of :meth:`canonical_json`."""
+        """SHA-256 (64 hex digits) of :meth:`canonical_json` (computed once per cell)."""
         return hashlib.sha256(self.canonical_json().encode("ascii")).hexdigest()
 
     @property
@@ -207,6 +229,35 @@ class Cell:
         return (f"robot={self.robot} map={self.map} minutes={self.minutes:g} "
                 f"fraction={self.fraction:g} strategy={self.strategy} readout={self.readout} "
                 f"noise_px={self.noise_px:g} seed={self.seed} iterations={self.iterations}")
+
+
+def read_toml(path: str | Path) -> dict:
+    """The top-level table of a TOML grid file, unchecked (:meth:`SweepGrid.from_mapping` checks).
+
+    Raises
+    ------
+    EvalInputError
+        If the file is missing, unreadable or not valid TOML.
+    """
+    path = Path(path)
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise EvalInputError(f"grid file {str(path)!r} does not exist") from None
+    except IsADirectoryError:
+        raise EvalInputError(f"grid file {str(path)!r} is a folder; give a TOML file") from None
+    except UnicodeDecodeError:
+        raise EvalInputError(f"grid file {str(path)!r} is not UTF-8 text; give a TOML "
+                             "file") from None
+    except OSError as exc:
+        raise EvalInputError(f"cannot read the grid file {str(path)!r}: "
+                             f"{exc.strerror or exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise EvalInputError(f"grid file {str(path)!r} is not valid TOML: {exc}") from None
 
 
 @dataclass(frozen=True)
@@ -264,6 +315,9 @@ class SweepGrid:
     test_strategy: str | None = None
 
     def __post_init__(self) -> None:
+        n_cells = math.prod(axis_length(name, getattr(self, name)) for name in AXES)
+        # the machine's memory only: the command line holds grids to the soft bound first
+        check_plan(n_cells, "the grid", force=True)
         for name in AXES:
             object.__setattr__(self, name, parse_axis(name, getattr(self, name)))
         object.__setattr__(self, "test_minutes",
@@ -295,18 +349,7 @@ class SweepGrid:
         EvalInputError
             If the file is missing, is not valid TOML, or holds invalid keys or values.
         """
-        path = Path(path)
-        if sys.version_info >= (3, 11):
-            import tomllib
-        else:  # pragma: no cover
-            import tomli as tomllib
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise EvalInputError(f"grid file {str(path)!r} does not exist") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise EvalInputError(f"grid file {str(path)!r} is not valid TOML: {exc}") from None
-        return cls.from_mapping(data, source=str(path))
+        return cls.from_mapping(read_toml(path), source=str(path))
 
     def replace(self, **changes: object) -> SweepGrid:
         """A copy with some fields changed (validated like a new one)."""

@@ -21,7 +21,7 @@ import numpy as np
 import pyarrow as pa
 
 from eval.experiments.metrics import METRICS
-from eval.io import write_text
+from eval.io import ResultFolder, write_text
 from eval.sweep.grid import Cell
 from som import MapSize
 
@@ -196,20 +196,41 @@ def plot_curves(points: list[CurvePoint], path: str | Path, metric: str = "reach
     return save_figure(fig, Path(path))
 
 
-def write_report(table: pa.Table, out_dir: str | Path) -> dict[str, Path]:
-    """Write ``learning_curves.png``, ``.csv`` and ``.md`` into ``out_dir`` (created if missing).
+def write_report(table: pa.Table, out_dir: str | Path, *, command: str = "eval.sweep.write_report",
+                 force: bool = False) -> dict[str, Path]:
+    """Write ``learning_curves.png``, ``.csv`` and ``.md`` into ``out_dir``, all or nothing.
+
+    The files are built in a temporary folder beside ``out_dir`` and moved
+    into place with a ``MANIFEST.json`` (:class:`eval.io.ResultFolder`):
+    a reader finds the old report or the new one, never a mix.
+
+    Parameters
+    ----------
+    table : pyarrow.Table
+        Rows of :data:`eval.sweep.store.SCHEMA`.
+    out_dir : str or Path
+        The report folder: new, empty, or an earlier report (with its manifest).
+    command : str
+        The command line, for the manifest.
+    force : bool
+        Replace a non-empty folder that holds no manifest.
 
     Returns
     -------
     dict
-        ``{"png": path, "csv": path, "md": path}``.
+        ``{"png": path, "csv": path, "md": path}``, in ``out_dir``.
+
+    Raises
+    ------
+    EvalFileError
+        If ``out_dir`` cannot be written or is another kind of folder (without ``force``).
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    folder = ResultFolder(out_dir, command, force)
     points = learning_curves(table)
-    return {
-        "png": plot_curves(points, out / "learning_curves.png"),
-        "csv": write_text(out / "learning_curves.csv", to_csv(points)),
-        "md": write_text(out / "learning_curves.md",
-                         "# Learning curves\n\n" + to_markdown(points)),
-    }
+    names = {"png": "learning_curves.png", "csv": "learning_curves.csv",
+             "md": "learning_curves.md"}
+    with folder as tmp:
+        plot_curves(points, tmp / names["png"])
+        write_text(tmp / names["csv"], to_csv(points))
+        write_text(tmp / names["md"], "# Learning curves\n\n" + to_markdown(points))
+    return {kind: folder.path / name for kind, name in names.items()}

@@ -3,19 +3,24 @@
 :func:`run_sweep` plans the tasks (:func:`plan_chunks`: neighbours that share
 a training session go together), hands them to the engine and writes each
 row to the store as it comes back, so an interrupted sweep resumes where it
-stopped.
+stopped. It holds the store's lock while it runs; alone on the store, it
+first removes the temporaries a killed run left (:func:`eval.sweep.contents.cleaned`).
+Cells whose files are damaged are run again; what it removes, repairs or
+passes over is said once, as a :class:`~eval.sweep.contents.StoreWarning`.
 """
 
 from __future__ import annotations
 
 import math
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 from eval.progress import Progress, status
 from eval.sweep.cell import run_cells, session_key
+from eval.sweep.contents import StoreWarning, cleaned, described, scan
 from eval.sweep.engine import DaskEngine, JoblibEngine
 from eval.sweep.grid import Cell, SweepGrid
 from eval.sweep.store import ResultsStore
@@ -85,7 +90,10 @@ def run_sweep(
     ----------
     grid : SweepGrid
     store : str, Path or ResultsStore
-        The results folder (created if missing).
+        The results folder (created if missing). Temporaries of killed runs
+        are removed and damaged cell files of the grid replaced; entries
+        that are not the store's are left (each said in a
+        :class:`~eval.sweep.contents.StoreWarning`).
     engine : JoblibEngine or DaskEngine, optional
         Where the cells run (default: this process).
     progress : bool
@@ -105,22 +113,44 @@ def run_sweep(
     """
     t0 = time.perf_counter()
     store = store if isinstance(store, ResultsStore) else ResultsStore(store)
+    store.create()
     engine = JoblibEngine(1) if engine is None else engine
     cells = grid.cells()
-    done = store.keys()
-    todo = [c for c in cells if c.key not in done]
-    n_skipped = len(cells) - len(todo)
-    status(f"sweep: {len(cells)} cells, {n_skipped} already in {store.path}, {len(todo)} to run "
-           f"({engine.describe()})", enabled=progress)
-    n_run = 0
-    if todo:
-        with engine, Progress(len(todo), "sweep", enabled=progress) as bar:
-            for rows in engine.map_unordered(run_cells, plan_chunks(todo, engine.concurrency)):
-                for row in rows:
-                    store.write(row)
-                    n_run += 1
-                    bar.update()
-                    if on_cell is not None:
-                        on_cell(row)
+    with cleaned(store.path) as n_removed:
+        contents = scan(store.path)
+        _say_what_is_wrong(store, contents, n_removed)
+        done = contents.cells
+        todo = [c for c in cells if c.key not in done]
+        n_skipped = len(cells) - len(todo)
+        status(f"sweep: {len(cells)} cells, {n_skipped} already in {store.path}, {len(todo)} "
+               f"to run ({engine.describe()})", enabled=progress)
+        n_run = 0
+        if todo:
+            with engine, Progress(len(todo), "sweep", enabled=progress) as bar:
+                chunks = plan_chunks(todo, engine.concurrency)
+                for rows in engine.map_unordered(run_cells, chunks):
+                    for row in rows:
+                        store.write(row)
+                        n_run += 1
+                        bar.update()
+                        if on_cell is not None:
+                            on_cell(row)
     return SweepResult(tuple(c.key for c in cells), n_skipped, n_run,
                        time.perf_counter() - t0, store)
+
+
+def _say_what_is_wrong(store: ResultsStore, contents, n_removed: int) -> None:
+    """One :class:`StoreWarning` for each kind of trouble the store had."""
+    where = str(store.path)
+    if n_removed:
+        warnings.warn(StoreWarning(f"removed {n_removed} stale temporary file(s) of an "
+                                   f"interrupted sweep from the store {where!r}"), stacklevel=3)
+    if contents.damaged:
+        warnings.warn(StoreWarning(
+            f"{len(contents.damaged)} damaged cell file(s) in the store {where!r}, run again "
+            f"(and replaced) if they are in this grid: {described(contents.damaged)}"),
+            stacklevel=3)
+    if contents.junk:
+        warnings.warn(StoreWarning(
+            f"the store {where!r} holds {len(contents.junk)} entries that are not its own, "
+            f"left as they are: {described(contents.junk)}"), stacklevel=3)

@@ -4,7 +4,8 @@ Layout::
 
     results/
         cell-<key>.parquet        one row: the cell's config and metrics (SCHEMA)
-        .cell-<key>.parquet.*.tmp a write in progress (or killed): ignored, safe to delete
+        .cell-<key>.parquet.*.tmp a write in progress (or killed): removed by the next sweep
+        .lock                     held by every sweep running on the store
         _report/                  learning curves (``--plot``): ignored by readers
 
 ``<key>`` is the cell's SHA-256 (:attr:`eval.sweep.grid.Cell.key`). A file is
@@ -13,12 +14,13 @@ place (:func:`eval.io.atomic_write`), so it exists complete or not at all: a
 sweep killed at any moment loses no finished cell, and the files present are
 exactly the cells to skip. Readers that take the whole folder
 (``pyarrow.dataset.dataset("results/")``, ``pandas.read_parquet("results/")``)
-skip names starting with ``.`` or ``_`` and see one table.
+skip names starting with ``.`` or ``_`` and see one table. What else may be
+in the folder, and what is not the store's, is :mod:`eval.sweep.contents`'s.
 """
 
 from __future__ import annotations
 
-import re
+import os
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -27,15 +29,15 @@ import pyarrow.compute as pc
 import pyarrow.dataset as ds
 import pyarrow.parquet as pq
 
-from eval.errors import EvalError, EvalInputError
+from eval.errors import EvalError, EvalFileError, EvalInputError
 from eval.experiments.metrics import METRICS
 from eval.experiments.robots import NAO
 from eval.io import atomic_write
+from eval.sweep.contents import CELL_FILE
 
 #: Version of the file layout and schema below (in each file's metadata); 2 added ``robot``
 #: (rows of version 1 are the Nao's and read as such).
 STORE_SCHEMA_VERSION = 2
-_FILE = re.compile(r"^cell-([0-9a-f]{64})\.parquet$")
 
 _CONFIG = [
     ("key", pa.string()), ("sweep_version", pa.int32()), ("robot", pa.string()),
@@ -60,13 +62,46 @@ SCHEMA = pa.schema(_CONFIG + _METRICS + _RUN)
 RUN_COLUMNS = tuple(name for name, _ in _RUN if name != "config_json")
 
 
+def check_store_path(path: str | Path, flag: str = "--store") -> Path:
+    """Check that a store can be created or written at ``path``, writing nothing.
+
+    Returns
+    -------
+    Path
+        ``path`` made absolute.
+
+    Raises
+    ------
+    EvalInputError
+        If ``path`` is a file, lies under a file, or cannot be written (the
+        folder or its nearest existing ancestor); the message names ``flag``.
+    """
+    out = Path(os.path.abspath(path))
+    shown = f"{flag} {str(path)!r}"
+    if out.exists() and not out.is_dir():
+        raise EvalInputError(f"{shown} is a file; give a folder (new, or a store)")
+    ancestor = out
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise EvalInputError(f"{shown} lies under the file {str(ancestor)!r}; give a folder")
+    if not os.access(ancestor, os.W_OK | os.X_OK | os.R_OK):
+        where = "" if ancestor == out else f" (in {str(ancestor)!r}, which is to hold it)"
+        raise EvalInputError(f"{shown} cannot be written{where}: permission denied; "
+                             f"choose another {flag}")
+    return out
+
+
 class ResultsStore:
-    """A results folder (created if missing).
+    """A results folder (created if missing, unless ``create`` is False).
 
     Parameters
     ----------
     path : str or Path
         The folder.
+    create : bool
+        Create the folder now if it is missing. Without, a missing store
+        reads as empty (for a dry run or a report) until :meth:`write`.
 
     Raises
     ------
@@ -74,11 +109,26 @@ class ResultsStore:
         If ``path`` exists and is not a folder.
     """
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, create: bool = True) -> None:
         self.path = Path(path)
         if self.path.exists() and not self.path.is_dir():
             raise EvalInputError(f"store {str(self.path)!r} is a file; give a folder")
-        self.path.mkdir(parents=True, exist_ok=True)
+        if create:
+            self.create()
+
+    def create(self) -> None:
+        """Make the folder (and its parents) if missing.
+
+        Raises
+        ------
+        EvalFileError
+            If it cannot be made; the message names the path.
+        """
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise EvalFileError(f"cannot create the store {str(self.path)!r}: "
+                                f"{exc.strerror or exc}") from exc
 
     def __repr__(self) -> str:
         return f"ResultsStore({str(self.path)!r}, {len(self)} cells)"
@@ -88,8 +138,10 @@ class ResultsStore:
         return self.path / f"cell-{key}.parquet"
 
     def keys(self) -> set[str]:
-        """Keys of the finished cells (temporary and foreign files are ignored)."""
-        return {m.group(1) for p in self.path.iterdir() if (m := _FILE.match(p.name))}
+        """Keys of the cell files, by name (:func:`eval.sweep.contents.scan` also reads them)."""
+        if not self.path.is_dir():
+            return set()
+        return {m.group(1) for p in self.path.iterdir() if (m := CELL_FILE.match(p.name))}
 
     def __len__(self) -> int:
         return len(self.keys())
@@ -112,6 +164,8 @@ class ResultsStore:
         meta = {"store_schema_version": str(STORE_SCHEMA_VERSION),
                 "package_version": str(row["package_version"]), "cell": row["config_json"]}
         table = pa.Table.from_pylist([row], schema=SCHEMA.with_metadata(meta))
+        if not self.path.is_dir():
+            self.create()
         return atomic_write(self.file_for(row["key"]), lambda f: pq.write_table(table, f))
 
     def read(self, keys: Iterable[str] | None = None) -> pa.Table:
@@ -127,7 +181,11 @@ class ResultsStore:
         files = [str(self.file_for(k)) for k in sorted(done)]
         if not files:
             return SCHEMA.empty_table()
-        table = ds.dataset(files, schema=SCHEMA, format="parquet").to_table().sort_by("key")
+        try:
+            table = ds.dataset(files, schema=SCHEMA, format="parquet").to_table().sort_by("key")
+        except (OSError, pa.ArrowException) as exc:
+            raise EvalFileError(f"cannot read the cells of the store {str(self.path)!r}: "
+                                f"{exc}") from exc
         column = SCHEMA.get_field_index("robot")
         return table.set_column(column, "robot", pc.fill_null(table["robot"], NAO))
 
