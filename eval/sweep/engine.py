@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import functools
 import os
+import re
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 
@@ -21,6 +22,44 @@ from eval.errors import EvalError, EvalInputError
 from eval.sweep.cell import warm_up
 from eval.sweep.watchdog import watch_parent, watched
 from nao_kin.files import package_version
+
+#: The schemes a sweep can reach a Dask scheduler by (TLS would need certificates, and UCX
+#: its own library, which ``sweep`` has no flags for).
+SCHEMES = ("tcp", "ws")
+_HOST = re.compile(r"^(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?)$")
+
+
+def scheduler_address(text: str, flag: str = "--scheduler") -> str:
+    """Check a Dask scheduler address, ``[tcp://]HOST:PORT`` or ``ws://HOST:PORT``.
+
+    HOST is a name, an IPv4 address or a bracketed IPv6 address
+    (``tcp://[::1]:8786``); PORT is 1-65535, always given (Dask has no default
+    for a client). Nothing is contacted.
+
+    Returns
+    -------
+    str
+        The address with its scheme (``tcp://`` when none was given).
+
+    Raises
+    ------
+    EvalInputError
+        Naming ``flag`` and the form expected.
+    """
+    form = f"give {flag} as tcp://HOST:PORT (or HOST:PORT, ws://HOST:PORT), e.g. tcp://10.0.0.5:8786"
+    address = str(text).strip()
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme not in SCHEMES:
+        raise EvalInputError(f"{flag} {text!r}: the scheme {scheme + '://'!r} is not supported; "
+                             f"{form}")
+    host, colon, port = rest.rpartition(":")
+    if not colon or not _HOST.match(host) or (":" in host and not host.startswith("[")):
+        raise EvalInputError(f"{flag} {text!r} is not a scheduler address; {form}")
+    if not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise EvalInputError(f"{flag} {text!r}: the port must be a number in 1..65535; {form}")
+    return f"{scheme}://{host}:{int(port)}"
 
 
 class JoblibEngine:
@@ -107,6 +146,8 @@ class DaskEngine:
         if n_workers is not None and (isinstance(n_workers, bool)
                                       or not isinstance(n_workers, int) or n_workers < 1):
             raise EvalInputError(f"dask-local needs a number of workers >= 1, got {n_workers!r}")
+        if scheduler is not None:
+            scheduler = scheduler_address(scheduler, "scheduler")
         self.scheduler, self.n_workers, self.warm = scheduler, n_workers, warm
         self.timeout_s = timeout_s
         self.client = None

@@ -97,6 +97,16 @@ def _seeds(value: object, name: str) -> range:
     return range(seed, seed + 1)
 
 
+def check_test_minutes(value: object, shown: str = "test_minutes") -> float:
+    """A test session length in (0, 1440] minutes; ``shown`` names it in the message."""
+    return _number(value, shown, 0.0, 1440.0)
+
+
+def check_strategy(value: object, shown: str = "test_strategy") -> str:
+    """A babbling strategy name; ``shown`` names it in the message."""
+    return _option(value, shown, _strategy_names())
+
+
 #: Each axis: (the Cell field it fills, the parser of one item).
 AXES: dict[str, tuple[str, Callable[[object, str], object]]] = {
     "robots": ("robot", robot_name),
@@ -320,10 +330,9 @@ class SweepGrid:
         check_plan(n_cells, "the grid", force=True)
         for name in AXES:
             object.__setattr__(self, name, parse_axis(name, getattr(self, name)))
-        object.__setattr__(self, "test_minutes",
-                           _number(self.test_minutes, "test_minutes", 0.0, 1440.0))
+        object.__setattr__(self, "test_minutes", check_test_minutes(self.test_minutes))
         if self.test_strategy is not None:
-            _option(self.test_strategy, "test_strategy", _strategy_names())
+            check_strategy(self.test_strategy)
 
     @classmethod
     def from_mapping(cls, d: Mapping, source: str = "grid") -> SweepGrid:

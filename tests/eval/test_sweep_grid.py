@@ -127,11 +127,14 @@ def test_keys_differ_for_every_axis():
     (["--map", "5by5"], "ROWSxCOLS"),
     (["--seeds", "a"], "seeds"),
     (["--jobs", "2", "--dask-local", "2"], "choose one engine"),
-    (["--jobs", "0"], "jobs must be"),
+    (["--jobs", "0"], r"--jobs: expected a number of processes >= 1"),
     (["--grid", "missing.toml"], "does not exist"),
 ])
 def test_cli_input_errors_exit_2(tmp_path, capsys, argv, match):
-    code = main(["sweep", "--store", str(tmp_path / "s"), "--dry-run", "--quiet", *argv])
+    try:
+        code = main(["sweep", "--store", str(tmp_path / "s"), "--dry-run", "--quiet", *argv])
+    except SystemExit as exc:  # the parser's own errors (a flag's type)
+        code = exc.code
     assert code == 2
     err = capsys.readouterr().err
     assert err.startswith("nao-pointing: error:") and len(err.strip().splitlines()) == 1
