@@ -202,8 +202,8 @@ def run(args: argparse.Namespace) -> int:
     if engine is not None and scheduler is None:
         n = args.dask_local or args.jobs or 1
         n = (os.cpu_count() or 1) if n == -1 else n
-        what = f"--dask-local {n}" if args.dask_local else f"--jobs {n}"
-        check_workers(n, grid.maps, what, force=args.force)
+        flag = f"--dask-local {n}" if args.dask_local else f"--jobs {n}"
+        check_workers(n, grid.maps, flag, force=args.force)
     check_store_path(args.store)
     store = ResultsStore(args.store, create=False)
     contents = scan(store.path)
@@ -214,13 +214,15 @@ def run(args: argparse.Namespace) -> int:
         folder = ResultFolder(out, _command(_given_flags(args)), args.force)
     keys = None
     if grid is not None:
-        cells = grid.cells()
-        keys = [c.key for c in cells]
-        n_done = len(set(keys) & contents.cells)
-        n_todo = len(keys) - n_done
+        # an empty store needs no keys to count (a large dry run stays quick)
+        keys = [c.key for c in grid.cells()] if contents.cells or not args.dry_run else None
+        n_cells = len(grid) if keys is None else len(keys)
+        n_done = len(set(keys) & contents.cells) if keys else 0
+        n_todo = n_cells - n_done
         if args.dry_run:
-            print(f"{len(keys)} cells, {n_done} in {store.path}, {n_todo} to run; "
-                  f"{plan_text(len(keys), n_todo, engine.concurrency if scheduler is None else 1)}")
+            workers = 1 if scheduler is not None else engine.concurrency
+            print(f"{n_cells} cells, {n_done} in {store.path}, {n_todo} to run; "
+                  f"{plan_text(n_cells, n_todo, workers)}")
             return 0
         check_disk(n_todo, store.path, force=args.force)
         with warnings.catch_warnings():

@@ -53,19 +53,22 @@ def check_plan(n_cells: int, what: str, *, force: bool, force_flag: str = "--for
                  force=force, force_flag=force_flag)
 
 
-def check_workers(n_workers: int, maps: tuple[str, ...], what: str, *, force: bool,
+def check_workers(n_workers: int, maps: tuple[str, ...], engine: str = "", *, force: bool,
                   force_flag: str = "--force") -> None:
     """Refuse ``n_workers`` workers whose largest maps (or themselves) do not fit.
 
     The maps' peak (:func:`cell_bytes` of the largest, in every worker at
     once) is held to the soft bound; the workers with it to the machine's
-    memory, with or without ``force``.
+    memory, with or without ``force``. ``engine`` is the flag that asked for
+    the workers (e.g. ``"--jobs 4"``), for the message.
     """
     largest = max(maps, key=lambda m: MapSize.parse(m).n_units)
     peak = cell_bytes(largest)
-    check_memory(f"{what}: a {largest} map pair in each of {n_workers} workers",
-                 n_workers * peak, force=force, force_flag=force_flag)
-    check_memory(f"{what}: {n_workers} worker processes with {largest} maps",
+    where = f" in each of {n_workers} workers ({engine})" if n_workers > 1 else ""
+    check_memory(f"a {largest} map pair{where}", n_workers * peak, force=force,
+                 force_flag=force_flag)
+    check_memory(f"{n_workers} worker process{'es' if n_workers > 1 else ''} with "
+                 f"{largest} maps{f' ({engine})' if engine else ''}",
                  n_workers * (WORKER_BYTES + peak), force=True)
 
 
@@ -104,8 +107,9 @@ def plan_text(n_cells: int, n_todo: int, concurrency: int) -> str:
                 return f"{seconds / size:.2g} {unit}"
         return f"{math.ceil(seconds)} s"
 
+    spans = span(low) if span(low) == span(high) else f"{span(low)} to {span(high)}"
     return (f"about {format_bytes(n_cells * PLAN_BYTES_PER_CELL)} of memory to plan, "
-            f"{format_bytes(n_todo * CELL_FILE_BYTES)} of disk and {span(low)} to {span(high)} "
+            f"{format_bytes(n_todo * CELL_FILE_BYTES)} of disk and {spans} "
             f"on {concurrency} worker{'s' if concurrency != 1 else ''} to run")
 
 
