@@ -82,9 +82,8 @@ def check_disk(n_cells: int, folder: str | Path, *, force: bool, force_flag: str
         Unless ``force``, if the free space of the disk holding ``folder``
         (or its nearest existing ancestor) is below the files' estimate.
     """
-    path = Path(os.path.abspath(folder))
-    while not path.exists():
-        path = path.parent
+    absolute = Path(os.path.abspath(folder))
+    path = next(p for p in (absolute, *absolute.parents) if p.exists())
     need = n_cells * CELL_FILE_BYTES
     free = shutil.disk_usage(path).free
     if need > free and not force:

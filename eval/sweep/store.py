@@ -63,27 +63,18 @@ RUN_COLUMNS = tuple(name for name, _ in _RUN if name != "config_json")
 
 
 def check_store_path(path: str | Path, flag: str = "--store") -> Path:
-    """Check that a store can be created or written at ``path``, writing nothing.
+    """The absolute ``path``, once checked that a store can be made or written there.
 
-    Returns
-    -------
-    Path
-        ``path`` made absolute.
-
-    Raises
-    ------
-    EvalInputError
-        If ``path`` is a file, lies under a file, or cannot be written (the
-        folder or its nearest existing ancestor); the message names ``flag``.
+    Writes nothing. Raises :class:`~eval.errors.EvalInputError`, naming
+    ``flag``, if ``path`` is a file, lies under a file, or cannot be written
+    (the folder or its nearest existing ancestor).
     """
     out = Path(os.path.abspath(path))
     shown = f"{flag} {str(path)!r}"
-    if out.exists() and not out.is_dir():
-        raise EvalInputError(f"{shown} is a file; give a folder (new, or a store)")
-    ancestor = out
-    while not ancestor.exists():
-        ancestor = ancestor.parent
+    ancestor = next(p for p in (out, *out.parents) if p.exists())  # the root exists
     if not ancestor.is_dir():
+        if ancestor == out:
+            raise EvalInputError(f"{shown} is a file; give a folder (new, or a store)")
         raise EvalInputError(f"{shown} lies under the file {str(ancestor)!r}; give a folder")
     if not os.access(ancestor, os.W_OK | os.X_OK | os.R_OK):
         where = "" if ancestor == out else f" (in {str(ancestor)!r}, which is to hold it)"

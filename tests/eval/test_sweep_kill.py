@@ -1,4 +1,4 @@
-"""``kill -9`` of ``sweep --jobs 2``: the workers end with it, and the resume cleans and completes."""
+"""``kill -9`` of ``sweep --jobs 2``: its workers end with it; the resume cleans and completes."""
 
 from __future__ import annotations
 
