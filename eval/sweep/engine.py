@@ -12,13 +12,54 @@ alone (see :mod:`eval.sweep.cell`).
 
 from __future__ import annotations
 
+import functools
 import os
+import re
 import warnings
 from collections.abc import Callable, Iterable, Iterator
 
 from eval.errors import EvalError, EvalInputError
 from eval.sweep.cell import warm_up
+from eval.sweep.watchdog import watch_parent, watched
 from nao_kin.files import package_version
+
+#: The schemes a sweep can reach a Dask scheduler by (TLS would need certificates, and UCX
+#: its own library, which ``sweep`` has no flags for).
+SCHEMES = ("tcp", "ws")
+_HOST = re.compile(r"^(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-9.-]*[A-Za-z0-9])?)$")
+
+
+def scheduler_address(text: str, flag: str = "--scheduler") -> str:
+    """Check a Dask scheduler address, ``[tcp://]HOST:PORT`` or ``ws://HOST:PORT``.
+
+    HOST is a name, an IPv4 address or a bracketed IPv6 address
+    (``tcp://[::1]:8786``); PORT is 1-65535, always given (Dask has no default
+    for a client). Nothing is contacted.
+
+    Returns
+    -------
+    str
+        The address with its scheme (``tcp://`` when none was given).
+
+    Raises
+    ------
+    EvalInputError
+        Naming ``flag`` and the form expected.
+    """
+    form = f"give {flag} as tcp://HOST:PORT (or HOST:PORT, ws://HOST:PORT), e.g. tcp://10.0.0.5:8786"
+    address = str(text).strip()
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme not in SCHEMES:
+        raise EvalInputError(f"{flag} {text!r}: the scheme {scheme + '://'!r} is not supported; "
+                             f"{form}")
+    host, colon, port = rest.rpartition(":")
+    if not colon or not _HOST.match(host) or (":" in host and not host.startswith("[")):
+        raise EvalInputError(f"{flag} {text!r} is not a scheduler address; {form}")
+    if not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise EvalInputError(f"{flag} {text!r}: the port must be a number in 1..65535; {form}")
+    return f"{scheme}://{host}:{int(port)}"
 
 
 class JoblibEngine:
@@ -58,8 +99,9 @@ class JoblibEngine:
             return
         from joblib import Parallel, delayed
 
+        me = os.getpid()  # the workers end with this process (eval.sweep.watchdog)
         results = Parallel(n_jobs=self.n_jobs, return_as="generator_unordered")(
-            delayed(fn)(item) for item in items)
+            delayed(watched)(fn, me, item) for item in items)
         try:
             for result in results:  # noqa: UP028 (`yield from` would close joblib first)
                 yield result
@@ -104,6 +146,8 @@ class DaskEngine:
         if n_workers is not None and (isinstance(n_workers, bool)
                                       or not isinstance(n_workers, int) or n_workers < 1):
             raise EvalInputError(f"dask-local needs a number of workers >= 1, got {n_workers!r}")
+        if scheduler is not None:
+            scheduler = scheduler_address(scheduler, "scheduler")
         self.scheduler, self.n_workers, self.warm = scheduler, n_workers, warm
         self.timeout_s = timeout_s
         self.client = None
@@ -135,6 +179,8 @@ class DaskEngine:
                 self._cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1,
                                              processes=True, dashboard_address=":0")
                 self.client = Client(self._cluster)
+                # the local workers end with this process (eval.sweep.watchdog)
+                self.client.run(watch_parent, os.getpid())
             else:
                 self.client = Client(self.scheduler, timeout=self.timeout_s)
         except OSError as exc:
@@ -185,6 +231,8 @@ class DaskEngine:
 
         if self.client is None:
             raise EvalError("use the DaskEngine inside a `with` block")
+        if self._cluster is not None:  # a local worker restarted by its nanny is watched too
+            fn = functools.partial(watched, fn, os.getpid())
         futures = self.client.map(fn, list(items), pure=False)
         try:
             for future in as_completed(futures):
