@@ -219,16 +219,25 @@ def run_seeds(cfg: ReproduceConfig, *, jobs: int | None = None, on_seed=None,
     """
     from joblib import Parallel, delayed
 
+    from eval.workers import watched
+
     n_jobs = resolve_jobs(jobs, len(cfg.seeds))
     first = cfg.seeds[0]
     stages = on_stage if n_jobs == 1 else None
-    tasks = (delayed(run_seed)(cfg, seed, seed == first, stages) for seed in cfg.seeds)
+    me = os.getpid()  # the workers end with this process (eval.workers)
+    tasks = (delayed(watched)(_run_one, me, (cfg, seed, seed == first, stages))
+             for seed in cfg.seeds)
     out = []
     for result in Parallel(n_jobs=n_jobs, backend="loky", return_as="generator")(tasks):
         out.append(result)
         if on_seed is not None:
             on_seed(result.seed)
     return out
+
+
+def _run_one(task: tuple):
+    """:func:`run_seed` on one ``(cfg, seed, keep, on_stage)`` task (a worker's call)."""
+    return run_seed(*task)
 
 
 def claims_of(cfg: ReproduceConfig, cells: list, results: list) -> list:

@@ -20,7 +20,7 @@ from collections.abc import Callable, Iterable, Iterator
 
 from eval.errors import EvalError, EvalInputError
 from eval.sweep.cell import warm_up
-from eval.sweep.watchdog import watch_parent, watched
+from eval.workers import watch_parent, watched
 from nao_kin.files import package_version
 
 #: The schemes a sweep can reach a Dask scheduler by (TLS would need certificates, and UCX
@@ -99,7 +99,7 @@ class JoblibEngine:
             return
         from joblib import Parallel, delayed
 
-        me = os.getpid()  # the workers end with this process (eval.sweep.watchdog)
+        me = os.getpid()  # the workers end with this process (eval.workers)
         results = Parallel(n_jobs=self.n_jobs, return_as="generator_unordered")(
             delayed(watched)(fn, me, item) for item in items)
         try:
@@ -179,7 +179,7 @@ class DaskEngine:
                 self._cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1,
                                              processes=True, dashboard_address=":0")
                 self.client = Client(self._cluster)
-                # the local workers end with this process (eval.sweep.watchdog)
+                # the local workers end with this process (eval.workers)
                 self.client.run(watch_parent, os.getpid())
             else:
                 self.client = Client(self.scheduler, timeout=self.timeout_s)

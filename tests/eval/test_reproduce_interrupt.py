@@ -146,3 +146,23 @@ def test_sigkill_leaves_a_whole_run_and_the_next_run_cleans_up(run_dir, moment):
     assert again.returncode == 0, err
     assert complete(run_dir)
     assert sorted(p.name for p in run_dir.parent.iterdir()) == ["R"]
+
+
+def test_kill_9_of_reproduce_with_two_jobs_ends_its_workers(tmp_path, procs):
+    out = tmp_path / "R"
+    proc = start(out, "--seeds", "0-3", "--jobs", "2")  # later flags win: 4 seeds, 2 workers
+    workers: set[int] = set()
+    deadline = time.monotonic() + PATIENCE_S
+    while len(workers) < 2 and time.monotonic() < deadline:  # loky's workers (and its tracker)
+        assert proc.poll() is None, proc.stderr.read()
+        workers |= procs.children(proc.pid)
+        time.sleep(0.05)
+    time.sleep(1.0)  # the workers running their first seed
+    workers |= procs.children(proc.pid)
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=60)
+    deadline = time.monotonic() + 10
+    while any(map(procs.alive, workers)) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not [pid for pid in workers if procs.alive(pid)], "workers outlived their parent"
+    assert not out.exists()

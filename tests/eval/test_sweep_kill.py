@@ -19,36 +19,13 @@ ARGV = ["--map", "3x3", "--minutes", "0.5", "--seeds", "0-39", "--iterations", "
         "--test-minutes", "0.5"]
 
 
-def _children(pid: int) -> set[int]:
-    """Processes whose parent is ``pid`` (from /proc)."""
-    out = set()
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                stat = (entry / "stat").read_text()
-            except OSError:
-                continue
-            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
-                out.add(int(entry.name))
-    return out
-
-
-def _alive(pid: int) -> bool:
-    """Running (a zombie has ended: it waits only to be reaped)."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return False
-    return stat.rsplit(")", 1)[1].split()[0] != "Z"
-
-
 def _cli(*argv: str, **kwargs):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     return subprocess.Popen([sys.executable, "-m", "eval.cli", "sweep", *argv], env=env,
                             **kwargs)
 
 
-def test_kill_9_ends_the_workers_and_the_resume_cleans_and_completes(tmp_path):
+def test_kill_9_ends_the_workers_and_the_resume_cleans_and_completes(tmp_path, procs):
     store_dir = tmp_path / "store"
     proc = _cli(*ARGV, "--jobs", "2", "--store", str(store_dir), "--quiet",
                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
@@ -56,20 +33,20 @@ def test_kill_9_ends_the_workers_and_the_resume_cleans_and_completes(tmp_path):
     deadline = time.monotonic() + 120
     try:
         while proc.poll() is None and time.monotonic() < deadline:
-            workers |= _children(proc.pid)
+            workers |= procs.children(proc.pid)
             names = os.listdir(store_dir) if store_dir.is_dir() else []
             if any(n.startswith(("cell-", ".cell-")) for n in names):
                 break
             time.sleep(0.01)
-        workers |= _children(proc.pid)
+        workers |= procs.children(proc.pid)
         os.kill(proc.pid, signal.SIGKILL)
     finally:
         proc.wait()
     assert workers, "the sweep should have started its worker processes"
     deadline = time.monotonic() + 10
-    while any(map(_alive, workers)) and time.monotonic() < deadline:
+    while any(map(procs.alive, workers)) and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert not [pid for pid in workers if _alive(pid)], "workers outlived their parent"
+    assert not [pid for pid in workers if procs.alive(pid)], "workers outlived their parent"
 
     store = ResultsStore(store_dir)
     assert len(store) < 40, "the sweep should have been killed half-way"

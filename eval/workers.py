@@ -1,7 +1,8 @@
 """Worker processes that end with the process that started them.
 
-A sweep's local workers (joblib's loky processes, a Dask ``LocalCluster``'s
-worker processes) are children of the sweep's process. If that process is
+The local workers of a command (joblib's loky processes of ``reproduce``,
+``sensitivity`` and ``sweep``, a Dask ``LocalCluster``'s worker processes)
+are children of the command's process. If that process is
 killed (``kill -9``, the out-of-memory killer), nothing tells them: loky's
 workers finish their task and wait for the next, Dask's retry their lost
 scheduler, for tens of seconds. So each local worker runs a daemon thread
@@ -19,7 +20,7 @@ thread needs nothing of the platform and runs between the cells' compiled
 kernels (they hold the GIL for milliseconds at most).
 
 Remote Dask workers are not watched: they belong to their cluster, not to a
-sweep.
+command.
 """
 
 from __future__ import annotations
