@@ -24,11 +24,11 @@ class DatasetFileError(BabblingError, OSError):
 
 
 class CorruptFileError(DatasetFileError):
-    """A dataset file is truncated or damaged: it is not readable Parquet."""
+    """A dataset file that starts as Parquet but is truncated or damaged."""
 
 
 class ForeignFileError(DatasetFileError):
-    """A readable Parquet file that is not a ``babbling`` dataset (metadata or columns missing)."""
+    """A file that is not a ``babbling`` dataset: not Parquet, or Parquet without its metadata or columns."""
 
 
 class SchemaVersionError(DatasetFileError):

@@ -106,6 +106,10 @@ def write(path: str | Path, columns: dict[str, np.ndarray], layout: BodyLayout,
         raise DatasetFileError(f"cannot write {str(path)!r}: {exc}") from None
 
 
+#: The first (and last) bytes of every Parquet file.
+PARQUET_MAGIC = b"PAR1"
+
+
 def read_metadata(path: str | Path) -> dict:
     """The ``nao_pointing.*`` metadata of a dataset file, checked, decoded and migrated.
 
@@ -127,10 +131,21 @@ def _read_schema(path: Path) -> tuple[pa.Schema, dict]:
     if not path.is_file():
         raise DatasetFileError(f"dataset file {str(path)!r} does not exist or is not a file")
     try:
+        with open(path, "rb") as f:
+            head = f.read(len(PARQUET_MAGIC))
+    except OSError as exc:
+        raise DatasetFileError(f"cannot read {str(path)!r}: {exc.strerror or exc}") from None
+    if head != PARQUET_MAGIC:
+        raise ForeignFileError(
+            f"{str(path)!r} is not a Parquet dataset (it does not start as Parquet does); "
+            "make one with nao-pointing babble (babbling.babble), or import a CSV log with "
+            "nao-pointing import-log (BabblingDataset.from_csv)"
+        )
+    try:
         schema = pq.read_schema(path)
     except (pa.ArrowException, OSError) as exc:
         raise CorruptFileError(
-            f"{str(path)!r} is not readable Parquet (truncated or damaged?): {exc}"
+            f"{str(path)!r} starts as Parquet but is not readable (truncated or damaged?): {exc}"
         ) from None
     raw = {k.decode(): v.decode() for k, v in (schema.metadata or {}).items()}
     if raw.get(PREFIX + "kind") != KIND:

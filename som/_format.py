@@ -101,18 +101,53 @@ def _plain(value: object) -> object:
     raise TypeError(f"cannot store a {type(value).__name__} in the model metadata")
 
 
+#: The first bytes of a zip archive (an ``.npz`` file is one), and of an empty one.
+_ZIP_MAGIC = (b"PK\x03\x04", b"PK\x05\x06")
+_NOT_OURS = "is not a model written by nao-pointing train (or som's save)"
+
+
+def _first_sentence(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text.split(". ")[0].rstrip(".")
+
+
+def _check_archive(path: Path) -> None:
+    """Refuse a file that is not a zip archive, naming what a model file is."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(4)
+    except OSError as exc:
+        raise SomFileError(f"cannot read {path}: {exc.strerror or exc}") from None
+    if head not in _ZIP_MAGIC:
+        raise SomFormatError(f"{path} {_NOT_OURS}: it is not an .npz archive")
+
+
+def is_model_file(path: str | Path) -> bool:
+    """Whether ``path`` holds a model of this format (only its metadata is read)."""
+    try:
+        with np.load(Path(path), allow_pickle=False) as npz:
+            if _META not in npz.files:
+                return False
+            meta = json.loads(str(npz[_META]))
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError, AttributeError, TypeError):
+        return False
+    return isinstance(meta, dict) and meta.get("format") == FORMAT
+
+
 def read_model(path: str | Path, kind: str | None = None) -> tuple[dict, dict[str, np.ndarray]]:
     """Read a file written by :func:`write_model`; with ``kind``, check that it holds one."""
     path = Path(path)
     if not path.is_file():
         raise SomFileError(f"no model file at {path}")
+    _check_archive(path)
     try:
         with np.load(path, allow_pickle=False) as npz:
             arrays = {k: npz[k] for k in npz.files}
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
-        raise SomFormatError(f"{path} is not a readable .npz model file: {exc}") from exc
+        raise SomFormatError(f"{path} is an .npz archive but not a readable model file "
+                             f"(truncated or damaged?): {_first_sentence(exc)}") from None
     if _META not in arrays:
-        raise SomFormatError(f"{path} has no {_META} entry; it was not written by som")
+        raise SomFormatError(f"{path} {_NOT_OURS}: it is an .npz archive without {_META}")
     try:
         meta = json.loads(str(arrays.pop(_META)))
     except (json.JSONDecodeError, TypeError) as exc:

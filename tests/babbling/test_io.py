@@ -116,9 +116,10 @@ def test_truncated_file(small, tmp_path):
 
 def test_garbage_and_missing_files(tmp_path):
     junk = tmp_path / "junk.parquet"
-    junk.write_bytes(os.urandom(5000))
-    with pytest.raises(CorruptFileError):
+    junk.write_bytes(b"t_s,x\n" + os.urandom(5000))
+    with pytest.raises(ForeignFileError, match="is not a Parquet dataset.*import-log") as info:
         BabblingDataset.load(junk)
+    assert "damaged" not in str(info.value)
     with pytest.raises(DatasetFileError, match="does not exist"):
         BabblingDataset.load(tmp_path / "nope.parquet")
     with pytest.raises(DatasetFileError, match="does not exist"):

@@ -147,8 +147,16 @@ def test_unreadable_or_missing_files(tmp_path):
     with pytest.raises(SomFileError, match="no model file"):
         som.load(tmp_path / "missing.npz")
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
-    with pytest.raises(SomFormatError, match="not a readable"):
+    with pytest.raises(SomFormatError, match="not a model written by .* not an .npz archive"):
         som.load(tmp_path / "junk.npz")
+    (tmp_path / "text.npz").write_text("hello\n")
+    with pytest.raises(SomFormatError) as info:
+        som.load(tmp_path / "text.npz")
+    assert "allow_pickle" not in str(info.value)
+    good = SelfOrganizingMap(2, 2, n_iterations=5).fit(np.zeros((3, 2))).save(tmp_path / "g.npz")
+    (tmp_path / "cut.npz").write_bytes(good.read_bytes()[:40])
+    with pytest.raises(SomFormatError, match="truncated or damaged"):
+        som.load(tmp_path / "cut.npz")
     with zipfile.ZipFile(tmp_path / "empty.npz", "w"):
         pass
     with pytest.raises(SomFormatError, match="__meta__"):
