@@ -204,6 +204,73 @@ def _check_version_alone(parser: argparse.ArgumentParser, argv: Sequence[str]) -
             parser.error(f"--version takes no command or argument, got {' '.join(others)}")
 
 
+def _option_action(parser: argparse.ArgumentParser, token: str) -> argparse.Action | None:
+    """The action ``token`` names in ``parser``: exactly, or as the unique prefix of a long flag."""
+    actions = parser._option_string_actions
+    if token in actions:
+        return actions[token]
+    if token.startswith("--") and "=" not in token:
+        found = {actions[o] for o in actions if o.startswith(token)}
+        if len(found) == 1:
+            return found.pop()
+    return None
+
+
+def _looks_like_option(parser: argparse.ArgumentParser, token: str) -> bool:
+    """Whether argparse would read ``token`` as a flag of ``parser`` (not as a value)."""
+    if token == "-":  # a value (standard input)
+        return False
+    if token == "--" or (token.startswith("--") and "=" in token):
+        return True
+    if _option_action(parser, token) is not None:
+        return True
+    return not token.startswith("--") and token[:2] in parser._option_string_actions
+
+
+def _subcommand(parser: argparse.ArgumentParser, token: str) -> argparse.ArgumentParser | None:
+    """The sub-command parser ``token`` names in ``parser``, if any."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction) and token in action.choices:
+            return action.choices[token]
+    return None
+
+
+def attach_dash_values(parser: argparse.ArgumentParser, argv: Sequence[str]) -> list[str]:
+    """``argv`` with ``--flag -VALUE`` written ``--flag=-VALUE`` where ``-VALUE`` is a value.
+
+    argparse reads a token starting with ``-`` after a flag as another flag
+    (``--map -3x5``: "expected one argument"), except for plain negative
+    numbers; joined, the value reaches the flag's own check ("argument
+    --map: ..."). A flag is joined when it takes one value (of the command
+    it belongs to, abbreviations included) and the next token is not itself
+    a flag of that command; everything after ``--`` is left as it is.
+    """
+    out: list[str] = []
+    current = parser
+    tokens = list(argv)
+    k = 0
+    while k < len(tokens):
+        token = tokens[k]
+        if token == "--":
+            out += tokens[k:]
+            break
+        sub = _subcommand(current, token)
+        if sub is not None:
+            current = sub
+        else:
+            action = _option_action(current, token) if token.startswith("-") else None
+            nxt = tokens[k + 1] if k + 1 < len(tokens) else None
+            if (action is not None and action.nargs is None and action.option_strings
+                    and nxt is not None and nxt.startswith("-")
+                    and not _looks_like_option(current, nxt)):
+                out.append(f"{token}={nxt}")
+                k += 2
+                continue
+        out.append(token)
+        k += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (see the module's docstring).
 
@@ -222,7 +289,7 @@ def _run(args_list: list[str], debug: bool, interrupt: _InterruptWatch) -> int:
         try:
             parser = build_parser()
             _check_version_alone(parser, args_list)
-            args = parser.parse_args(args_list)
+            args = parser.parse_args(attach_dash_values(parser, args_list))
             return int(args.func(args) or 0)
         except KeyboardInterrupt:
             return report_interrupt()
@@ -247,6 +314,7 @@ __all__ = [
     "EXIT_USAGE",
     "TRACEBACK_PREFIX",
     "CliParser",
+    "attach_dash_values",
     "build_parser",
     "command_names",
     "main",

@@ -29,12 +29,15 @@ class DeprecatedAlias(argparse.Action):
 
 
 def add_map_option(parser: argparse.ArgumentParser, default, *, many: bool,
-                   aliases: tuple[str, ...] = (), what: str = "", unset: bool = False) -> None:
+                   aliases: tuple[str, ...] = (), what: str = "", unset: bool = False,
+                   parse: bool = False) -> None:
     """Add ``--map SIZE`` (or ``--map SIZE[,SIZE...]`` with ``many``) and its old spellings.
 
-    The value stays text (``args.map``); the command parses it with
-    :func:`eval.experiments.training.map_size` or ``map_sizes``, so a bad size
-    is the package's error (one line, exit status 2) like any other input.
+    With ``parse``, the parser checks the value (:func:`eval.cli._types.map_size`
+    or ``map_sizes``: ``args.map`` is a :class:`som.MapSize` or a tuple of
+    them, a bad size is "argument --map: ..."); without, the value stays text
+    and the command parses it with :func:`eval.experiments.training.map_size`
+    or ``map_sizes``.
 
     Parameters
     ----------
@@ -51,16 +54,20 @@ def add_map_option(parser: argparse.ArgumentParser, default, *, many: bool,
         Leave ``args.map`` None when the flag is not given (the default is
         then the library's, e.g. a grid file's), still printing ``default``.
     """
+    from eval.cli import _types
+
     sizes = (default,) if isinstance(default, MapSize) else tuple(default)
     text = ",".join(MapSize.parse(s).label for s in sizes)
     metavar = "SIZE[,SIZE...]" if many else "SIZE"
     kind = "map sizes" if many else "map size"
+    checked = (_types.map_sizes if many else _types.map_size) if parse else None
     parser.add_argument("--map", default=None if unset else text, metavar=metavar,
+                        type=checked,
                         help=f"{kind}{what}: ROWSxCOLS or a side, e.g. 15x15 or 15 "
                         f"(default {text})")
     for alias in aliases:
         parser.add_argument(alias, dest="map", metavar=metavar, action=DeprecatedAlias,
-                            new="--map", help="deprecated spelling of --map")
+                            type=checked, new="--map", help="deprecated spelling of --map")
 
 
 def add_robot_option(parser: argparse.ArgumentParser, *, unset: bool = False,
@@ -125,8 +132,17 @@ def resolve_robot(robot: str | None, named: Mapping[str, str | None],
 
 def add_dataset_option(parser: argparse.ArgumentParser) -> None:
     """Add ``--dataset F``: a babbling dataset written by ``nao-pointing babble``."""
-    parser.add_argument("--dataset", required=True, metavar="F",
-                        help="Parquet dataset (nao-pointing babble)")
+    from eval.cli._types import input_file
+
+    parser.add_argument("--dataset", required=True, metavar="F", type=input_file,
+                        help="Parquet dataset (nao-pointing babble or import-log)")
+
+
+def add_force_option(parser: argparse.ArgumentParser, what: str) -> None:
+    """Add ``--force``: replace what ``--out`` names and pass the memory bound (docs/limits.md)."""
+    parser.add_argument("--force", action="store_true",
+                        help=f"{what}, and run past the soft memory bound "
+                        "(docs/limits.md; never past the machine's memory)")
 
 
 def comma_choices(choices: Sequence[str], what: str) -> Callable[[str], list[str]]:
@@ -174,6 +190,7 @@ __all__ = [
     "DEFAULT_ROBOT",
     "DeprecatedAlias",
     "add_dataset_option",
+    "add_force_option",
     "add_map_option",
     "add_robot_option",
     "comma_choices",

@@ -56,7 +56,7 @@ def check_out_file(out: str, *, flag: str = "--out", what: str,
     if path.exists() and not path.is_file():
         raise EvalInputError(f"{shown} exists and is not a regular file")
     if path.exists() and not force and not ours(path):
-        lift = f"; pass {force_flag} to replace it" if force_flag else ""
+        lift = f", or pass {force_flag} to replace it" if force_flag else ""
         raise EvalInputError(f"{shown} exists and is not {what}; name another file{lift}")
     probe = temporary_path(path)
     try:  # os.access says yes to root everywhere, even in /proc: try for real
@@ -88,4 +88,11 @@ def is_model_file(path: Path) -> bool:
     return check(path)
 
 
-__all__ = ["check_out_file", "is_dataset_file", "is_model_file"]
+def require_detections(data, path: str, purpose: str, flag: str = "--dataset") -> None:
+    """Refuse a dataset without a detected frame (nothing ``purpose``: "to train on")."""
+    if data.n_detections == 0:
+        raise EvalInputError(f"{flag} {path!r} has no detected frames (the camera never saw "
+                             f"the marker in its {data.n_frames:,} frames); nothing {purpose}")
+
+
+__all__ = ["check_out_file", "is_dataset_file", "is_model_file", "require_detections"]

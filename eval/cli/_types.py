@@ -129,6 +129,25 @@ def jobs(all_cores: str | None = None) -> Callable[[str], int]:
     return parse
 
 
+_SIZE = re.compile(r"^\s*(\d+)\s*(?:[xX]\s*(\d+))?\s*$")
+
+
+def _too_large(text: str) -> argparse.ArgumentTypeError | None:
+    """For a size past :data:`som.MAX_SIDE`, the error saying what its pair would take."""
+    from eval.bounds import format_bytes, map_pair_bytes
+    from som import MAX_SIDE
+
+    m = _SIZE.match(text)
+    if not m:
+        return None
+    rows = int(m.group(1))
+    cols = int(m.group(2) or m.group(1))
+    if max(rows, cols) <= MAX_SIDE or min(rows, cols) < 1:
+        return None
+    return _fail(f"a {rows}x{cols} map pair needs {format_bytes(map_pair_bytes(rows, cols))} "
+                 f"of memory; each side is at most {MAX_SIDE} (docs/limits.md)")
+
+
 def map_size(text: str):
     """One map size ``ROWSxCOLS`` or a side (:meth:`som.MapSize.parse`)."""
     from eval.errors import EvalInputError
@@ -137,18 +156,21 @@ def map_size(text: str):
     try:
         return parse(text, "map size")
     except EvalInputError as exc:
-        raise _fail(str(exc).removeprefix("map size: ")) from None
+        raise _too_large(text) or _fail(str(exc).removeprefix("map size: ")) from None
 
 
 def map_sizes(text: str):
     """Map sizes ``SIZE[,SIZE...]`` (duplicates dropped, order kept)."""
+    from eval.experiments.training import comma_list
+
     from eval.errors import EvalInputError
-    from eval.experiments.training import map_sizes as parse
 
     try:
-        return parse(text, "map sizes")
-    except EvalInputError as exc:
-        raise _fail(str(exc).removeprefix("map sizes: ")) from None
+        items = comma_list(text, "map sizes")
+    except EvalInputError:
+        raise _fail(f"expected one or more map sizes separated by commas, got {text!r}") \
+            from None
+    return tuple(dict.fromkeys(map_size(item) for item in items))
 
 
 def input_file(text: str) -> str:

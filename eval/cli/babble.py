@@ -8,7 +8,8 @@ import time
 import numpy as np
 
 import eval.experiments.paper as paper
-from eval.cli._options import add_robot_option, default_help
+from eval.cli import _types
+from eval.cli._options import add_force_option, add_robot_option, default_help
 from eval.progress import Progress
 
 
@@ -26,14 +27,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(with the body's joint names, the config and the seed) to a Parquet file.",
     )
     add_robot_option(p)
-    p.add_argument("--minutes", type=float, default=paper.TRAIN_MINUTES,
-                   help=default_help("session length in minutes", paper.TRAIN_MINUTES,
+    p.add_argument("--minutes", type=_types.minutes, default=paper.TRAIN_MINUTES,
+                   help=default_help(f"session length in minutes, in (0, {_types.MAX_MINUTES:g}]",
+                                     paper.TRAIN_MINUTES,
                                      f"the paper's training set; its test set: "
                                      f"{paper.TEST_MINUTES:g}"))
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=_types.seed, default=0,
+                   help=f"random seed, 0..{_types.MAX_SEED} (default 0)")
     p.add_argument("--strategy", default=paper.STRATEGY, choices=strategy_names(),
                    help=default_help("babbling strategy", paper.STRATEGY, "the paper's"))
-    p.add_argument("--out", default=None, help="Parquet file to write (default: do not save)")
+    p.add_argument("--out", default=None, type=_types.out_name,
+                   help="Parquet file to write (default: do not save); an existing file that "
+                   "is not a dataset is refused (--force)")
+    add_force_option(p, "replace an --out file that is not a dataset")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
@@ -43,7 +49,14 @@ def run(args: argparse.Namespace) -> int:
     from babbling.session import STAGES, babble
     from nao_kin.bodies import get_body
 
+    from eval.cli._memory import check_session
+    from eval.cli._paths import check_out_file, is_dataset_file
+
     body = get_body(args.robot)
+    if args.out:
+        check_out_file(args.out, what="a dataset written by nao-pointing", ours=is_dataset_file,
+                       force=args.force)
+    check_session(args.minutes, body, force=args.force)
     steps = len(STAGES) + (1 if args.out else 0)
     started: list[str] = []
     with Progress(steps, "babbling", enabled=not args.quiet) as bar:

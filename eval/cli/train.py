@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
-
 import eval.experiments.paper as paper
+from eval.cli import _types
 from eval.cli._options import (
     add_dataset_option,
+    add_force_option,
     add_map_option,
     add_robot_option,
     default_help,
@@ -29,34 +29,49 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_dataset_option(p)
     add_robot_option(p, unset=True, unset_default="the body the dataset names")
-    p.add_argument("--out", required=True, help="model file to write (.npz)")
-    add_map_option(p, paper.MAP_SIZES[-1], many=False, what=" of both maps")
-    p.add_argument("--fraction", type=float, default=1.0,
-                   help=default_help("train on the first fraction of the detections", 1.0))
-    p.add_argument("--iterations", type=int, default=PAPER_TRAINING.n_iterations,
+    p.add_argument("--out", required=True, type=_types.out_name,
+                   help="model file to write (.npz), atomically; an existing file that is not "
+                   "a model is refused (--force)")
+    add_force_option(p, "replace an --out file that is not a model")
+    add_map_option(p, paper.MAP_SIZES[-1], many=False, what=" of both maps", parse=True)
+    p.add_argument("--fraction", type=_types.fraction, default=1.0,
+                   help=default_help("train on the first fraction of the detections, in (0, 1]",
+                                     1.0))
+    p.add_argument("--iterations", type=_types.count(what="online iterations"),
+                   default=PAPER_TRAINING.n_iterations,
                    help=default_help("online iterations", PAPER_TRAINING.n_iterations,
                                      "the paper's"))
     readouts = sorted(MODEL_READOUTS)
     p.add_argument("--readout", default="winner", choices=readouts,
                    help=f"readout of the output map: one of {', '.join(readouts)} "
                    "(default winner, the paper's)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=_types.seed, default=0,
+                   help=f"random seed, 0..{_types.MAX_SEED} (default 0)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Load, train, save, print a one-line summary."""
     from babbling import BabblingDataset
-    from eval.experiments.training import map_size, save_model, train_pair
+    from babbling.schema import read_metadata
+    from eval.cli._memory import check_pair
+    from eval.cli._paths import check_out_file, is_model_file, require_detections
+    from eval.experiments.training import save_model, train_pair
     from som import TrainingConfig
 
-    size = map_size(args.map, "--map")
-    data = BabblingDataset.load(args.dataset).first_fraction(args.fraction)
+    size = args.map
+    out = check_out_file(args.out, what="a model written by nao-pointing train",
+                         ours=is_model_file, force=args.force)
+    layout = read_metadata(args.dataset)["layout"]
+    check_pair(size, len(layout.arm_joints), args.iterations, force=args.force)
+    data = BabblingDataset.load(args.dataset)
+    require_detections(data, args.dataset, "to train on")
+    data = data.first_fraction(args.fraction)
     body = resolve_robot(args.robot, {f"dataset {args.dataset!r}": data.body_name})
     model = train_pair(data.X, data.Y, size, seed=args.seed,
                        training=TrainingConfig(n_iterations=args.iterations),
                        association_options={"readout": args.readout})
-    path = save_model(model, Path(args.out), data.layout)
+    path = save_model(model, out, data.layout)
     qe_mm = 1000.0 * float(model.input_distance(data.X).mean())
     print(f"trained {size.label} for body {body} on {data.n_detections:,} samples; "
           f"training quantization error {qe_mm:.2f} mm; wrote {path}")
