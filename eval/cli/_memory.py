@@ -53,7 +53,7 @@ def check_runs(what: str, per_seed_bytes: float, n_seeds: int, jobs: int | None,
     """Refuse ``n_seeds`` runs of ``per_seed_bytes`` each on ``jobs`` workers past the bounds."""
     total = workers_bytes(per_seed_bytes, n_seeds, jobs)
     at_once = round(total / per_seed_bytes) if per_seed_bytes else 1
-    check_memory(f"{what}: {at_once} seed(s) at once", total, force=force)
+    check_memory(f"{what}: {at_once} seed(s) at once (--jobs)", total, force=force)
 
 
 def runs_bytes(sizes: Sequence, n_arm: int, n_iterations: int, sessions: Sequence[float],
@@ -64,5 +64,23 @@ def runs_bytes(sizes: Sequence, n_arm: int, n_iterations: int, sessions: Sequenc
             + sum(pair_bytes(s, n_arm, n_iterations) for s in sizes))
 
 
-__all__ = ["check_model_file", "check_pair", "check_runs", "check_session", "pair_bytes",
+def check_memory_of_study(cfg, *, force: bool) -> None:
+    """Refuse a study past the bounds: its four sessions, three pairs of the largest size
+    (readouts, growth, from scratch) and the largest other body's session pair and pair."""
+    from nao_kin.bodies import get_body
+
+    body = get_body(cfg.robot)
+    largest = max(cfg.maps, key=lambda m: m.rows * m.cols)
+    n_arm = len(body.arm_joints)
+    total = (2 * runs_bytes((), n_arm, 0, (cfg.train_minutes, cfg.test_minutes), body)
+             + 3 * pair_bytes(largest, n_arm, cfg.n_iterations))
+    others = [get_body(name) for name in cfg.bodies]
+    total += max((runs_bytes((largest,), len(b.arm_joints), cfg.n_iterations,
+                             (cfg.train_minutes, cfg.test_minutes), b) for b in others),
+                 default=0)
+    check_memory(f"--map {largest.label} --minutes {cfg.train_minutes:g}: the study", total,
+                 force=force)
+
+
+__all__ = ["check_memory_of_study", "check_model_file", "check_pair", "check_runs", "check_session", "pair_bytes",
            "runs_bytes"]

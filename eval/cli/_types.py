@@ -25,6 +25,8 @@ MAX_SEEDS = 10_000
 MAX_MINUTES = 24 * 60.0
 #: The most online iterations of a model (20,000 is the paper's).
 MAX_ITERATIONS = 10**9
+#: The most frames a pointing experiment logs (1,400 is the paper's).
+MAX_POINTING_FRAMES = 10**6
 
 _RANGE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+))?\s*$")
 
@@ -121,7 +123,7 @@ def jobs(all_cores: str | None = None) -> Callable[[str], int]:
             return int(all_cores)
         also = f" (or {all_cores}: every core)" if all_cores is not None else ""
         try:
-            return integer(text, minimum=1, maximum=1024, what="worker processes")
+            return integer(text, minimum=1, maximum=1024, what="the number of worker processes")
         except argparse.ArgumentTypeError as exc:
             raise _fail(f"{exc}{also}") from None
 
@@ -173,6 +175,21 @@ def map_sizes(text: str):
     return tuple(dict.fromkeys(map_size(item) for item in items))
 
 
+def names(choices, what: str, *, none_ok: bool = False) -> Callable[[str], tuple[str, ...]]:
+    """A ``type`` for ``NAME[,NAME...]`` among ``choices`` (``''`` for none with ``none_ok``)."""
+    from eval.cli._options import comma_choices
+
+    parse_list = comma_choices(choices, what)
+
+    def parse(text: str) -> tuple[str, ...]:
+        if none_ok and not text.strip():
+            return ()
+        return tuple(parse_list(text))
+
+    parse.__name__ = "names"
+    return parse
+
+
 def input_file(text: str) -> str:
     """An existing, readable file (not a folder)."""
     if not text.strip():
@@ -193,6 +210,6 @@ def out_name(text: str) -> str:
     return text
 
 
-__all__ = ["MAX_ITERATIONS", "MAX_MINUTES", "MAX_SEED", "MAX_SEEDS", "count", "fraction",
-           "input_file", "integer", "jobs", "map_size", "map_sizes", "minutes", "number",
-           "out_name", "seed", "seeds"]
+__all__ = ["MAX_ITERATIONS", "MAX_MINUTES", "MAX_POINTING_FRAMES", "MAX_SEED", "MAX_SEEDS",
+           "count", "fraction", "input_file", "integer", "jobs", "map_size", "map_sizes",
+           "minutes", "names", "number", "out_name", "seed", "seeds"]

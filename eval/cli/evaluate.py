@@ -6,6 +6,7 @@ import argparse
 import json
 
 from eval.cli._options import add_dataset_option, add_robot_option, resolve_robot
+from eval.cli._types import input_file
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -22,12 +23,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_dataset_option(p)
     add_robot_option(p, unset=True, unset_default="the body the dataset names")
     g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--model", help="model file (nao-pointing train)")
+    g.add_argument("--model", type=input_file, metavar="F",
+                   help="model file (nao-pointing train)")
     g.add_argument("--ik", action="store_true",
                    help="evaluate the body's IK instead (analytic for the Nao, numerical "
                    "for the others)")
     p.add_argument("--json", action="store_true",
                    help="print JSON: the body's name and each metric's summary")
+    p.add_argument("--force", action="store_true",
+                   help="load a model past the soft memory bound (docs/limits.md)")
     p.set_defaults(func=run)
 
 
@@ -38,7 +42,13 @@ def run(args: argparse.Namespace) -> int:
     from eval.experiments.training import check_layout, load_model
     from nao_kin.bodies import get_body
 
+    from eval.cli._memory import check_model_file
+    from eval.cli._paths import require_detections
+
+    if args.model is not None:
+        check_model_file(args.model, force=args.force)
     data = BabblingDataset.load(args.dataset)
+    require_detections(data, args.dataset, "to evaluate on")
     model, model_layout = (None, None) if args.ik else load_model(args.model)
     named = {f"dataset {args.dataset!r}": data.body_name}
     if model_layout is not None:

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from eval.cli._options import DEFAULT_ROBOT, add_robot_option
+from eval.cli._types import input_file, out_name
 
 #: The library's hints in Python spelling -> the flags of this command.
 _FLAG_SPELLINGS = {
@@ -41,9 +42,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         f"optional: {example['t']} (s, increasing) and {example['detected']} (0/1). "
         "See docs/babbling.md.",
     )
-    p.add_argument("log", metavar="LOG.csv", help="the CSV log to read")
-    p.add_argument("--out", required=True, metavar="F",
-                   help="dataset file to write (.parquet), atomically")
+    p.add_argument("log", metavar="LOG.csv", type=input_file, help="the CSV log to read")
+    p.add_argument("--out", required=True, metavar="F", type=out_name,
+                   help="dataset file to write (.parquet), atomically; an existing file that "
+                   "is not a dataset is refused (--force)")
+    p.add_argument("--force", action="store_true",
+                   help="replace an --out file that is not a dataset")
     add_robot_option(p)
     p.add_argument("--delimiter", type=_delimiter, default=",", metavar="C",
                    help="the column separator: one character, \\t for a tab (default ,)")
@@ -54,24 +58,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def check_out(out: str) -> Path:
+def check_out(out: str, force: bool = False) -> Path:
     """The output path, refused before any reading if it cannot be a dataset file.
 
     Raises
     ------
     EvalInputError
-        If it is a folder, its folder does not exist, or it does not end in ``.parquet``.
+        If it does not end in ``.parquet``, or :func:`eval.cli._paths.check_out_file`
+        refuses it (a folder, a missing or unwritable folder, an existing file
+        that is not a dataset without ``force``).
     """
+    from eval.cli._paths import check_out_file, is_dataset_file
     from eval.errors import EvalInputError
 
-    path = Path(out)
-    if path.suffix != ".parquet":
+    if Path(out).suffix != ".parquet" and not Path(out).is_dir():
         raise EvalInputError(f"--out {out!r}: a dataset file ends in .parquet")
-    if path.is_dir():
-        raise EvalInputError(f"--out {out!r} is a folder; name a .parquet file")
-    if not path.parent.is_dir():
-        raise EvalInputError(f"--out {out!r}: the folder {str(path.parent)!r} does not exist")
-    return path
+    return check_out_file(out, what="a dataset written by nao-pointing", ours=is_dataset_file,
+                          force=force)
 
 
 def _in_flags(message: str) -> str:
@@ -89,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     from babbling.errors import BabblingError
     from nao_kin.bodies import get_body
 
-    out = check_out(args.out)
+    out = check_out(args.out, args.force)
     body = get_body(args.robot or DEFAULT_ROBOT)
     try:
         data = BabblingDataset.from_csv(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from eval.cli import _types
 from eval.cli._options import DeprecatedAlias, add_map_option, add_robot_option, default_help
 from eval.experiments.presets import preset_names
 from eval.experiments.reproduce import ReproduceConfig
@@ -33,32 +34,38 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output folder (default: report/), written all or nothing with a "
                    "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
     p.add_argument("--force", action="store_true",
-                   help="replace a non-empty --out folder that holds no MANIFEST.json")
+                   help="replace a non-empty --out folder that holds no MANIFEST.json, and run "
+                   "past the soft memory bound (docs/limits.md)")
     p.add_argument("--seeds", default=seeds_text(_DEFAULT.seeds), metavar="SEEDS",
+                   type=_types.seeds,
                    help=default_help("the seeds: a range 0-9, a list 0,3,5 or one seed 7",
                                      seeds_text(_DEFAULT.seeds)))
     p.add_argument("--seed", dest="seeds", metavar="N", action=DeprecatedAlias, new="--seeds",
+                   type=_types.seeds,
                    help="deprecated spelling of --seeds N (one seed)")
-    p.add_argument("--jobs", type=int, default=None, metavar="N",
+    p.add_argument("--jobs", type=_types.jobs(), default=None, metavar="N",
                    help="worker processes over the seeds (default: every core); the results "
                    "do not depend on it")
     add_robot_option(p)
-    add_map_option(p, _DEFAULT.maps, many=True, what=", at least two different ones")
-    p.add_argument("--train-minutes", type=float, default=_DEFAULT.train_minutes,
+    add_map_option(p, _DEFAULT.maps, many=True, what=", at least two different ones",
+                   parse=True)
+    p.add_argument("--train-minutes", type=_types.minutes, default=_DEFAULT.train_minutes,
                    help=default_help("training session length", _DEFAULT.train_minutes,
                                      "the paper's"))
-    p.add_argument("--test-minutes", type=float, default=_DEFAULT.test_minutes,
+    p.add_argument("--test-minutes", type=_types.minutes, default=_DEFAULT.test_minutes,
                    help=default_help("test session length", _DEFAULT.test_minutes,
                                      "the paper's"))
-    p.add_argument("--iterations", type=int, default=_DEFAULT.n_iterations,
+    p.add_argument("--iterations", type=_types.count(what="the number of online iterations"),
+                   default=_DEFAULT.n_iterations,
                    help=default_help("online training iterations per model",
                                      _DEFAULT.n_iterations, "the paper's"))
-    p.add_argument("--pointing-frames", type=int, default=_DEFAULT.person.n_frames,
+    p.add_argument("--pointing-frames", default=_DEFAULT.person.n_frames,
+                   type=_types.count(2, _types.MAX_POINTING_FRAMES, "the number of pointing frames"),
                    help=default_help("frames the pointing experiment logs over its "
                                      f"{_DEFAULT.person.duration_s:g} s",
                                      _DEFAULT.person.n_frames, "the paper's t(1400)"))
     names = preset_names()
-    p.add_argument("--preset", default=_DEFAULT.preset, metavar="NAME",
+    p.add_argument("--preset", default=_DEFAULT.preset, metavar="NAME", choices=names,
                    help=f"the settings the paper leaves unstated: one of {', '.join(names)} "
                    f"(default {_DEFAULT.preset}; docs/sensitivity.md)")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
@@ -67,14 +74,26 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the reproduction, print Table 1 and the pointing summary."""
+    from eval.cli._memory import check_runs, runs_bytes
+    from eval.errors import EvalInputError
     from eval.experiments.reproduce import reproduce, stdout_text
-    from eval.experiments.training import map_sizes
+    from nao_kin.bodies import get_body
 
+    if len(args.map) < 2:
+        raise EvalInputError(f"--map: reproduce needs at least two different sizes (the small "
+                             f"and the large map), got {','.join(m.label for m in args.map)}")
     config = ReproduceConfig(seeds=args.seeds, robot=args.robot, train_minutes=args.train_minutes,
                              test_minutes=args.test_minutes, n_iterations=args.iterations,
-                             maps=map_sizes(args.map, "--map"),
+                             maps=args.map,
                              person=_DEFAULT.person.replace(n_frames=args.pointing_frames),
                              preset=args.preset)
+    body = get_body(args.robot)
+    largest = max(args.map, key=lambda m: m.rows * m.cols)
+    per_seed = runs_bytes((*args.map, largest), len(body.arm_joints), args.iterations,
+                          (args.train_minutes, args.test_minutes), body)
+    check_runs(f"--map {','.join(m.label for m in args.map)} --train-minutes "
+               f"{args.train_minutes:g} --test-minutes {args.test_minutes:g}", per_seed,
+               len(args.seeds), args.jobs, force=args.force)
     result = reproduce(config, args.out, progress=not args.quiet, jobs=args.jobs,
                        force=args.force)
     print(stdout_text(result), end="")

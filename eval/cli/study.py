@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from eval.cli import _types
 from eval.cli._options import add_map_option, add_robot_option, default_help
 from eval.experiments.study import GROWTH_FROM, StudyConfig
 
@@ -26,19 +27,24 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output folder (default: study/), written all or nothing with a "
                    "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
     p.add_argument("--force", action="store_true",
-                   help="replace a non-empty --out folder that holds no MANIFEST.json")
-    p.add_argument("--seed", type=int, default=_DEFAULT.seed,
-                   help=default_help("the one seed", _DEFAULT.seed))
+                   help="replace a non-empty --out folder that holds no MANIFEST.json, and run "
+                   "past the soft memory bound (docs/limits.md)")
+    p.add_argument("--seed", type=_types.seed, default=_DEFAULT.seed,
+                   help=default_help(f"the one seed, 0..{_types.MAX_SEED}", _DEFAULT.seed))
     add_robot_option(p)
+    from nao_kin.bodies import available_bodies
+
     p.add_argument("--bodies", default=None, metavar="NAME[,NAME...]",
+                   type=_types.names(available_bodies(), "body", none_ok=True),
                    help="the other bodies compared with their own IK (default: every "
                    "registered body but --robot; '' for none)")
-    p.add_argument("--minutes", type=float, default=_DEFAULT.train_minutes,
+    p.add_argument("--minutes", type=_types.minutes, default=_DEFAULT.train_minutes,
                    help=default_help("training session length, every body",
                                      _DEFAULT.train_minutes, "the paper's"))
     add_map_option(p, _DEFAULT.maps, many=True, aliases=("--size",),
-                   what=f", each at least {GROWTH_FROM.label}")
-    p.add_argument("--iterations", type=int, default=_DEFAULT.n_iterations,
+                   what=f", each at least {GROWTH_FROM.label}", parse=True)
+    p.add_argument("--iterations", type=_types.count(2, what="the number of online iterations"),
+                   default=_DEFAULT.n_iterations,
                    help=default_help("online iterations per model", _DEFAULT.n_iterations,
                                      "the paper's"))
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
@@ -47,12 +53,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the study and print its findings."""
+    from eval.cli._memory import check_memory_of_study
+    from eval.errors import EvalInputError
     from eval.experiments.study import run_study, stdout_text
-    from eval.experiments.training import map_sizes
 
+    small = [m.label for m in args.map if m.rows < GROWTH_FROM.rows or m.cols < GROWTH_FROM.cols]
+    if small:
+        raise EvalInputError(f"--map: each size is at least {GROWTH_FROM.label} (growth starts "
+                             f"there), got {', '.join(small)}")
     cfg = StudyConfig(seed=args.seed, robot=args.robot, bodies=args.bodies,
-                      train_minutes=args.minutes, maps=map_sizes(args.map, "--map"),
-                      n_iterations=args.iterations)
+                      train_minutes=args.minutes, maps=args.map, n_iterations=args.iterations)
+    check_memory_of_study(cfg, force=args.force)
     print(stdout_text(run_study(cfg, args.out, progress=not args.quiet, force=args.force)),
           end="")
     return 0

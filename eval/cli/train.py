@@ -37,7 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fraction", type=_types.fraction, default=1.0,
                    help=default_help("train on the first fraction of the detections, in (0, 1]",
                                      1.0))
-    p.add_argument("--iterations", type=_types.count(what="online iterations"),
+    p.add_argument("--iterations", type=_types.count(what="the number of online iterations"),
                    default=PAPER_TRAINING.n_iterations,
                    help=default_help("online iterations", PAPER_TRAINING.n_iterations,
                                      "the paper's"))
