@@ -23,7 +23,7 @@ The estimators (formulae and numbers in docs/limits.md):
   :data:`SESSION_COPIES` copies of one frame's columns (the frames, the draws
   and kinematics they are computed from, the table written or read);
 - :func:`workers_bytes`: the seeds run at once (worker processes) times one
-  seed's estimate.
+  seed's estimate plus a worker's own memory (:data:`WORKER_BASE_BYTES`).
 """
 
 from __future__ import annotations
@@ -44,6 +44,9 @@ BYTES_PER_ITERATION = 32
 #: Copies of a session's frame columns alive at once: the frames, the draws and
 #: kinematics computed on the way, and the Parquet table (measured: 2.1 on the Nao).
 SESSION_COPIES = 3
+#: A worker process before its task: Python, numpy, numba and the kinematics imported
+#: (measured: about 100 MiB resident for a joblib/loky worker).
+WORKER_BASE_BYTES = 150 << 20
 #: The frame rate of a session when its configuration does not say (babbling's default, Hz).
 FRAME_RATE_HZ = 30.0
 
@@ -161,13 +164,20 @@ def session_bytes(minutes: float, n_arm: int, n_head: int,
     return SESSION_COPIES * frames * frame_bytes(n_arm, n_head)
 
 
-def workers_bytes(per_seed_bytes: float, n_seeds: int, jobs: int | None) -> float:
-    """Memory of ``n_seeds`` seeds run by ``jobs`` worker processes (None or -1: every core)."""
+def workers_bytes(per_task_bytes: float, n_tasks: int | None, jobs: int | None) -> float:
+    """Memory of ``n_tasks`` tasks (seeds) run by ``jobs`` worker processes, bytes.
+
+    ``workers * (WORKER_BASE_BYTES + per_task_bytes)`` with ``workers =
+    min(jobs, n_tasks)``: ``jobs`` None or -1 is every core, ``n_tasks``
+    None is "more tasks than workers".
+    """
     cores = os.cpu_count() or 1
     workers = cores if jobs is None or jobs < 0 else int(jobs)
-    return float(per_seed_bytes) * max(1, min(workers, int(n_seeds)))
+    if n_tasks is not None:
+        workers = min(workers, int(n_tasks))
+    return float(WORKER_BASE_BYTES + per_task_bytes) * max(1, workers)
 
 
 __all__ = ["BYTES_PER_ITERATION", "FLOAT_BYTES", "FRAME_RATE_HZ", "SESSION_COPIES",
-           "SOFT_BOUND_BYTES", "check_memory", "format_bytes", "frame_bytes", "map_pair_bytes",
+           "SOFT_BOUND_BYTES", "WORKER_BASE_BYTES", "check_memory", "format_bytes", "frame_bytes", "map_pair_bytes",
            "physical_memory_bytes", "session_bytes", "workers_bytes"]

@@ -48,12 +48,14 @@ def check_model_file(path: str, *, force: bool, flag: str = "--model") -> None:
     check_memory(f"{flag} {path!r}: loading its arrays", 2 * n, force=force)
 
 
-def check_runs(what: str, per_seed_bytes: float, n_seeds: int, jobs: int | None, *,
+def check_runs(what: str, per_seed_bytes: float, n_seeds: int | None, jobs: int | None, *,
                force: bool) -> None:
-    """Refuse ``n_seeds`` runs of ``per_seed_bytes`` each on ``jobs`` workers past the bounds."""
+    """Refuse ``n_seeds`` runs (None: more than workers) on ``jobs`` workers past the bounds."""
+    from eval.bounds import WORKER_BASE_BYTES
+
     total = workers_bytes(per_seed_bytes, n_seeds, jobs)
-    at_once = round(total / per_seed_bytes) if per_seed_bytes else 1
-    check_memory(f"{what}: {at_once} seed(s) at once (--jobs)", total, force=force)
+    at_once = round(total / (WORKER_BASE_BYTES + per_seed_bytes))
+    check_memory(f"{what}: {at_once} worker process(es) at once (--jobs)", total, force=force)
 
 
 def runs_bytes(sizes: Sequence, n_arm: int, n_iterations: int, sessions: Sequence[float],

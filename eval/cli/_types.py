@@ -163,9 +163,8 @@ def map_size(text: str):
 
 def map_sizes(text: str):
     """Map sizes ``SIZE[,SIZE...]`` (duplicates dropped, order kept)."""
-    from eval.experiments.training import comma_list
-
     from eval.errors import EvalInputError
+    from eval.experiments.training import comma_list
 
     try:
         items = comma_list(text, "map sizes")

@@ -47,10 +47,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Generate, save, and print the summary on stdout."""
     from babbling.session import STAGES, babble
-    from nao_kin.bodies import get_body
-
     from eval.cli._memory import check_session
     from eval.cli._paths import check_out_file, is_dataset_file
+    from nao_kin.bodies import get_body
 
     body = get_body(args.robot)
     if args.out:

@@ -38,12 +38,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Evaluate and print the metrics."""
     from babbling import BabblingDataset
+    from eval.cli._memory import check_model_file
+    from eval.cli._paths import require_detections
     from eval.experiments.metrics import METRICS, ik_errors, model_errors
     from eval.experiments.training import check_layout, load_model
     from nao_kin.bodies import get_body
-
-    from eval.cli._memory import check_model_file
-    from eval.cli._paths import require_detections
 
     if args.model is not None:
         check_model_file(args.model, force=args.force)

@@ -6,6 +6,7 @@ import argparse
 import os
 import shlex
 
+from eval.cli import _types
 from eval.experiments.paper_fit import FIT_GRID, FIT_SEEDS, JUDGE_SEEDS
 from eval.experiments.presets import preset_names
 from eval.experiments.sensitivity import axis_names
@@ -34,36 +35,60 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output folder (default sensitivity/), written all or nothing with a "
                    "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
     p.add_argument("--force", action="store_true",
-                   help="replace a non-empty --out folder that holds no MANIFEST.json")
-    p.add_argument("--seeds", default="0-4",
+                   help="replace a non-empty --out folder that holds no MANIFEST.json (and a "
+                   "--fit-file that is not a fit), and run past the soft memory bound "
+                   "(docs/limits.md)")
+    p.add_argument("--seeds", default="0-4", type=_types.seeds,
                    help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
+    every = (*axis_names(), *(a.name for a in PERSON_AXES))
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
+                   type=_types.names(every, "setting"),
                    help="the settings to vary (default all: "
                    f"{','.join((*axis_names(), *(a.name for a in PERSON_AXES)))}; "
                    f"{', '.join(a.name for a in PERSON_AXES)}: the pointing experiment)")
-    p.add_argument("--preset", default="default",
+    p.add_argument("--preset", default="default", choices=preset_names(),
                    help=f"where the other settings stay ({', '.join(preset_names())}; default "
                    "default)")
     p.add_argument("--quick", action="store_true",
                    help="short sessions and training, each setting's two ends only (tests); "
                    "the numbers are not Table 1's")
-    p.add_argument("--jobs", type=int, default=-1,
+    p.add_argument("--jobs", type=_types.jobs("-1"), default=-1,
                    help="joblib worker processes (default -1: every core)")
     p.add_argument("--fit", action="store_true",
                    help="fit the paper-fit preset instead (ignores --seeds and --only)")
-    p.add_argument("--fit-file", default=None,
+    p.add_argument("--fit-file", default=None, type=_types.out_name, metavar="F",
                    help="where --fit writes the fitted values (default: the file the "
                    "paper-fit preset reads; with --quick: OUT/paper_fit.json)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=run)
 
 
-def _jobs(value: int) -> int:
-    from eval.errors import EvalInputError
+def _check(args: argparse.Namespace, protocol) -> None:
+    """Before any computing: --fit-file's path and the memory of the runs at once."""
+    from eval.cli._memory import check_runs, runs_bytes
+    from eval.cli._paths import check_out_file
+    from nao_kin.bodies import get_body
 
-    if value == 0 or value < -1:
-        raise EvalInputError(f"--jobs must be an integer >= 1 (or -1: all cores), got {value}")
-    return value
+    if args.fit and args.fit_file:
+        check_out_file(args.fit_file, flag="--fit-file", what="a paper-fit file",
+                       ours=_is_fit_file, force=args.force)
+    nao = get_body("nao")
+    per_seed = runs_bytes((*protocol.maps, max(protocol.maps, key=lambda m: m.rows * m.cols)),
+                          len(nao.arm_joints), protocol.n_iterations,
+                          (protocol.train_minutes, protocol.test_minutes), nao)
+    check_runs(f"the {'fit' if args.fit else 'sensitivity'} runs",
+               per_seed, None, args.jobs, force=args.force)
+
+
+def _is_fit_file(path) -> bool:
+    """Whether ``path`` holds a paper-fit result (JSON with ``values`` and ``provenance``)."""
+    import json
+
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(record, dict) and {"values", "provenance"} <= record.keys()
 
 
 def _workers(jobs: int) -> int:
@@ -72,9 +97,11 @@ def _workers(jobs: int) -> int:
 
 def _command(args: argparse.Namespace) -> str:
     """The command line of this run (every flag given explicitly)."""
-    flags = ["--out", args.out, "--seeds", args.seeds, "--preset", args.preset]
+    from eval.experiments.seed_run import seeds_text
+
+    flags = ["--out", args.out, "--seeds", seeds_text(args.seeds), "--preset", args.preset]
     if args.only:
-        flags += ["--only", args.only]
+        flags += ["--only", ",".join(args.only)]
     flags += ["--jobs", str(args.jobs)] + (["--quick"] if args.quick else [])
     if args.fit:
         flags = ["--out", args.out, "--fit", "--jobs", str(args.jobs)]
@@ -104,13 +131,14 @@ def run(args: argparse.Namespace) -> int:
     from eval.io import ResultFolder
 
     protocol = QUICK if args.quick else Protocol()
-    jobs = _jobs(args.jobs)
+    jobs = args.jobs
+    _check(args, protocol)
     if args.fit:
         return _fit(args, protocol, jobs)
     from eval.experiments.presets import get_preset
 
     base = get_preset(args.preset)
-    axes, person_axes = select_all(args.only)
+    axes, person_axes = select_all(",".join(args.only) if args.only else None)
     seeds = seed_list(args.seeds)
     folder = ResultFolder(args.out, _command(args), args.force)
     t0 = time.perf_counter()

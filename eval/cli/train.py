@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+
 import eval.experiments.paper as paper
 from eval.cli import _types
 from eval.cli._options import (
