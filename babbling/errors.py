@@ -28,7 +28,7 @@ class CorruptFileError(DatasetFileError):
 
 
 class ForeignFileError(DatasetFileError):
-    """A file that is not a ``babbling`` dataset: not Parquet, or Parquet without its metadata or columns."""
+    """A file that is not a ``babbling`` dataset: not Parquet, or without its metadata, columns."""
 
 
 class SchemaVersionError(DatasetFileError):

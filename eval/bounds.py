@@ -179,5 +179,6 @@ def workers_bytes(per_task_bytes: float, n_tasks: int | None, jobs: int | None) 
 
 
 __all__ = ["BYTES_PER_ITERATION", "FLOAT_BYTES", "FRAME_RATE_HZ", "SESSION_COPIES",
-           "SOFT_BOUND_BYTES", "WORKER_BASE_BYTES", "check_memory", "format_bytes", "frame_bytes", "map_pair_bytes",
+           "SOFT_BOUND_BYTES", "WORKER_BASE_BYTES", "check_memory", "format_bytes", "frame_bytes",
+           "map_pair_bytes",
            "physical_memory_bytes", "session_bytes", "workers_bytes"]

@@ -19,7 +19,7 @@ def _iterations_text(n_iterations: int, share: float) -> str:
 
 
 def pair_bytes(size, n_arm: int, n_iterations: int) -> int:
-    """:func:`eval.bounds.map_pair_bytes` of a ``som.MapSize`` pair for a body of ``n_arm`` joints."""
+    """The :func:`eval.bounds.map_pair_bytes` of a ``som.MapSize`` pair, ``n_arm`` joints."""
     return map_pair_bytes(size.rows, size.cols, 3, n_arm, n_iterations)
 
 
@@ -84,5 +84,6 @@ def check_memory_of_study(cfg, *, force: bool) -> None:
                  force=force)
 
 
-__all__ = ["check_memory_of_study", "check_model_file", "check_pair", "check_runs", "check_session", "pair_bytes",
+__all__ = ["check_memory_of_study", "check_model_file", "check_pair", "check_runs",
+           "check_session", "pair_bytes",
            "runs_bytes"]

@@ -1,4 +1,4 @@
-"""Output paths checked before a command computes anything: ``--out`` FILE of train, babble, import-log.
+"""Output files checked before a command computes anything (train, babble, import-log).
 
 :func:`check_out_file` refuses, in one line naming the flag, an output that
 could only fail after the work (its folder missing, a file where the folder

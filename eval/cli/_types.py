@@ -52,7 +52,7 @@ def seed(text: str) -> int:
 
 
 def seeds(text: str) -> tuple[int, ...]:
-    """Seeds ``0-9``, ``0,3,5`` or ``7``: sorted, each in ``0..MAX_SEED``, at most :data:`MAX_SEEDS`.
+    """Seeds ``0-9``, ``0,3,5`` or ``7``: sorted, in ``0..MAX_SEED``, at most :data:`MAX_SEEDS`.
 
     The count is checked before any range is expanded, so that ``0-99999999``
     costs nothing.

@@ -60,7 +60,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=default_help("online training iterations per model",
                                      _DEFAULT.n_iterations, "the paper's"))
     p.add_argument("--pointing-frames", default=_DEFAULT.person.n_frames,
-                   type=_types.count(2, _types.MAX_POINTING_FRAMES, "the number of pointing frames"),
+                   type=_types.count(2, _types.MAX_POINTING_FRAMES,
+                                     "the number of pointing frames"),
                    help=default_help("frames the pointing experiment logs over its "
                                      f"{_DEFAULT.person.duration_s:g} s",
                                      _DEFAULT.person.n_frames, "the paper's t(1400)"))
