@@ -11,12 +11,14 @@ from eval.experiments.presets import PAPER_FIT_FILE, fitted_preset
 @pytest.mark.parametrize("argv, match", [
     (["--seeds", "5-2"], "--seeds"),
     (["--seeds", "a"], "--seeds"),
-    (["--only", "speed,nope"], "unknown axis"),
+    (["--only", "speed,nope"], "unknown setting(s) 'nope'"),
     (["--jobs", "0"], "--jobs"),
-    (["--preset", "nope"], "unknown preset"),
+    (["--preset", "nope"], "argument --preset: invalid choice"),
 ])
 def test_bad_input_is_one_line_and_exit_2(argv, match, capsys, tmp_path):
-    assert main(["sensitivity", "--out", str(tmp_path), "--quick", "--quiet", *argv]) == 2
+    with pytest.raises(SystemExit) as exit_:  # refused by the parser, before any computing
+        main(["sensitivity", "--out", str(tmp_path), "--quick", "--quiet", *argv])
+    assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert match in err and err.startswith("nao-pointing: error:") and err.count("\n") == 1
 

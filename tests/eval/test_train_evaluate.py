@@ -43,15 +43,24 @@ def test_train_then_evaluate(datasets, capsys):
     assert out.splitlines()[0].split() == ["body", "nao"]
 
 
+def _status(argv: list[str]) -> int:
+    """main's exit status; a flag the parser refuses exits (SystemExit) with it."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code
+
+
 def test_bad_files_exit_2(datasets, tmp_path, capsys):
-    assert main(["train", "--dataset", str(tmp_path / "missing.parquet"),
-                 "--out", str(tmp_path / "m.npz")]) == 2
-    assert main(["evaluate", "--dataset", str(datasets / "test.parquet"),
-                 "--model", str(tmp_path / "missing.npz")]) == 2
-    assert main(["train", "--dataset", str(datasets / "train.parquet"),
-                 "--out", str(tmp_path / "m.npz"), "--map", "5by5"]) == 2
+    assert _status(["train", "--dataset", str(tmp_path / "missing.parquet"),
+                    "--out", str(tmp_path / "m.npz")]) == 2
+    assert _status(["evaluate", "--dataset", str(datasets / "test.parquet"),
+                    "--model", str(tmp_path / "missing.npz")]) == 2
+    assert _status(["train", "--dataset", str(datasets / "train.parquet"),
+                    "--out", str(tmp_path / "m.npz"), "--map", "5by5"]) == 2
     err = capsys.readouterr().err
     assert err.count("nao-pointing: error:") == 3
+    assert "argument --dataset" in err and "argument --model" in err and "argument --map" in err
 
 
 # ------------------------------------------------------------------ bodies
