@@ -33,8 +33,11 @@ def test_babble_strategy_and_quiet(capsys):
 
 
 def test_babble_errors_exit_2(capsys, tmp_path):
-    assert main(["babble", "--minutes", "-2", "--quiet"]) == 2
-    assert "minutes must be" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_:  # the parser refuses it
+        main(["babble", "--minutes", "-2", "--quiet"])
+    assert exit_.value.code == 2
+    assert "argument --minutes: a session length in minutes is a number in (0, 1440], got -2" \
+        in capsys.readouterr().err
     missing = tmp_path / "no" / "x.parquet"
     assert main(["babble", "--minutes", "0.1", "--out", str(missing), "--quiet"]) == 2
     assert "does not exist" in capsys.readouterr().err
