@@ -159,10 +159,8 @@ def test_bad_input_is_one_line_exit_2_nothing_written(tmp_path, inputs, name, ar
     before, inputs_before = _snapshot(tmp_path), _snapshot(inputs)
     result = cli(*argv, cwd=tmp_path)
     lines = stderr_lines(result)
-    assert result.returncode == EXIT_USAGE, result.stderr
-    assert len(lines) == 1, result.stderr
-    assert lines[0].startswith("nao-pointing: error:")
-    assert "Traceback" not in result.stderr
+    assert (result.returncode, len(lines)) == (EXIT_USAGE, 1), result.stderr
+    assert lines[0].startswith("nao-pointing: error:") and "Traceback" not in result.stderr
     for word in words:
         assert word in lines[0], lines[0]
     assert "allow_pickle" not in lines[0] and "damaged" not in lines[0]
