@@ -145,8 +145,12 @@ def test_bad_config(kwargs):
 
 
 def test_cli_bad_input_exit_2(tmp_path, capsys):
-    assert main(["reproduce", "--out", str(tmp_path), "--train-minutes", "-1"]) == 2
-    assert "train_minutes" in capsys.readouterr().err
+    out = tmp_path / "report"
+    with pytest.raises(SystemExit) as exit_:  # the parser refuses it, before any folder
+        main(["reproduce", "--out", str(out), "--train-minutes", "-1"])
+    assert exit_.value.code == 2
+    assert "argument --train-minutes" in capsys.readouterr().err
+    assert not out.exists()
 
 
 def test_other_map_sizes_are_labelled_from_their_size(tmp_path, capsys):
