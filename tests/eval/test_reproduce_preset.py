@@ -45,9 +45,11 @@ def test_bad_preset(bad):
 
 
 def test_cli_unknown_preset_one_line_exit_2(tmp_path, capsys):
-    assert main(["reproduce", "--out", str(tmp_path), "--preset", "nope"]) == 2
+    with pytest.raises(SystemExit) as exit_:  # the parser refuses it
+        main(["reproduce", "--out", str(tmp_path), "--preset", "nope"])
+    assert exit_.value.code == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "unknown preset 'nope'" in err and "paper-fit" in err
+    assert err.count("\n") == 1 and "invalid choice: 'nope'" in err and "paper-fit" in err
 
 
 def test_summary_records_the_preset(fit_run):
