@@ -57,11 +57,13 @@ def test_bad_seed_lists(bad):
 def test_seeds_on_the_command_line(tmp_path, capsys):
     assert ReproduceConfig().seeds == tuple(range(10))
     args = build_parser().parse_args(["reproduce", "--seed", "3"])
-    assert args.seeds == "3" and "--seed is deprecated" in capsys.readouterr().err
-    assert build_parser().parse_args(["reproduce"]).seeds == "0-9"
+    assert args.seeds == (3,) and "--seed is deprecated" in capsys.readouterr().err
+    assert build_parser().parse_args(["reproduce"]).seeds == tuple(range(10))
     for flags, what in ((["--seeds", "2-1"], "ends below its start"),
-                        (["--seeds", "x"], "not a seed"), (["--jobs", "0"], "jobs")):
-        assert main(["reproduce", "--out", str(tmp_path), *flags]) == 2
+                        (["--seeds", "x"], "not a seed"), (["--jobs", "0"], "--jobs")):
+        with pytest.raises(SystemExit) as exit_:  # the parser refuses it
+            main(["reproduce", "--out", str(tmp_path), *flags])
+        assert exit_.value.code == 2
         err = capsys.readouterr().err.strip()
         assert what in err and "\n" not in err
 
