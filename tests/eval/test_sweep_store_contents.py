@@ -45,8 +45,8 @@ def test_scan_sorts_every_kind_of_entry(done, tmp_path):
     (store.path / "figures").mkdir()
     tmp = store.path / f".cell-{'1' * 64}.parquet.abcdef012345.tmp"
     tmp.write_bytes(b"x")
-    (store.path / "._report.tmp-0badcafe").mkdir()
     write_report(store.read([other]), store.path / "_report")
+    (store.path / "._report.tmp-0badcafe").mkdir()  # after: a report run cleans its leftovers
     contents = scan(store.path)
     assert contents.cells == {other}
     assert {p.name: why.split(":")[0] for p, why in contents.damaged.items()} == {
