@@ -14,7 +14,6 @@ respects its own limits; with one joint per track, each joint moves on its own.
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import lfilter
 
 #: Joint displacements smaller than this (rad) count as this, to keep V and A finite.
 _MIN_STEP_RAD = 1e-9
@@ -100,6 +99,26 @@ def ramp(tau: np.ndarray, V: np.ndarray, A: np.ndarray, T: np.ndarray) -> np.nda
     return np.clip(s, 0.0, 1.0)
 
 
+
+def ar1_filter(drive: np.ndarray, a: float) -> np.ndarray:
+    """The AR(1) recursion ``y[t] = a * y[t-1] + drive[t]`` along axis 0 (``y[-1] = 0``).
+
+    Parameters
+    ----------
+    drive : ndarray, shape (n, k)
+    a : float
+        The pole, in [0, 1).
+
+    Returns
+    -------
+    ndarray, shape (n, k)
+        scipy's ``lfilter([1], [1, -a])``, imported here: importing
+        ``scipy.signal`` takes over a second and most commands never babble.
+    """
+    from scipy.signal import lfilter
+
+    return lfilter([1.0], [1.0, -a], drive, axis=0)
+
 def smooth_walk(
     start: np.ndarray,
     n: int,
@@ -133,7 +152,7 @@ def smooth_walk(
     a = np.exp(-dt_s / correlation_time_s)
     drive = noise * (speed_sd * np.sqrt(1.0 - a * a))
     drive[0] = noise[0] * speed_sd  # start in the stationary distribution
-    v = np.clip(lfilter([1.0], [1.0, -a], drive, axis=0), -max_speed, max_speed)
+    v = np.clip(ar1_filter(drive, a), -max_speed, max_speed)
     q = np.empty_like(v)
     q[0] = start
     np.cumsum(v[:-1] * dt_s, axis=0, out=q[1:])

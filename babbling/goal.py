@@ -38,9 +38,8 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy.signal import lfilter
-from scipy.spatial import cKDTree
 
+from babbling._motion import ar1_filter
 from babbling._validate import check_float, check_vector
 from babbling.errors import ConfigError
 from babbling.strategies import StrategyConfig, register_strategy
@@ -174,7 +173,7 @@ class GoalBabbling(StrategyConfig):
         a = np.exp(-1.0 / (frame_rate_hz * self.noise_time_s))
         white = rng.standard_normal((n_frames, sd.shape[0])) * np.sqrt(1.0 - a * a)
         white[0] /= np.sqrt(1.0 - a * a)  # start in the stationary distribution
-        return lfilter([1.0], [1.0, -a], white, axis=0) * sd
+        return ar1_filter(white, a) * sd
 
     def rollout(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator,
                 body: Body) -> GoalRollout:
@@ -192,6 +191,8 @@ class GoalBabbling(StrategyConfig):
         block = max(1, int(round(s.update_s * frame_rate_hz)))
         # Row 0 is the start; row t + 1 is frame t.
         q = np.empty((n_frames + 1, body.n_arm))
+        from scipy.spatial import cKDTree  # imported here: keeps ``import babbling`` light
+
         outcomes = np.empty((n_frames + 1, 3))
         q[0] = s._start(s.start_rad)
         outcomes[0] = chain.positions(q[:1])[0]
