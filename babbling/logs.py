@@ -221,7 +221,7 @@ def _times(t: object, n: int) -> np.ndarray:
         k = int(bad[0])
         raise DataError(
             f"t must increase strictly (rows in time order): row {k + 1} has t = "
-            f"{t_s[k + 1]!r} after {t_s[k]!r}; sort the log by time"
+            f"{t_s[k + 1]:.9g} s after {t_s[k]:.9g} s; sort the log by time"
         )
     return t_s
 
