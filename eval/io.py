@@ -21,6 +21,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
+from eval import interrupts
 from eval.errors import EvalFileError
 from nao_kin import files
 
@@ -331,6 +332,7 @@ class ResultFolder:
                 write_json(tmp / MANIFEST, manifest)
                 os.unlink(tmp / INCOMPLETE)
                 check_output_folder(self.shown, self.force)
+                interrupts.check()  # a Ctrl-C swallowed on the way: the old result stays
                 self._swap(tmp)
                 return False
             except BaseException:

@@ -16,6 +16,8 @@ from typing import TextIO
 
 from tqdm import tqdm
 
+from eval import interrupts
+
 #: tqdm's line: the stage, the count, the percentage, the bar, elapsed<left.
 BAR_FORMAT = "{desc}: {n_fmt}/{total_fmt} {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}]"
 
@@ -97,7 +99,12 @@ class Progress:
             self._bar.refresh()
 
     def update(self, n: int = 1) -> None:
-        """Advance by ``n`` steps (never past :attr:`total`)."""
+        """Advance by ``n`` steps (never past :attr:`total`); a safe point to stop at.
+
+        A Ctrl-C that a library swallowed since the last step is raised here
+        (:func:`eval.interrupts.check`).
+        """
+        interrupts.check()
         step = max(0, min(int(n), self.total - self.done))
         self.done += step
         if self._bar is not None and step:

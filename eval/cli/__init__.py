@@ -27,6 +27,9 @@ import traceback
 from collections.abc import Sequence
 from typing import TextIO
 
+from eval import interrupts
+from eval.interrupts import InterruptWatch
+
 #: Exit status of a bad input (a flag, a file, a value the packages refuse).
 EXIT_USAGE = 2
 #: Exit status of an unexpected internal error.
@@ -146,50 +149,6 @@ def report_interrupt(stream: TextIO | None = None) -> int:
     return EXIT_INTERRUPTED
 
 
-class _InterruptWatch:
-    """Remember a Ctrl-C even where a library swallows the ``KeyboardInterrupt``.
-
-    Numba's compiler runs Python callbacks from C (``ctypes``); a Ctrl-C that
-    lands in one is "ignored" by Python (printed through
-    :func:`sys.unraisablehook` with a traceback) and the compiler then fails
-    with an unrelated ``RuntimeError``. While installed, this handler records
-    the interrupt before raising it, silences unraisable ``KeyboardInterrupt``
-    reports, and lets :func:`main` read any later exception as the interrupt.
-    """
-
-    def __init__(self) -> None:
-        self.seen = False
-        self._previous_hook = sys.unraisablehook
-        self._previous_handler = None
-
-    def _on_sigint(self, signum: int, frame: object) -> None:
-        self.seen = True
-        raise KeyboardInterrupt
-
-    def _unraisable(self, unraisable: object) -> None:
-        if isinstance(getattr(unraisable, "exc_value", None), KeyboardInterrupt):
-            self.seen = True
-            return
-        self._previous_hook(unraisable)
-
-    def __enter__(self) -> _InterruptWatch:
-        try:
-            self._previous_handler = signal.signal(signal.SIGINT, self._on_sigint)
-        except ValueError:  # not the main thread: Python's default handling stays
-            self._previous_handler = None
-        sys.unraisablehook = self._unraisable
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        sys.unraisablehook = self._previous_hook
-        ignoring = signal.getsignal(signal.SIGINT) is signal.SIG_IGN  # after an interrupt
-        if self._previous_handler is not None and not ignoring:
-            try:
-                signal.signal(signal.SIGINT, self._previous_handler)
-            except ValueError:
-                pass
-
-
 def _check_version_alone(parser: argparse.ArgumentParser, argv: Sequence[str]) -> None:
     """Refuse ``--version`` beside anything but ``--debug`` (argparse would print and exit 0)."""
     top = []
@@ -279,18 +238,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     args_list = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in args_list
-    with _InterruptWatch() as interrupt:
+    with InterruptWatch() as interrupt:
         return _run(args_list, debug, interrupt)
 
 
-def _run(args_list: list[str], debug: bool, interrupt: _InterruptWatch) -> int:
+def _run(args_list: list[str], debug: bool, interrupt: InterruptWatch) -> int:
     """Parse and run one command under :func:`main`'s error boundary."""
     try:
         try:
             parser = build_parser()
+            interrupts.check()  # a Ctrl-C an import swallowed
             _check_version_alone(parser, args_list)
             args = parser.parse_args(attach_dash_values(parser, args_list))
-            return int(args.func(args) or 0)
+            status = int(args.func(args) or 0)
+            interrupts.check()  # swallowed after the last safe point: still not a success
+            return status
         except KeyboardInterrupt:
             return report_interrupt()
         except Exception as exc:

@@ -162,6 +162,44 @@ def test_ctrl_c_swallowed_by_a_library_is_still_the_interrupt(tmp_path):
         "nao-pointing: interrupted"]
 
 
+_SWALLOWED_THEN_WRITING = """
+import signal, sys
+import eval.cli as cli
+from eval.io import ResultFolder
+
+def command(args):
+    try:  # what a library's bare except around an optional import does
+        signal.raise_signal(signal.SIGINT)
+        for _ in range(100000):  # the handler runs (raises) at a loop's next check
+            pass
+    except BaseException:
+        pass
+    with ResultFolder(sys.argv[1], "nao-pointing test") as tmp:
+        (tmp / "table.csv").write_text("a,b\\n")
+    return 0
+
+class Parser:
+    def parse_args(self, argv):
+        class Args:
+            func = staticmethod(command)
+        return Args()
+
+cli.build_parser = lambda: Parser()
+sys.exit(cli.main([]))
+"""
+
+
+def test_ctrl_c_swallowed_then_no_result_is_moved_into_place(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    out = tmp_path / "R"
+    result = subprocess.run([sys.executable, "-c", _SWALLOWED_THEN_WRITING, str(out)],
+                            cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
+    assert result.returncode == EXIT_INTERRUPTED, result.stderr
+    assert [line for line in result.stderr.splitlines() if line.strip()] == [
+        "nao-pointing: interrupted"]
+    assert not list(tmp_path.iterdir()), "nothing of the interrupted run is left"
+
+
 # ----------------------------------------------------------------- import-log
 @pytest.fixture(scope="module")
 def babbled() -> BabblingDataset:

@@ -67,3 +67,19 @@ def test_reproduce_counts_from_zero_to_the_real_total_naming_each_stage(tmp_path
     counts = [int(part.split(f"/{total} ")[0].rsplit(" ", 1)[1]) for part in text.split("\r")
               if f"/{total} " in part]
     assert counts == sorted(counts)
+
+
+def test_a_requested_stop_is_raised_at_the_next_step():
+    from eval import interrupts
+
+    bar = Progress(3, "x", enabled=False)
+    bar.update()
+    interrupts.request()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            bar.update()
+    finally:
+        interrupts.reset()
+    assert bar.done == 1
+    bar.update()
+    assert bar.done == 2
