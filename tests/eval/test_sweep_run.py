@@ -27,6 +27,7 @@ from eval.sweep import (
     run_sweep,
     write_report,
 )
+from eval.sweep.contents import StoreWarning
 from eval.sweep.report import mean_ci95
 from eval.sweep.store import RUN_COLUMNS
 
@@ -81,8 +82,9 @@ def test_interrupted_sweep_resumes_without_loss_or_repeat(tmp_path, jobs):
     stray = store.path / f".cell-{grid.cells()[-1].key}.parquet.abc123.tmp"
     stray.write_bytes(b"half a file")  # a write killed half-way
     on_cell, seen = _stop_after(3, KeyboardInterrupt)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt), pytest.warns(StoreWarning, match="removed 1 stale"):
         run_sweep(grid, store, engine=JoblibEngine(jobs), progress=False, on_cell=on_cell)
+    assert not stray.exists()
     assert store.keys() == set(seen) and len(seen) == 3
     before = {k: store.file_for(k).stat().st_mtime_ns for k in seen}
     rerun, ran = _stop_after(-1, _Stop)
@@ -93,7 +95,6 @@ def test_interrupted_sweep_resumes_without_loss_or_repeat(tmp_path, jobs):
     assert {k: store.file_for(k).stat().st_mtime_ns for k in seen} == before
     again = run_sweep(grid, store, progress=False)
     assert (again.n_skipped, again.n_run) == (len(grid), 0)
-    # Folder readers skip the temporary file.
     assert ds.dataset(store.path, format="parquet").to_table().num_rows == len(grid)
 
 
