@@ -130,17 +130,10 @@ def test_ctrl_c_is_one_line_and_exit_130(tmp_path, delay_s):
     assert [line for line in err.splitlines() if line.strip()] == ["nao-pointing: interrupted"]
 
 
-_SWALLOWED_INTERRUPT = """
-import ctypes, signal, sys
+#: Runs ``command`` (defined before it) as the one sub-command, under eval.cli.main.
+_AS_THE_COMMAND = """
+import sys
 import eval.cli as cli
-
-def command(args):
-    # What numba's compiler does when Ctrl-C lands in one of its ctypes callbacks:
-    # the KeyboardInterrupt is "ignored" (an unraisable report) and an unrelated
-    # error follows.
-    callback = ctypes.CFUNCTYPE(None)(lambda: signal.raise_signal(signal.SIGINT))
-    callback()
-    raise RuntimeError("no compiled object yet")
 
 class Parser:
     def parse_args(self, argv):
@@ -152,19 +145,20 @@ cli.build_parser = lambda: Parser()
 sys.exit(cli.main([]))
 """
 
+_SWALLOWED_BY_A_CALLBACK = """
+import ctypes, signal
 
-def test_ctrl_c_swallowed_by_a_library_is_still_the_interrupt(tmp_path):
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    result = subprocess.run([sys.executable, "-c", _SWALLOWED_INTERRUPT], cwd=tmp_path,
-                            env=env, capture_output=True, text=True, timeout=60)
-    assert result.returncode == EXIT_INTERRUPTED, result.stderr
-    assert [line for line in result.stderr.splitlines() if line.strip()] == [
-        "nao-pointing: interrupted"]
-
+def command(args):
+    # What numba's compiler does when Ctrl-C lands in one of its ctypes callbacks:
+    # the KeyboardInterrupt is "ignored" (an unraisable report) and an unrelated
+    # error follows.
+    callback = ctypes.CFUNCTYPE(None)(lambda: signal.raise_signal(signal.SIGINT))
+    callback()
+    raise RuntimeError("no compiled object yet")
+"""
 
 _SWALLOWED_THEN_WRITING = """
 import signal, sys
-import eval.cli as cli
 from eval.io import ResultFolder
 
 def command(args):
@@ -177,22 +171,15 @@ def command(args):
     with ResultFolder(sys.argv[1], "nao-pointing test") as tmp:
         (tmp / "table.csv").write_text("a,b\\n")
     return 0
-
-class Parser:
-    def parse_args(self, argv):
-        class Args:
-            func = staticmethod(command)
-        return Args()
-
-cli.build_parser = lambda: Parser()
-sys.exit(cli.main([]))
 """
 
 
-def test_ctrl_c_swallowed_then_no_result_is_moved_into_place(tmp_path):
+@pytest.mark.parametrize("script", [_SWALLOWED_BY_A_CALLBACK, _SWALLOWED_THEN_WRITING],
+                         ids=["by-a-ctypes-callback", "by-a-bare-except-then-writing"])
+def test_ctrl_c_swallowed_by_a_library_is_still_the_interrupt(tmp_path, script):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     out = tmp_path / "R"
-    result = subprocess.run([sys.executable, "-c", _SWALLOWED_THEN_WRITING, str(out)],
+    result = subprocess.run([sys.executable, "-c", script + _AS_THE_COMMAND, str(out)],
                             cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
     assert result.returncode == EXIT_INTERRUPTED, result.stderr
     assert [line for line in result.stderr.splitlines() if line.strip()] == [
