@@ -15,6 +15,7 @@ import numba
 import numpy as np
 
 from nao_kin._jit import EXACT_OPTIONS, FK_OPTIONS
+from nao_kin._split import default_threads, run_split
 
 _TWO_OVER_PI = 2.0 / math.pi
 _PIO2_HI = 1.5707963267341256e00  # pi/2 to 33 bits (Cody-Waite reduction, as fdlibm)
@@ -24,6 +25,9 @@ _S3, _S5, _S7 = -1.0 / 6, 1.0 / 120, -1.0 / 5040
 _S9, _S11, _S13, _S15 = 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800, -1.0 / 1307674368000
 _C2, _C4, _C6, _C8 = -0.5, 1.0 / 24, -1.0 / 720, 1.0 / 40320
 _C10, _C12, _C14, _C16 = -1.0 / 3628800, 1.0 / 479001600, -1.0 / 87178291200, 1.0 / 20922789888000
+
+#: Samples per block of :func:`chain_positions` (split boundaries are multiples of it).
+BLOCK = 256
 
 
 @numba.njit(inline="always", **FK_OPTIONS)
@@ -49,19 +53,31 @@ def sincos(x):  # pragma: no cover - jitted
     return sign_s * (s + swap * (c - s)), sign_c * (c + swap * (s - c))
 
 
-@numba.njit(**EXACT_OPTIONS)
-def transpose_count_outside(q, lower, upper, tol, qT):  # pragma: no cover - jitted
+def transpose_count_outside(q, lower, upper, tol, qT):
     """Copy ``q`` (n, k) into ``qT`` (k, n) and count entries outside their limits.
 
     One pass serves both the limit check and the transposed layout that
-    :func:`chain_positions` reads; NaN counts as outside.
+    :func:`chain_positions` reads; NaN counts as outside. Large batches are
+    split over threads (:mod:`nao_kin._split`); the copy and the count are
+    exact, so the split changes nothing.
     """
-    n, k = q.shape
+    n = q.shape[0]
+    counts = run_split(
+        lambda start, stop: _transpose_count_outside(q, lower, upper, tol, qT, start, stop),
+        n, default_threads(n), BLOCK,
+    )
+    return sum(counts)
+
+
+@numba.njit(nogil=True, **EXACT_OPTIONS)
+def _transpose_count_outside(q, lower, upper, tol, qT, start, stop):  # pragma: no cover - jitted
+    """:func:`transpose_count_outside` for the samples ``start:stop``."""
+    k = q.shape[1]
     bad = 0
     for j in range(k):
         lo = lower[j] - tol
         hi = upper[j] + tol
-        for i in range(n):
+        for i in range(start, stop):
             x = q[i, j]
             qT[j, i] = x
             bad += not ((x >= lo) & (x <= hi))
@@ -80,17 +96,17 @@ def first_outside(q, lower, upper, tol):  # pragma: no cover - jitted
     return -1
 
 
-_BLOCK = 256
-
 
 #: Joint kinds for :func:`chain_positions`: rotation about x, y or z with no fixed
 #: rotation in the placement (the common URDF case), or anything else.
 KIND_X, KIND_Y, KIND_Z, KIND_GENERAL = 0, 1, 2, 3
 
 
-@numba.njit(**FK_OPTIONS)
-def chain_positions(qT, kinds, fixed_R, fixed_t, axes, end_t, out):  # pragma: no cover - jitted
-    """End-point positions of a chain for every column of ``qT``.
+@numba.njit(nogil=True, **FK_OPTIONS)
+def chain_positions(
+    qT, kinds, fixed_R, fixed_t, axes, end_t, out, start, stop
+):  # pragma: no cover - jitted
+    """End-point positions of a chain for the columns ``start:stop`` of ``qT``.
 
     Works on blocks of samples, joint by joint, so that the inner loop runs
     over samples and vectorizes; joints about a coordinate axis with an
@@ -106,14 +122,17 @@ def chain_positions(qT, kinds, fixed_R, fixed_t, axes, end_t, out):  # pragma: n
     fixed_R : ndarray, shape (k, 3, 3)
     fixed_t, axes : ndarray, shape (k, 3)
     end_t : ndarray, shape (3,)
-    out : ndarray, shape (n, 3), written in place
+    out : ndarray, shape (n, 3), rows ``start:stop`` written in place
+    start, stop : int
+        The samples to compute; ``start`` a multiple of :data:`BLOCK` so that
+        the blocks, hence the bytes, are those of a whole-batch call.
     """
-    k, n = qT.shape
-    v0 = np.empty(_BLOCK)
-    v1 = np.empty(_BLOCK)
-    v2 = np.empty(_BLOCK)
-    for b0 in range(0, n, _BLOCK):
-        m = min(_BLOCK, n - b0)
+    k = qT.shape[0]
+    v0 = np.empty(BLOCK)
+    v1 = np.empty(BLOCK)
+    v2 = np.empty(BLOCK)
+    for b0 in range(start, stop, BLOCK):
+        m = min(BLOCK, stop - b0)
         for i in range(m):
             v0[i] = end_t[0]
             v1[i] = end_t[1]

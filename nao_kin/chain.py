@@ -15,6 +15,7 @@ import pinocchio as pin
 
 import nao_kin._kernels as _kernels
 from nao_kin._checks import rows
+from nao_kin._split import default_threads, run_split
 from nao_kin.errors import URDFError
 
 _AXIS_OF = {
@@ -154,20 +155,29 @@ class SerialChain:
             q.shape[:-1] + (3,)
         )
 
-    def positions_transposed(self, qT: np.ndarray) -> np.ndarray:
+    def positions_transposed(self, qT: np.ndarray, n_threads: int | None = None) -> np.ndarray:
         """:meth:`positions` for angles laid out one column per sample.
 
         Parameters
         ----------
         qT : ndarray, shape (n_joints, n), C-contiguous, validated
+        n_threads : int, optional
+            Threads to split the batch over; by default one per 65,536
+            samples, at most the usable cores (:mod:`nao_kin._split`). The
+            result is the same bytes for any number of threads.
 
         Returns
         -------
         ndarray, shape (n, 3), m
         """
-        out = np.empty((qT.shape[1], 3))
-        _kernels.chain_positions(
-            qT, self.kinds, self.fixed_R, self.fixed_t, self.axes, self.end_t, out
+        n = qT.shape[1]
+        out = np.empty((n, 3))
+        run_split(
+            lambda start, stop: _kernels.chain_positions(
+                qT, self.kinds, self.fixed_R, self.fixed_t, self.axes, self.end_t, out,
+                start, stop,
+            ),
+            n, default_threads(n) if n_threads is None else n_threads, _kernels.BLOCK,
         )
         return out
 
