@@ -29,8 +29,11 @@ def default_threads(n: int) -> int:
 
 
 def ranges(n: int, n_threads: int, align: int) -> list[tuple[int, int]]:
-    """Ranges ``[start, stop)`` ranges covering ``0..n``,
-    at most ``n_threads``, starts multiples of ``align``."""
+    """Ranges ``[start, stop)`` covering ``0..n``.
+
+    At most ``n_threads`` of them, each start a multiple of ``align``; one
+    ``(0, 0)`` for an empty batch.
+    """
     n_blocks = -(-n // align)
     per = -(-n_blocks // max(1, n_threads)) * align
     return [(a, min(a + per, n)) for a in range(0, n, per)] if n else [(0, 0)]
