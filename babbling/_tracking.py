@@ -195,8 +195,12 @@ def camera_pose(kind, pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t):
     elif kind == CHAIN:
         head_pose_chain(pan, tilt, fixed_R, fixed_t, axes, end_R, end_t, R, t)
     else:  # FIXED: the chain has no joints, its end is the camera in the base frame
-        R[:, :] = end_R
-        t[:] = end_t
+        # element by element: a slice assignment compiles numba's shape-mismatch
+        # error message (string formatting), seconds of the cold compile
+        for r in range(3):
+            for c in range(3):
+                R[r, c] = end_R[r, c]
+            t[r] = end_t[r]
 
 
 @jit_inline

@@ -10,6 +10,7 @@ be bit-identical across processes, so no kernel of ``som`` may turn it on.
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 #: Fast-math for som's kernels: off, see the module docstring.
@@ -21,4 +22,20 @@ JIT_OPTIONS = {"cache": True, "fastmath": FASTMATH}
 #: Decorator for a compiled kernel of ``som``.
 kernel = njit(**JIT_OPTIONS)
 
-__all__ = ["FASTMATH", "JIT_OPTIONS", "kernel"]
+
+
+def read_only(a: np.ndarray) -> np.ndarray:
+    """``a``, or a read-only view of it: one array type for a kernel whatever the caller holds.
+
+    numba compiles a kernel once per argument type, and writable and
+    read-only arrays are different types; a kernel that only reads an array
+    takes it read-only so that it is compiled once.
+    """
+    if not a.flags.writeable:
+        return a
+    view = a.view()
+    view.flags.writeable = False
+    return view
+
+
+__all__ = ["FASTMATH", "JIT_OPTIONS", "kernel", "read_only"]

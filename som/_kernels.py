@@ -26,7 +26,7 @@ from math import exp, sqrt, tanh
 
 import numpy as np
 
-from som._jit import kernel
+from som._jit import kernel, read_only
 
 # Neighbourhood factors below TINY are set to zero. Such a unit would move by
 # less than 1e-100 of its distance to the sample, far below rounding, and the
@@ -227,9 +227,18 @@ def train_online(W, X, idx, eta, c, cols, hexagonal, y_step, mode, sign, work):
               dist, g, ty, tx, fy, fx)
 
 
+def train_pair(Wx, Wy, X, Y, *args):
+    """:func:`_train_pair` with ``X``, ``Y`` passed read-only (:func:`som._jit.read_only`).
+
+    Data arrive writable or read-only depending on where they come from; one
+    type for both means one compilation instead of two.
+    """
+    _train_pair(Wx, Wy, read_only(X), read_only(Y), *args)
+
+
 @kernel
-def train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work_y,
-               links, link_rate, act, widths, neighbourhood_links, oja):
+def _train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work_y,
+                links, link_rate, act, widths, neighbourhood_links, oja):
     """Online training of two maps on the same sample each iteration, with Hebbian links.
 
     ``sched_*`` are ``(eta, c)`` arrays; ``geom_*`` are
@@ -281,9 +290,17 @@ def train_pair(Wx, Wy, X, Y, idx, sched_x, sched_y, geom_x, geom_y, work_x, work
                 links[i, j] += a * dist_y[j]
 
 
-@kernel
 def best_units(W, X):
-    """Winner and squared distance for every row of ``X``: two arrays of shape (n_samples,)."""
+    """Winner and squared distance for every row of ``X``: two arrays of shape (n_samples,).
+
+    ``X`` is passed read-only (one compilation for writable and read-only data).
+    """
+    return _best_units(W, read_only(X))
+
+
+@kernel
+def _best_units(W, X):
+    """:func:`best_units`, compiled."""
     n = X.shape[0]
     win = np.empty(n, dtype=np.int64)
     d2 = np.empty(n)
