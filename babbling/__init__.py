@@ -11,32 +11,22 @@ provenance (:mod:`babbling.schema`); real robot logs enter through
 See ``docs/babbling.md``.
 """
 
-from babbling.config import BabblingConfig, Config, ObservationConfig, TrackingConfig
-from babbling.dataset import BabblingDataset, DatasetSummary
-from babbling.errors import (
-    BabblingError,
-    ConfigError,
-    CorruptFileError,
-    DataError,
-    DatasetFileError,
-    ForeignFileError,
-    SchemaVersionError,
-)
-from babbling.frames import NAO_LAYOUT, BodyLayout, Frames
-from babbling.goal import GoalBabbling, GoalRollout
-from babbling.io import SCHEMA_VERSION, load, read_metadata, save
-from babbling.observation import FrameStatus, Observation, ObservationNoise, Observer
-from babbling.session import babble
-from babbling.strategies import (
-    RandomTargets,
-    RandomWalk,
-    StrategyConfig,
-    Uniform,
-    get_strategy,
-    register_strategy,
-    strategy_names,
-)
-from babbling.workspace import bounding_box, occupied_voxels
+from nao_kin import _lazy
+
+__getattr__, __dir__ = _lazy.exports(__name__, {
+    "babbling.config": ("BabblingConfig", "Config", "ObservationConfig", "TrackingConfig"),
+    "babbling.dataset": ("BabblingDataset", "DatasetSummary"),
+    "babbling.errors": ("BabblingError", "ConfigError", "CorruptFileError", "DataError",
+        "DatasetFileError", "ForeignFileError", "SchemaVersionError"),
+    "babbling.frames": ("NAO_LAYOUT", "BodyLayout", "Frames"),
+    "babbling.goal": ("GoalBabbling", "GoalRollout"),
+    "babbling.io": ("SCHEMA_VERSION", "load", "read_metadata", "save"),
+    "babbling.observation": ("FrameStatus", "Observation", "ObservationNoise", "Observer"),
+    "babbling.session": ("babble",),
+    "babbling.strategies": ("RandomTargets", "RandomWalk", "StrategyConfig", "Uniform",
+        "get_strategy", "register_strategy", "strategy_names"),
+    "babbling.workspace": ("bounding_box", "occupied_voxels"),
+})
 
 __all__ = [
     "NAO_LAYOUT",

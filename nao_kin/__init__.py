@@ -14,16 +14,20 @@
 Everything is in the body's base frame, the torso (x forward, y left, z up), SI units.
 """
 
-from nao_kin.bodies import BodySpec, UrdfBody, available_bodies, get_body
-from nao_kin.body import Body
-from nao_kin.camera import PinholeCamera
-from nao_kin.chain import SerialChain
-from nao_kin.errors import InputError, JointLimitError, NaoKinError, URDFError, ViewerError
-from nao_kin.ik import IKResult, pointing_angle_deg, reachable, solve_ik
-from nao_kin.model import ARM_JOINTS, HEAD_JOINTS, NaoModel
-from nao_kin.paths import default_urdf_path
-from nao_kin.transforms import invert_pose, transform_points
-from nao_kin.viewer import ArmViewer
+from nao_kin import _lazy
+
+__getattr__, __dir__ = _lazy.exports(__name__, {
+    "nao_kin.bodies": ("BodySpec", "UrdfBody", "available_bodies", "get_body"),
+    "nao_kin.body": ("Body",),
+    "nao_kin.camera": ("PinholeCamera",),
+    "nao_kin.chain": ("SerialChain",),
+    "nao_kin.errors": ("InputError", "JointLimitError", "NaoKinError", "URDFError", "ViewerError"),
+    "nao_kin.ik": ("IKResult", "pointing_angle_deg", "reachable", "solve_ik"),
+    "nao_kin.model": ("ARM_JOINTS", "HEAD_JOINTS", "NaoModel"),
+    "nao_kin.paths": ("default_urdf_path",),
+    "nao_kin.transforms": ("invert_pose", "transform_points"),
+    "nao_kin.viewer": ("ArmViewer",),
+})
 
 __all__ = [
     "ARM_JOINTS",

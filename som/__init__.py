@@ -7,7 +7,8 @@ trained pair (winner, weighted, body-aware, local linear) and their registry
 are the sub-package :mod:`som.readouts`; files are :mod:`som.io`.
 
 Robot-independent: numpy and numba only; nothing here imports ``nao_kin``,
-``babbling`` or ``eval``.
+``babbling`` or ``eval``. The names below are imported from their modules on
+first use (PEP 562), so that ``import som.size`` imports no numpy.
 
 >>> import numpy as np
 >>> from som import HebbianAssociation, SelfOrganizingMap
@@ -21,25 +22,35 @@ Robot-independent: numpy and numba only; nothing here imports ``nao_kin``,
 (5, 2)
 """
 
-from som.errors import (
-    NotFittedError,
-    SomDataError,
-    SomError,
-    SomFileError,
-    SomFormatError,
-    SomParameterError,
-    SomTrainingError,
-    UnlinkedUnitError,
-)
-from som.grid import Grid
-from som.growth import grow_association, grow_map
-from som.hebbian import HebbianAssociation
-from som.io import load
-from som.map import SelfOrganizingMap
-from som.scaling import Standardizer
-from som.schedule import annealed
-from som.size import MAX_SIDE, MapSize
-from som.training import PAPER_TRAINING, TrainingConfig
+import importlib
+
+#: Each public name's module.
+_MODULE_OF = {name: f"som.{module}" for module, names in {
+    "errors": ("NotFittedError", "SomDataError", "SomError", "SomFileError", "SomFormatError",
+               "SomParameterError", "SomTrainingError", "UnlinkedUnitError"),
+    "grid": ("Grid",),
+    "growth": ("grow_association", "grow_map"),
+    "hebbian": ("HebbianAssociation",),
+    "io": ("load",),
+    "map": ("SelfOrganizingMap",),
+    "scaling": ("Standardizer",),
+    "schedule": ("annealed",),
+    "size": ("MAX_SIDE", "MapSize"),
+    "training": ("PAPER_TRAINING", "TrainingConfig"),
+}.items() for name in names}
+
+
+def __getattr__(name: str) -> object:
+    """A public name, imported from its module on first use and kept (PEP 562)."""
+    if name not in _MODULE_OF:
+        raise AttributeError(f"module 'som' has no attribute {name!r}")
+    globals()[name] = getattr(importlib.import_module(_MODULE_OF[name]), name)
+    return globals()[name]
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_MODULE_OF})
+
 
 __all__ = [
     "Grid",

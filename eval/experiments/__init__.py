@@ -31,13 +31,17 @@
   import them from their modules).
 """
 
-from eval.experiments.metrics import METRICS, Errors, ik_errors, model_errors
-from eval.experiments.pointing import PointingResult, person_for, run_pointing
-from eval.experiments.reproduce import ReproduceConfig, ReproduceResult, reproduce
-from eval.experiments.robots import ik_label, robot_name
-from eval.experiments.stats import PairedTTest, Summary
-from eval.experiments.table1 import Table1Row, run_table1
-from eval.experiments.training import child_seeds, map_size, map_sizes, train_pair
+from nao_kin import _lazy
+
+__getattr__, __dir__ = _lazy.exports(__name__, {
+    "eval.experiments.metrics": ("METRICS", "Errors", "ik_errors", "model_errors"),
+    "eval.experiments.pointing": ("PointingResult", "person_for", "run_pointing"),
+    "eval.experiments.reproduce": ("ReproduceConfig", "ReproduceResult", "reproduce"),
+    "eval.experiments.robots": ("ik_label", "robot_name"),
+    "eval.experiments.stats": ("PairedTTest", "Summary"),
+    "eval.experiments.table1": ("Table1Row", "run_table1"),
+    "eval.experiments.training": ("child_seeds", "map_size", "map_sizes", "train_pair"),
+})
 
 __all__ = [
     "METRICS",

@@ -18,9 +18,13 @@ This package takes results as plain values (rows, dicts, arrays) and imports
 nothing of :mod:`eval.experiments`, which calls it.
 """
 
-from eval.report.figures import pyplot, save_figure
-from eval.report.page import render
-from eval.report.scene import build_scene
-from eval.report.tables import table1_markdown
+from nao_kin import _lazy
+
+__getattr__, __dir__ = _lazy.exports(__name__, {
+    "eval.report.figures": ("pyplot", "save_figure"),
+    "eval.report.page": ("render",),
+    "eval.report.scene": ("build_scene",),
+    "eval.report.tables": ("table1_markdown",),
+})
 
 __all__ = ["build_scene", "pyplot", "render", "save_figure", "table1_markdown"]

@@ -16,12 +16,17 @@ The pieces, one module each:
 See ``docs/sweep.md``.
 """
 
-from eval.sweep.cell import CellError, run_cell, run_cells, warm_up
-from eval.sweep.engine import DaskEngine, JoblibEngine, make_engine
-from eval.sweep.grid import SWEEP_VERSION, Cell, SweepGrid
-from eval.sweep.report import CurvePoint, learning_curves, to_csv, to_markdown, write_report
-from eval.sweep.run import MAX_CHUNK, SweepResult, plan_chunks, run_sweep
-from eval.sweep.store import SCHEMA, ResultsStore
+from nao_kin import _lazy
+
+__getattr__, __dir__ = _lazy.exports(__name__, {
+    "eval.sweep.cell": ("CellError", "run_cell", "run_cells", "warm_up"),
+    "eval.sweep.engine": ("DaskEngine", "JoblibEngine", "make_engine"),
+    "eval.sweep.grid": ("SWEEP_VERSION", "Cell", "SweepGrid"),
+    "eval.sweep.report": ("CurvePoint", "learning_curves", "to_csv", "to_markdown",
+        "write_report"),
+    "eval.sweep.run": ("MAX_CHUNK", "SweepResult", "plan_chunks", "run_sweep"),
+    "eval.sweep.store": ("SCHEMA", "ResultsStore"),
+})
 
 __all__ = [
     "MAX_CHUNK",

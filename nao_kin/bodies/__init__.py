@@ -8,11 +8,15 @@
 - :func:`visibility_fraction`: the measure behind each body's babbling ranges.
 """
 
-from nao_kin.bodies.registry import available_bodies, get_body
-from nao_kin.bodies.resources import example_robot_data_path
-from nao_kin.bodies.spec import AddedFrame, BodySpec
-from nao_kin.bodies.urdf_body import UrdfBody
-from nao_kin.bodies.visibility import visibility_fraction
+from nao_kin import _lazy
+
+__getattr__, __dir__ = _lazy.exports(__name__, {
+    "nao_kin.bodies.registry": ("available_bodies", "get_body"),
+    "nao_kin.bodies.resources": ("example_robot_data_path",),
+    "nao_kin.bodies.spec": ("AddedFrame", "BodySpec"),
+    "nao_kin.bodies.urdf_body": ("UrdfBody",),
+    "nao_kin.bodies.visibility": ("visibility_fraction",),
+})
 
 __all__ = [
     "AddedFrame",
