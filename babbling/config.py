@@ -37,6 +37,7 @@ from babbling._validate import (
     check_vector,
     posture_for_body,
 )
+from babbling.defaults import CORNER_NOISE_PX
 from babbling.errors import ConfigError
 from nao_kin.body import Body
 from nao_kin.camera import PinholeCamera
@@ -193,7 +194,7 @@ class ObservationConfig(Config):
     depth_min_m: float = 0.10
     depth_max_m: float = 1.0
     max_view_angle_rad: float = math.radians(70.0)
-    corner_noise_px: float = 0.3
+    corner_noise_px: float = CORNER_NOISE_PX
     lateral_noise_factor: float = 0.5
     dropout_base: float = 0.02
     exposure_s: float = 0.010

@@ -32,13 +32,14 @@ import numpy as np
 from babbling import _body
 from babbling._validate import check_float, check_instance, check_int, check_range
 from babbling.config import BabblingConfig, Config
+from babbling.defaults import PERSON_DURATION_S, PERSON_FRAMES
 from babbling.errors import ConfigError
 from nao_kin.body import Body
 
 #: The paper's t(1400): the paired t-test had 1,401 pairs of detected frames.
 PAPER_DETECTED = 1401
 #: The paper's "approximately 2.5 minutes", s.
-PAPER_DURATION_S = 150.0
+PAPER_DURATION_S = PERSON_DURATION_S
 #: The fastest frames can be logged: the camera's frame rate (babbling's), Hz.
 MAX_LOG_RATE_HZ = BabblingConfig().frame_rate_hz
 
@@ -86,7 +87,7 @@ class PersonConfig(Config):
     n_frames: int | None = None
     n_detected: int = PAPER_DETECTED
     max_frames: int = 5 * PAPER_DETECTED
-    log_rate_hz: float = 1400 / PAPER_DURATION_S
+    log_rate_hz: float = PERSON_FRAMES / PAPER_DURATION_S
     radius_m: tuple[float, float] = (0.14, 0.40)
     azimuth_deg: tuple[float, float] = (-35.0, 60.0)
     elevation_deg: tuple[float, float] = (-35.0, 35.0)

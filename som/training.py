@@ -25,6 +25,7 @@ from som._validation import (
     check_schedule,
     check_schedule_kind,
 )
+from som.defaults import PAPER_ITERATIONS
 from som.errors import SomParameterError
 from som.rules import ACTIVATIONS, HEBBIAN_RULES
 from som.schedule import INVERSE_TIME_CONSTANT, SCHEDULES
@@ -95,7 +96,7 @@ class TrainingConfig:
         If a value is out of its range (checked on construction).
     """
 
-    n_iterations: int = 20000
+    n_iterations: int = PAPER_ITERATIONS
     learning_rate: float = 0.9
     sigma: float = 0.7
     learning_rate_end: float = 0.01

@@ -5,18 +5,16 @@ lengths of its two babbling sessions, its map sizes and training fractions,
 its Table 1 and its pointing experiment. The training settings (iterations,
 learning rates, spreads, the Hebbian rate) are :data:`som.PAPER_TRAINING`;
 the camera's noise and detection figures are :mod:`babbling`'s configs.
-Sizes not listed here are "not in the paper".
+Sizes not listed here are "not in the paper". Light: importing this module
+imports no numpy (the command line's help prints its values).
 """
 
 from __future__ import annotations
 
 import inspect
 
-import numpy as np
-
-from babbling import BabblingConfig
-from babbling.strategies import RandomTargets
-from som import PAPER_TRAINING, HebbianAssociation, MapSize, TrainingConfig
+from babbling.defaults import PAPER_STRATEGY
+from som.size import MapSize
 
 #: Babbling for training and for the test, minutes (the paper: about 40 and 30).
 TRAIN_MINUTES = 40.0
@@ -26,7 +24,7 @@ TEST_MINUTES = 30.0
 #: evaluation cost for little gain in precision.
 SHORT_TEST_MINUTES = 10.0
 #: The paper's babbling: random targets in joint space (:class:`babbling.strategies.RandomTargets`).
-STRATEGY = RandomTargets.name
+STRATEGY = PAPER_STRATEGY
 
 #: Table 1 (mm, mean and SD), by map size and share of the training session.
 TABLE1: dict[tuple[MapSize, float], tuple[float, float]] = {
@@ -53,11 +51,13 @@ POINTING_TTEST = {"t": 76.47, "df": 1400}
 
 
 def _deg(joints, values) -> str:
+    import numpy as np
+
     return ", ".join(f"{name} {np.degrees(lo):.0f} to {np.degrees(hi):.0f}"
                      for name, (lo, hi) in zip(joints, values, strict=True)) + " deg"
 
 
-def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None,
+def unstated(body, training=None, person=None,
              preset=None) -> list[dict]:
     """The settings the paper leaves unstated, with our defaults, read from the configs.
 
@@ -69,15 +69,20 @@ def unstated(body, training: TrainingConfig = PAPER_TRAINING, person=None,
     ----------
     body : nao_kin.body.Body
         Whose babbling ranges are listed.
-    training : som.TrainingConfig
+    training : som.TrainingConfig, optional
+        Default :data:`som.PAPER_TRAINING`.
     person : babbling.person.PersonConfig, optional
         The pointing experiment's object motion (default: its defaults).
     preset : eval.experiments.presets.Preset, optional
         Whose babbling strategy and marker noise ran (default: the configs'
         defaults); a value it changes names the preset as its source.
     """
+    from babbling import BabblingConfig
     from babbling.person import PersonConfig
+    from babbling.strategies import RandomTargets
+    from som import PAPER_TRAINING, HebbianAssociation
 
+    training = PAPER_TRAINING if training is None else training
     strategy = RandomTargets() if preset is None else preset.strategy(body)
     obs = (BabblingConfig() if preset is None else preset.babbling_config()).observation
     ranges = body.babbling_ranges_rad if strategy.ranges_rad is None else strategy.ranges_rad

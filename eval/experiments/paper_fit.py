@@ -27,14 +27,15 @@ from pathlib import Path
 
 import eval.experiments.paper as paper
 from eval.errors import EvalInputError
+from eval.experiments import defaults
 from eval.experiments.presets import BOUNDS, DEFAULT, PAPER_FIT_FILE, PAPER_FIT_VERSION
 from eval.experiments.sensitivity import Protocol, run_presets, seed_list, summarize
 from eval.io import write_json
 from nao_kin.files import package_version
 
 #: The seeds the fit runs on, and the seeds it is judged on (disjoint).
-FIT_SEEDS = tuple(range(100, 105))
-JUDGE_SEEDS = tuple(range(10))
+FIT_SEEDS = defaults.FIT_SEEDS
+JUDGE_SEEDS = defaults.JUDGE_SEEDS
 #: A cell matches when its mean is within this share of the paper's mean.
 TOLERANCE = 0.15
 #: The measure fitted: Table 1's (the paper's quantization error).

@@ -36,6 +36,7 @@ import numpy as np
 import eval.experiments.paper as paper
 from babbling import babble, occupied_voxels
 from eval.errors import EvalInputError
+from eval.experiments import defaults
 from eval.experiments.bodies import body_comparison
 from eval.experiments.readouts import readout_errors
 from eval.experiments.robots import NAO, robot_name, robot_names
@@ -51,7 +52,7 @@ from som.growth import grow_association
 #: The 5 mm goal of the readout comparison (issue 9).
 GOAL_MM = 5.0
 #: The size growth starts from (the paper's small map).
-GROWTH_FROM = MapSize(5, 5)
+GROWTH_FROM = defaults.GROWTH_FROM
 
 
 @dataclass(frozen=True)

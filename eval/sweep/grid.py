@@ -25,13 +25,12 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-import eval.experiments.paper as paper
-from babbling import ObservationConfig
 from eval.errors import EvalInputError
 from eval.experiments.robots import NAO, robot_name
 from eval.experiments.training import comma_list, map_size
+from eval.sweep import defaults
 from eval.sweep.bounds import check_plan
-from som import PAPER_TRAINING, MapSize
+from som import MapSize
 
 #: Bumped when the meaning of a cell changes (what it babbles, trains or measures),
 #: so that old rows are not mistaken for new ones: it is part of every key.
@@ -312,16 +311,16 @@ class SweepGrid:
         the same targets.
     """
 
-    robots: tuple = (NAO,)
-    maps: tuple = tuple(m.label for m in paper.MAP_SIZES)
-    minutes: tuple = (paper.TRAIN_MINUTES,)
-    fractions: tuple = (1.0,)
-    strategies: tuple = (paper.STRATEGY,)
-    readouts: tuple = ("winner",)
-    noise_px: tuple = (ObservationConfig().corner_noise_px,)
-    seeds: tuple = (0,)
-    iterations: tuple = (PAPER_TRAINING.n_iterations,)
-    test_minutes: float = paper.SHORT_TEST_MINUTES
+    robots: tuple = defaults.AXES["robots"]
+    maps: tuple = defaults.AXES["maps"]
+    minutes: tuple = defaults.AXES["minutes"]
+    fractions: tuple = defaults.AXES["fractions"]
+    strategies: tuple = defaults.AXES["strategies"]
+    readouts: tuple = defaults.AXES["readouts"]
+    noise_px: tuple = defaults.AXES["noise_px"]
+    seeds: tuple = defaults.AXES["seeds"]
+    iterations: tuple = defaults.AXES["iterations"]
+    test_minutes: float = defaults.TEST_MINUTES
     test_strategy: str | None = None
 
     def __post_init__(self) -> None:

@@ -1,0 +1,20 @@
+"""Babbling's names and defaults as plain values (no numpy), for help texts.
+
+The command line prints these before any of :mod:`babbling` is imported; the
+configs and the strategy registry they describe read them or are checked
+against them (tests/eval/test_startup.py).
+"""
+
+#: The built-in strategies, sorted: :func:`babbling.strategies.strategy_names` in a new process.
+STRATEGIES = ("goal", "random_targets", "random_walk", "uniform")
+#: The paper's strategy: random targets in joint space (:class:`babbling.strategies.RandomTargets`).
+PAPER_STRATEGY = "random_targets"
+#: The pointing experiment's object motion (:class:`babbling.person.PersonConfig`): the paper's
+#: "approximately 2.5 minutes", s, logged at t(1400), i.e. 1,400 frames.
+PERSON_DURATION_S = 150.0
+PERSON_FRAMES = 1400
+#: The marker corners' pixel noise, px (:attr:`babbling.config.ObservationConfig.corner_noise_px`).
+CORNER_NOISE_PX = 0.3
+
+__all__ = ["CORNER_NOISE_PX", "PAPER_STRATEGY", "PERSON_DURATION_S", "PERSON_FRAMES",
+           "STRATEGIES"]
