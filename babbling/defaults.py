@@ -6,7 +6,7 @@ against them (tests/eval/test_startup.py).
 """
 
 #: The built-in strategies, sorted: :func:`babbling.strategies.strategy_names` in a new process.
-STRATEGIES = ("goal", "random_targets", "random_walk", "uniform")
+STRATEGIES = ("random_targets", "random_walk", "uniform")
 #: The paper's strategy: random targets in joint space (:class:`babbling.strategies.RandomTargets`).
 PAPER_STRATEGY = "random_targets"
 #: The pointing experiment's object motion (:class:`babbling.person.PersonConfig`): the paper's

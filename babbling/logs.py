@@ -12,7 +12,7 @@ needed. :meth:`babbling.BabblingDataset.from_arrays` and
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -20,11 +20,9 @@ import numpy as np
 from babbling._validate import as_flags, as_matrix, as_vector, check_float, check_option
 from babbling.errors import DataError, DatasetFileError
 from babbling.frames import NAO_LAYOUT, BodyLayout, Frames
+from babbling.log_format import ANGLE_UNITS, LENGTH_UNITS, csv_columns
 from babbling.observation import FrameStatus
 
-#: Length and angle units a log may use, with their factor to SI.
-LENGTH_UNITS = {"m": 1.0, "mm": 1e-3}
-ANGLE_UNITS = {"rad": 1.0, "deg": np.pi / 180.0}
 #: Joint angles this far outside a limit (rad) are clamped to it (sensor
 #: round-off at the mechanical stops); farther is an error.
 LIMIT_SLACK_RAD = 0.05
@@ -32,22 +30,6 @@ LIMIT_SLACK_RAD = 0.05
 MAX_REACH_M = 2.0
 #: Quantities a CSV log may lack.
 CSV_OPTIONAL = ("t", "detected")
-
-
-def csv_columns(arm_joints: Sequence[str]) -> dict[str, str]:
-    """The CSV column of each quantity, by default: the Parquet file's measured columns.
-
-    Keys ``t``, ``marker_x``, ``marker_y``, ``marker_z``, one per arm joint
-    (its name) and ``detected``; an exported dataset reads back as it is.
-    """
-    return {
-        "t": "t_s",
-        "marker_x": "marker_est_x_m",
-        "marker_y": "marker_est_y_m",
-        "marker_z": "marker_est_z_m",
-        **{j: f"meas_{j}_rad" for j in arm_joints},
-        "detected": "detected",
-    }
 
 
 def log_frames(

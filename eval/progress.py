@@ -14,8 +14,6 @@ from __future__ import annotations
 import sys
 from typing import TextIO
 
-from tqdm import tqdm
-
 from eval import interrupts
 
 #: tqdm's line: the stage, the count, the percentage, the bar, elapsed<left.
@@ -74,6 +72,8 @@ class Progress:
         self._label = str(label).rstrip()
         self._bar = None
         if self.enabled:
+            from tqdm import tqdm  # here: importing this module stays light (--help)
+
             self._bar = tqdm(total=self.total, desc=self._label, file=self.stream,
                              mininterval=min_interval_s, bar_format=BAR_FORMAT,
                              dynamic_ncols=True, leave=True)

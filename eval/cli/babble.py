@@ -4,19 +4,20 @@ from __future__ import annotations
 
 import argparse
 import time
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 import eval.experiments.paper as paper
+from babbling.defaults import STRATEGIES
 from eval.cli import _types
 from eval.cli._options import add_force_option, add_robot_option, default_help
 from eval.progress import Progress
 
+if TYPE_CHECKING:
+    import numpy as np
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``babble`` sub-command."""
-    from babbling.strategies import strategy_names
-
     p = sub.add_parser(
         "babble",
         help="simulate a body babbling with its arm and save the dataset (Parquet)",
@@ -34,7 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                                      f"{paper.TEST_MINUTES:g}"))
     p.add_argument("--seed", type=_types.seed, default=0,
                    help=f"random seed, 0..{_types.MAX_SEED} (default 0)")
-    p.add_argument("--strategy", default=paper.STRATEGY, choices=strategy_names(),
+    p.add_argument("--strategy", default=paper.STRATEGY, choices=STRATEGIES,
                    help=default_help("babbling strategy", paper.STRATEGY, "the paper's"))
     p.add_argument("--out", default=None, type=_types.out_name,
                    help="Parquet file to write (default: do not save); an existing file that "
@@ -93,6 +94,8 @@ def workspace_lines(lo_m: np.ndarray, hi_m: np.ndarray) -> list[str]:
 
 def head_lines(dataset) -> list[str]:
     """The head joints' measured range over the session, deg (a fixed camera: one line)."""
+    import numpy as np
+
     if not dataset.head_joints:
         return ["head              none (fixed camera)"]
     q = np.asarray(dataset.frames.head_meas_rad, dtype=float)

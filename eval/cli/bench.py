@@ -17,9 +17,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Times each hot path (FK, babbling, SOM training, IK, ...) beside the "
         "obvious alternative in the same run, on the same data, and prints rates and ratios.",
     )
-    from eval.bench import modules
+    from eval.bench import names as bench_names
 
-    names = tuple(modules())
+    names = tuple(bench_names())
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
                    help=f"benchmarks to run, comma-separated: {', '.join(names)} "
                    "(default: all)")
@@ -31,13 +31,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmarks and print the table (or JSON) on stdout."""
-    from eval.bench import format_table, modules, run_all
+    from eval.bench import format_table, names, run_all
     from eval.errors import EvalInputError
 
     only = None
     if args.only is not None:  # checked here, before any timing: a status 2, not an exit
         try:
-            only = comma_choices(tuple(modules()), "benchmark")(args.only)
+            only = comma_choices(tuple(names()), "benchmark")(args.only)
         except argparse.ArgumentTypeError as exc:
             raise EvalInputError(f"argument --only: {exc}") from None
     status("nao-pointing bench: timing (this takes a little while) ...")

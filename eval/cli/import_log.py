@@ -28,7 +28,7 @@ def _delimiter(text: str) -> str:
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``import-log`` sub-command."""
-    from babbling.logs import ANGLE_UNITS, LENGTH_UNITS, csv_columns
+    from babbling.log_format import ANGLE_UNITS, LENGTH_UNITS, csv_columns
 
     example = csv_columns(("JOINT",))
     p = sub.add_parser(

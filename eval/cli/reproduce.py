@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 
+import eval.experiments.paper as paper
+from babbling.defaults import PERSON_DURATION_S
 from eval.cli import _types
 from eval.cli._options import DeprecatedAlias, add_map_option, add_robot_option, default_help
-from eval.experiments.presets import preset_names
-from eval.experiments.reproduce import ReproduceConfig
-from eval.experiments.seed_run import seeds_text
-
-_DEFAULT = ReproduceConfig()
+from eval.experiments.defaults import DEFAULT_PRESET, PRESETS
+from eval.experiments.seeds import DEFAULT_SEEDS, seeds_text
+from som.defaults import PAPER_ITERATIONS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,10 +18,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "reproduce",
         help="rebuild the paper's Table 1 and pointing experiment, with the IK beside them",
-        description=f"For each seed (default {seeds_text(_DEFAULT.seeds)}, in parallel over "
-        f"the cores), babbles a {_DEFAULT.train_minutes:g}-minute training and a "
-        f"{_DEFAULT.test_minutes:g}-minute test session, trains a model per map size on "
-        + ", ".join(f"{f:.0%}" for f in _DEFAULT.fractions)
+        description=f"For each seed (default {seeds_text(DEFAULT_SEEDS)}, in parallel over "
+        f"the cores), babbles a {paper.TRAIN_MINUTES:g}-minute training and a "
+        f"{paper.TEST_MINUTES:g}-minute test session, trains a model per map size on "
+        + ", ".join(f"{f:.0%}" for f in paper.FRACTIONS)
         + " of the data (and on a random subsample as large as the first share, a control), "
         "writes Table 1 over seeds, runs the pointing experiment (the largest map "
         "drives the arm, the smallest is logged beside it), tests the paper's claims over "
@@ -36,10 +36,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--force", action="store_true",
                    help="replace a non-empty --out folder that holds no MANIFEST.json, and run "
                    "past the soft memory bound (docs/limits.md)")
-    p.add_argument("--seeds", default=seeds_text(_DEFAULT.seeds), metavar="SEEDS",
+    p.add_argument("--seeds", default=seeds_text(DEFAULT_SEEDS), metavar="SEEDS",
                    type=_types.seeds,
                    help=default_help("the seeds: a range 0-9, a list 0,3,5 or one seed 7",
-                                     seeds_text(_DEFAULT.seeds)))
+                                     seeds_text(DEFAULT_SEEDS)))
     p.add_argument("--seed", dest="seeds", metavar="N", action=DeprecatedAlias, new="--seeds",
                    type=_types.seeds,
                    help="deprecated spelling of --seeds N (one seed)")
@@ -47,28 +47,27 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="worker processes over the seeds (default: every core); the results "
                    "do not depend on it")
     add_robot_option(p)
-    add_map_option(p, _DEFAULT.maps, many=True, what=", at least two different ones",
+    add_map_option(p, paper.MAP_SIZES, many=True, what=", at least two different ones",
                    parse=True)
-    p.add_argument("--train-minutes", type=_types.minutes, default=_DEFAULT.train_minutes,
-                   help=default_help("training session length", _DEFAULT.train_minutes,
+    p.add_argument("--train-minutes", type=_types.minutes, default=paper.TRAIN_MINUTES,
+                   help=default_help("training session length", paper.TRAIN_MINUTES,
                                      "the paper's"))
-    p.add_argument("--test-minutes", type=_types.minutes, default=_DEFAULT.test_minutes,
-                   help=default_help("test session length", _DEFAULT.test_minutes,
+    p.add_argument("--test-minutes", type=_types.minutes, default=paper.TEST_MINUTES,
+                   help=default_help("test session length", paper.TEST_MINUTES,
                                      "the paper's"))
     p.add_argument("--iterations", type=_types.count(what="the number of online iterations"),
-                   default=_DEFAULT.n_iterations,
+                   default=PAPER_ITERATIONS,
                    help=default_help("online training iterations per model",
-                                     _DEFAULT.n_iterations, "the paper's"))
-    p.add_argument("--pointing-frames", default=_DEFAULT.person.n_frames,
+                                     PAPER_ITERATIONS, "the paper's"))
+    p.add_argument("--pointing-frames", default=None,
                    type=_types.count(2, _types.MAX_POINTING_FRAMES,
                                      "the number of pointing frames"),
                    help=default_help("frames the pointing experiment logs over its "
-                                     f"{_DEFAULT.person.duration_s:g} s",
-                                     _DEFAULT.person.n_frames, "the paper's t(1400)"))
-    names = preset_names()
-    p.add_argument("--preset", default=_DEFAULT.preset, metavar="NAME", choices=names,
-                   help=f"the settings the paper leaves unstated: one of {', '.join(names)} "
-                   f"(default {_DEFAULT.preset}; docs/sensitivity.md)")
+                                     f"{PERSON_DURATION_S:g} s",
+                                     None, "the paper's t(1400)"))
+    p.add_argument("--preset", default=DEFAULT_PRESET, metavar="NAME", choices=PRESETS,
+                   help=f"the settings the paper leaves unstated: one of {', '.join(PRESETS)} "
+                   f"(default {DEFAULT_PRESET}; docs/sensitivity.md)")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
@@ -77,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the reproduction, print Table 1 and the pointing summary."""
     from eval.cli._memory import check_runs, runs_bytes
     from eval.errors import EvalInputError
-    from eval.experiments.reproduce import reproduce, stdout_text
+    from eval.experiments.reproduce import ReproduceConfig, reproduce, stdout_text
     from nao_kin.bodies import get_body
 
     if len(args.map) < 2:
@@ -86,7 +85,8 @@ def run(args: argparse.Namespace) -> int:
     config = ReproduceConfig(seeds=args.seeds, robot=args.robot, train_minutes=args.train_minutes,
                              test_minutes=args.test_minutes, n_iterations=args.iterations,
                              maps=args.map,
-                             person=_DEFAULT.person.replace(n_frames=args.pointing_frames),
+                             person=ReproduceConfig().person.replace(
+                                 n_frames=args.pointing_frames),
                              preset=args.preset)
     body = get_body(args.robot)
     largest = max(args.map, key=lambda m: m.rows * m.cols)

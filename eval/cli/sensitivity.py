@@ -7,10 +7,15 @@ import os
 import shlex
 
 from eval.cli import _types
-from eval.experiments.paper_fit import FIT_GRID, FIT_SEEDS, JUDGE_SEEDS
-from eval.experiments.presets import preset_names
-from eval.experiments.sensitivity import axis_names
-from eval.experiments.sensitivity_pointing import PERSON_AXES
+from eval.experiments.defaults import (
+    DEFAULT_PRESET,
+    FIT_SEEDS,
+    FIT_SETTINGS,
+    JUDGE_SEEDS,
+    POINTING_AXES,
+    PRESETS,
+    TABLE1_AXES,
+)
 
 
 def _span(seeds: tuple[int, ...]) -> str:
@@ -28,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(docs/sensitivity.md); the person_radius axis runs the pointing experiment as the "
         "person's distance range scales (sensitivity_pointing.csv). With --fit, instead "
         "fits the paper-fit preset: a grid over "
-        f"{', '.join(FIT_GRID)} on seeds {_span(FIT_SEEDS)}, judged on seeds "
+        f"{', '.join(FIT_SETTINGS)} on seeds {_span(FIT_SEEDS)}, judged on seeds "
         f"{_span(JUDGE_SEEDS)}, written where the preset reads it.",
     )
     p.add_argument("--out", default="sensitivity",
@@ -40,15 +45,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "(docs/limits.md)")
     p.add_argument("--seeds", default="0-4", type=_types.seeds,
                    help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
-    every = (*axis_names(), *(a.name for a in PERSON_AXES))
+    every = (*TABLE1_AXES, *POINTING_AXES)
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
                    type=_types.names(every, "setting"),
                    help="the settings to vary (default all: "
-                   f"{','.join((*axis_names(), *(a.name for a in PERSON_AXES)))}; "
-                   f"{', '.join(a.name for a in PERSON_AXES)}: the pointing experiment)")
-    p.add_argument("--preset", default="default", choices=preset_names(),
-                   help=f"where the other settings stay ({', '.join(preset_names())}; default "
-                   "default)")
+                   f"{','.join(every)}; {', '.join(POINTING_AXES)}: the pointing experiment)")
+    p.add_argument("--preset", default=DEFAULT_PRESET, choices=PRESETS,
+                   help=f"where the other settings stay ({', '.join(PRESETS)}; default "
+                   f"{DEFAULT_PRESET})")
     p.add_argument("--quick", action="store_true",
                    help="short sessions and training, each setting's two ends only (tests); "
                    "the numbers are not Table 1's")
@@ -171,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
 def _fit(args: argparse.Namespace, protocol, jobs: int) -> int:
     from pathlib import Path
 
-    from eval.experiments.paper_fit import fit_paper, write_fit
+    from eval.experiments.paper_fit import FIT_GRID, fit_paper, write_fit
     from eval.experiments.presets import PAPER_FIT_FILE
     from eval.io import ResultFolder, write_text
     from eval.report.sensitivity_page import fit_markdown

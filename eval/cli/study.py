@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 
+import eval.experiments.paper as paper
 from eval.cli import _types
 from eval.cli._options import add_map_option, add_robot_option, default_help
-from eval.experiments.study import GROWTH_FROM, StudyConfig
-
-_DEFAULT = StudyConfig()
+from eval.experiments.defaults import GROWTH_FROM, STUDY_SEED
+from som.defaults import PAPER_ITERATIONS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -29,8 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--force", action="store_true",
                    help="replace a non-empty --out folder that holds no MANIFEST.json, and run "
                    "past the soft memory bound (docs/limits.md)")
-    p.add_argument("--seed", type=_types.seed, default=_DEFAULT.seed,
-                   help=default_help(f"the one seed, 0..{_types.MAX_SEED}", _DEFAULT.seed))
+    p.add_argument("--seed", type=_types.seed, default=STUDY_SEED,
+                   help=default_help(f"the one seed, 0..{_types.MAX_SEED}", STUDY_SEED))
     add_robot_option(p)
     from nao_kin.bodies import available_bodies
 
@@ -38,14 +38,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    type=_types.names(available_bodies(), "body", none_ok=True),
                    help="the other bodies compared with their own IK (default: every "
                    "registered body but --robot; '' for none)")
-    p.add_argument("--minutes", type=_types.minutes, default=_DEFAULT.train_minutes,
+    p.add_argument("--minutes", type=_types.minutes, default=paper.TRAIN_MINUTES,
                    help=default_help("training session length, every body",
-                                     _DEFAULT.train_minutes, "the paper's"))
-    add_map_option(p, _DEFAULT.maps, many=True, aliases=("--size",),
+                                     paper.TRAIN_MINUTES, "the paper's"))
+    add_map_option(p, paper.MAP_SIZES[-1:], many=True, aliases=("--size",),
                    what=f", each at least {GROWTH_FROM.label}", parse=True)
     p.add_argument("--iterations", type=_types.count(2, what="the number of online iterations"),
-                   default=_DEFAULT.n_iterations,
-                   help=default_help("online iterations per model", _DEFAULT.n_iterations,
+                   default=PAPER_ITERATIONS,
+                   help=default_help("online iterations per model", PAPER_ITERATIONS,
                                      "the paper's"))
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the study and print its findings."""
     from eval.cli._memory import check_memory_of_study
     from eval.errors import EvalInputError
-    from eval.experiments.study import run_study, stdout_text
+    from eval.experiments.study import StudyConfig, run_study, stdout_text
 
     small = [m.label for m in args.map if m.rows < GROWTH_FROM.rows or m.cols < GROWTH_FROM.cols]
     if small:

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from eval.cli._options import add_map_option, add_robot_option
-from eval.sweep.grid import SweepGrid
+from eval.sweep import defaults
 
-_DEFAULT = SweepGrid()
+if TYPE_CHECKING:
+    from eval.sweep.grid import SweepGrid
+
 #: Command-line flag -> (SweepGrid field, help text), for the axes given as comma lists
 #: besides ``--map``.
 AXIS_FLAGS = {
@@ -60,13 +63,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--grid", default=None, help="TOML file with the grid (see docs/sweep.md)")
     add_robot_option(p, unset=True)
-    add_map_option(p, _DEFAULT.maps, many=True, aliases=("--maps",), what=" of both maps",
+    add_map_option(p, defaults.AXES["maps"], many=True, aliases=("--maps",), what=" of both maps",
                    unset=True)
     for flag, (field, text) in AXIS_FLAGS.items():
         p.add_argument(f"--{flag}", default=None,
-                       help=f"{text} (default {_listed(getattr(_DEFAULT, field))})")
+                       help=f"{text} (default {_listed(defaults.AXES[field])})")
     p.add_argument("--test-minutes", type=float, default=None,
-                   help=f"length of each test session (default {_DEFAULT.test_minutes:g})")
+                   help=f"length of each test session (default {defaults.TEST_MINUTES:g})")
     p.add_argument("--test-strategy", default=None,
                    help="strategy of the test sessions (default: each cell's own)")
     p.add_argument("--store", default="results",

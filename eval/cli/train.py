@@ -14,13 +14,11 @@ from eval.cli._options import (
     default_help,
     resolve_robot,
 )
-from som import PAPER_TRAINING
+from som.defaults import MODEL_READOUTS, PAPER_ITERATIONS, PAPER_READOUT
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``train`` sub-command."""
-    from som.readouts import MODEL_READOUTS
-
     p = sub.add_parser(
         "train",
         help="train a pair of maps with Hebbian links on a body's dataset and save the model",
@@ -39,13 +37,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=default_help("train on the first fraction of the detections, in (0, 1]",
                                      1.0))
     p.add_argument("--iterations", type=_types.count(what="the number of online iterations"),
-                   default=PAPER_TRAINING.n_iterations,
-                   help=default_help("online iterations", PAPER_TRAINING.n_iterations,
+                   default=PAPER_ITERATIONS,
+                   help=default_help("online iterations", PAPER_ITERATIONS,
                                      "the paper's"))
     readouts = sorted(MODEL_READOUTS)
-    p.add_argument("--readout", default="winner", choices=readouts,
+    p.add_argument("--readout", default=PAPER_READOUT, choices=readouts,
                    help=f"readout of the output map: one of {', '.join(readouts)} "
-                   "(default winner, the paper's)")
+                   f"(default {PAPER_READOUT}, the paper's)")
     p.add_argument("--seed", type=_types.seed, default=0,
                    help=f"random seed, 0..{_types.MAX_SEED} (default 0)")
     p.set_defaults(func=run)

@@ -12,8 +12,9 @@ from som.size import MapSize
 PRESETS = ("default", "paper-fit")
 #: The preset of a run that names none: the configs' own defaults.
 DEFAULT_PRESET = PRESETS[0]
-#: The smallest map the study grows from (:mod:`eval.experiments.study`).
+#: The smallest map the study grows from, and its one seed (:mod:`eval.experiments.study`).
 GROWTH_FROM = MapSize(5, 5)
+STUDY_SEED = 0
 #: The settings the paper-fit grid varies (:data:`eval.experiments.paper_fit.FIT_GRID`).
 FIT_SETTINGS = ("max_speed_rad_s", "workspace_scale", "sigma_end")
 #: The seeds the fit is chosen on, and the distinct seeds it is judged on.
@@ -26,4 +27,4 @@ TABLE1_AXES = ("speed", "accel", "workspace", "lr_end", "sigma_end", "noise", "o
 POINTING_AXES = ("person_radius",)
 
 __all__ = ["DEFAULT_PRESET", "FIT_SEEDS", "FIT_SETTINGS", "GROWTH_FROM", "JUDGE_SEEDS",
-           "POINTING_AXES", "PRESETS", "TABLE1_AXES"]
+           "POINTING_AXES", "PRESETS", "STUDY_SEED", "TABLE1_AXES"]

@@ -85,7 +85,7 @@ class StudyConfig:
         Test targets given to each other body's IK.
     """
 
-    seed: int = 0
+    seed: int = defaults.STUDY_SEED
     robot: str = NAO
     bodies: tuple[str, ...] | None = None
     train_minutes: float = paper.TRAIN_MINUTES
