@@ -5,7 +5,7 @@ configs and the strategy registry they describe read them or are checked
 against them (tests/eval/test_startup.py).
 """
 
-#: The built-in strategies, sorted: :func:`babbling.strategies.strategy_names` in a new process.
+#: The strategies of :mod:`babbling.strategies`, sorted: ``--strategy``'s choices.
 STRATEGIES = ("random_targets", "random_walk", "uniform")
 #: The paper's strategy: random targets in joint space (:class:`babbling.strategies.RandomTargets`).
 PAPER_STRATEGY = "random_targets"
