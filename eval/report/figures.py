@@ -26,11 +26,23 @@ def pyplot():
     return plt
 
 
-def save_figure(fig, path: Path) -> Path:
-    """Write ``fig`` as a PNG atomically and close it; returns ``path``."""
+#: Resolution of every figure, dots per inch.
+DPI = 110
+#: The lattice figure's size (inches) and its 3D axes' place in it (a fixed layout).
+LATTICE_SIZE_IN = (6.0, 5.5)
+LATTICE_ADJUST = {"left": -0.02, "right": 0.96, "bottom": 0.0, "top": 0.93}
+
+
+def save_figure(fig, path: Path, tight: bool = True) -> Path:
+    """Write ``fig`` as a PNG atomically (drawn once) and close it; returns ``path``.
+
+    ``tight`` crops the PNG to what is drawn (matplotlib's
+    ``bbox_inches="tight"``, which draws the figure twice: once to measure it);
+    otherwise the PNG is the figure's size at :data:`DPI`.
+    """
 
     def write(f):
-        fig.savefig(f, format="png", dpi=110, bbox_inches="tight")
+        fig.savefig(f, format="png", dpi=DPI, bbox_inches="tight" if tight else None)
 
     atomic_write(path, write)
     pyplot().close(fig)
@@ -40,29 +52,50 @@ def save_figure(fig, path: Path) -> Path:
 def lattice_figure(model, X_train: np.ndarray, path: Path, title: str, seed: int = 0) -> Path:
     """The input map's lattice over the training marker positions (the paper's Figs. 3-4).
 
+    The PNG is :data:`LATTICE_SIZE_IN` at :data:`DPI` (a fixed layout, drawn
+    once). The lattice is one ``Line3DCollection`` (one segment per grid edge,
+    :func:`nao_kin.viewer.lattice_edges`), the samples and the units one
+    scatter collection each: a handful of artists whatever the map's size.
+
     Parameters
     ----------
     model : som.HebbianAssociation
     X_train : ndarray, shape (n, 3), m
     path : Path
+    title : str
+    seed : int
+        Seeds the choice of the (at most 4,000) training samples drawn.
     """
     plt = pyplot()
-    fig = plt.figure(figsize=(6.5, 5.5))
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+    fig = plt.figure(figsize=LATTICE_SIZE_IN)
+    fig.subplots_adjust(**LATTICE_ADJUST)
     ax = fig.add_subplot(projection="3d")
     rng = np.random.default_rng(seed)
     sample = X_train[rng.choice(len(X_train), min(4000, len(X_train)), replace=False)]
     mm = 1000.0
     ax.scatter(*(sample.T * mm), s=2, c="0.45", alpha=0.35, label="training samples")
     W = model.input_map.weights_ * mm
-    for i, j in lattice_edges(model.input_map.rows, model.input_map.cols):
-        ax.plot(*np.stack([W[i], W[j]]).T, color="tab:red", lw=0.8)
+    ax.add_collection3d(Line3DCollection(lattice_segments_mm(model), colors="tab:red",
+                                         linewidths=0.8))
     ax.scatter(*W.T, s=12, c="tab:red", label=f"{len(W)} units")
     ax.set_xlabel("x forward (mm)")
     ax.set_ylabel("y left (mm)")
     ax.set_zlabel("z up (mm)")
     ax.set_title(title)
     ax.legend(loc="upper left", fontsize=8)
-    return save_figure(fig, path)
+    return save_figure(fig, path, tight=False)
+
+
+def lattice_segments_mm(model) -> np.ndarray:
+    """The input map's grid edges as segments, shape (n_edges, 2, 3), mm.
+
+    ``n_edges = rows * (cols - 1) + (rows - 1) * cols``
+    (:func:`nao_kin.viewer.lattice_edges`).
+    """
+    W = np.asarray(model.input_map.weights_, dtype=float) * 1000.0
+    return W[lattice_edges(model.input_map.rows, model.input_map.cols)]
 
 
 def trajectory_figure(result, path: Path) -> Path:
@@ -134,6 +167,8 @@ def table1_figure(cells: list, path: Path) -> Path:
     path : Path
     """
     plt = pyplot()
+    from matplotlib.ticker import NullLocator
+
     metrics = (("quantization_mm", "quantization error (mm)"), ("reach_mm", "reach error (mm)"),
                ("pointing_deg", "pointing angle (deg)"))
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
@@ -160,6 +195,9 @@ def table1_figure(cells: list, path: Path) -> Path:
                 ax.plot([100 * c.fraction for c in paper], [c.paper[0] for c in paper], "x",
                         color=color, ms=9, label=f"{label_map} paper")
         ax.set_xscale("log")
+        ticks = sorted({100 * c.fraction for c in cells if c.fraction is not None})
+        ax.set_xticks(ticks, [f"{t:g}" for t in ticks])  # plain labels: no mathtext
+        ax.xaxis.set_minor_locator(NullLocator())
         ax.set_xlabel("share of the training session (%)")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
