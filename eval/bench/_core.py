@@ -31,6 +31,9 @@ class BenchRow:
         Whether the figures above meet the goal.
     extra : dict
         Any other figures (accuracy, sizes), JSON-serializable.
+    notes : str
+        Plain text printed under the table (e.g. a stage-by-stage breakdown);
+        not in :meth:`to_dict` (its figures go in ``extra``).
     """
 
     name: str
@@ -42,6 +45,7 @@ class BenchRow:
     goal: str
     goal_met: bool
     extra: dict = field(default_factory=dict)
+    notes: str = ""
 
     @classmethod
     def with_rate_goal(
@@ -73,6 +77,7 @@ class BenchRow:
     def to_dict(self) -> dict:
         """Plain dict (for ``--json``), with the ratio added."""
         d = asdict(self)
+        del d["notes"]
         d["ratio"] = self.ratio
         return d
 
@@ -101,7 +106,7 @@ def _rate(x: float) -> str:
 
 
 def format_table(rows: list[BenchRow]) -> str:
-    """A plain-text table of the rows, one comparison per line."""
+    """A plain-text table of the rows, one comparison per line; the rows' notes beneath."""
     header = ("benchmark", "ours", "baseline", "ratio", "goal", "met")
     lines = [header]
     for r in rows:
@@ -121,4 +126,5 @@ def format_table(rows: list[BenchRow]) -> str:
         out.append("  ".join(cell.ljust(w) for cell, w in zip(line, widths, strict=True)).rstrip())
         if k == 0:
             out.append("  ".join("-" * w for w in widths))
+    out += [f"\n{r.name}: {r.notes}" for r in rows if r.notes]
     return "\n".join(out)
