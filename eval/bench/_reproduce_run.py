@@ -132,10 +132,11 @@ def timed_run(seeds: str, jobs: int, out: str, quick: bool) -> dict:
     """Run ``reproduce`` once and return its stage times (s), total, and compile events."""
     import importlib
 
-    import eval.cli.reproduce  # noqa: F401  (what the command imports)
     import joblib  # noqa: F401  (imported by the run over seeds)
-    from eval.report import figures
     from numba.core.event import install_recorder
+
+    import eval.cli.reproduce  # noqa: F401  (what the command imports)
+    from eval.report import figures
 
     # the module (eval.experiments exports its function under the same name)
     rep = importlib.import_module("eval.experiments.reproduce")
@@ -162,7 +163,8 @@ def timed_run(seeds: str, jobs: int, out: str, quick: bool) -> dict:
     stages["writing"] = clock.seconds("writing") - stages["figures"]
     stages["other"] = (t1 - t0) - sum(v for k, v in stages.items() if k != "imports")
     return {"seeds": seeds if not quick else "0 (quick config)", "jobs": jobs,
-            "stages_s": {k: stages[k] for k in STAGES}, "total_s": t_imports - T_START_S + (t1 - t0),
+            "stages_s": {k: stages[k] for k in STAGES},
+            "total_s": t_imports - T_START_S + (t1 - t0),
             "n_seeds": len(cfg.seeds),
             "compiled": [{k: e[k] for k in ("kernel", "signature", "seconds")}
                          for e in events]}

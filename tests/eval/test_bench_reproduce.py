@@ -1,4 +1,4 @@
-"""The reproduce benchmark: every stage timed on the real path (figures not asserted: no timed tests)."""
+"""The reproduce benchmark: every stage timed on the real path (no timed assertions)."""
 
 import json
 
