@@ -59,6 +59,7 @@ from nao_kin.bodies import get_body
 from nao_kin.bodies.registry import NAO
 from nao_kin.body import Body, as_body
 from nao_kin.ik import REACHED
+from nao_kin.ik.analytic import solve_ik_tracking
 from nao_kin.ik.numerical import reach_bound_m
 
 #: Rate at which the head tracks the object (the camera's frame rate, babbling's), Hz.
@@ -158,15 +159,13 @@ def _hold(q: np.ndarray, detected: np.ndarray, start: np.ndarray) -> np.ndarray:
 
 
 def _ik_tracking(body: Body, targets: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:
-    """IK postures frame by frame, each preferring the previous answer (a moving target)."""
-    q = np.empty((len(targets), body.n_arm))
-    reached = np.empty(len(targets), dtype=bool)
-    prev = rest_posture(body)
-    for i, p in enumerate(targets):
-        res = solve_ik(body, p, q_preferred=prev, frame=frame)
-        q[i] = prev = res.q
-        reached[i] = res.status == REACHED
-    return q, reached
+    """IK postures along the frames, each preferring the previous answer (a moving target).
+
+    One batched call (:func:`nao_kin.ik.analytic.solve_ik_tracking`, a
+    compiled loop): the answers of a loop of one-target ``solve_ik`` calls.
+    """
+    res = solve_ik_tracking(body, targets.reshape(-1, 3), rest_posture(body), frame)
+    return np.array(res.q), res.status == REACHED
 
 
 def _ik_postures(body: Body, target_for: np.ndarray, true_m: np.ndarray,

@@ -24,7 +24,7 @@ from nao_kin.body import Body
 from nao_kin.errors import InputError
 from nao_kin.ik.geometry import arm_geometry
 from nao_kin.ik.nearest import nearest_postures
-from nao_kin.ik.result import NEAREST, POINTING, REACHED, IKResult
+from nao_kin.ik.result import STATUSES, IKResult
 from nao_kin.ik.search import solve_batch, workspace
 from nao_kin.nao_names import ARM_JOINTS, HAND_FRAME
 
@@ -50,6 +50,11 @@ def _swivel_grid(k: int) -> np.ndarray:
 
 
 _GRIDS = (_swivel_grid(N_SWIVEL), _swivel_grid(N_SWIVEL_FINE))
+
+#: :func:`~nao_kin.ik.search.solve_batch`'s ``found_out`` codes, and the index of each
+#: one's status in :data:`~nao_kin.ik.result.STATUSES` (reached, pointing, nearest).
+_FOUND_NONE, _FOUND_REACHED, _FOUND_RAY = 0, 1, 2
+_FOUND_STATUS = np.array([2, 0, 1])
 
 
 def solve_ik(
@@ -97,25 +102,70 @@ def solve_ik(
     """
     flat_p, flat_pref, lead = _check_targets(nao, p_torso, q_preferred)
     geometry = arm_geometry(nao, frame)
-    args = _kernel_args(geometry)
     n = flat_p.shape[0]
-    q = np.empty((n, 4))
-    reached, radius = np.empty(n, dtype=np.bool_), np.empty(n)
-    solve_batch(*args, flat_p, flat_pref, 0, 0, q, reached, radius)
-    status = np.full(n, REACHED, dtype="<U8")
-    missed = np.flatnonzero(~reached)
-    if missed.size:
-        q_ray = np.empty((missed.size, 4))
-        on_ray = np.empty(missed.size, dtype=np.bool_)
-        solve_batch(*args, flat_p[missed], flat_pref[missed], N_RADII, N_BISECT, q_ray, on_ray,
-                    radius[:missed.size])
-        q[missed[on_ray]] = q_ray[on_ray]
-        status[missed[on_ray]] = POINTING
-        far = missed[~on_ray]
-        if far.size:
-            chain = nao.chain(frame)
-            q[far] = nearest_postures(geometry, chain, flat_p[far], flat_pref[far])
-            status[far] = NEAREST
+    q, found = np.empty((n, 4)), np.empty(n, dtype=np.int8)
+    solve_batch(*_kernel_args(geometry), flat_p, flat_pref, N_RADII, N_BISECT, False, 0, q,
+                found, np.empty(n))
+    far = np.flatnonzero(found == _FOUND_NONE)
+    if far.size:
+        q[far] = nearest_postures(geometry, nao.chain(frame), flat_p[far], flat_pref[far])
+    return _result(nao, frame, flat_p, q, found, lead)
+
+
+def solve_ik_tracking(
+    nao: Body, p_torso: object, q_start: object | None = None, frame: str = HAND_FRAME
+) -> IKResult:
+    """:func:`solve_ik` along a sequence of targets, each preferring the previous answer.
+
+    The same answers as a loop of :func:`solve_ik` calls, one target each,
+    ``q_preferred`` the previous call's ``q`` (tracking a moving target), in
+    one compiled loop: only targets whose ray holds no reachable point
+    (``"nearest"``) return to Python.
+
+    Parameters
+    ----------
+    nao : NaoModel
+    p_torso : array-like, shape (n, 3), m
+        The targets, in order.
+    q_start : array-like, shape (4,), rad, optional
+        The posture preferred for the first target; default :data:`REST_POSTURE`.
+    frame : str
+        As in :func:`solve_ik`.
+
+    Returns
+    -------
+    IKResult
+        Shapes ``(n, ...)``.
+
+    Raises
+    ------
+    InputError, JointLimitError, URDFError
+        As :func:`solve_ik`; ``p_torso`` not of shape (n, 3), ``q_start`` not of shape (4,).
+    """
+    p = as_array(p_torso, (3,), "p_torso")
+    if p.ndim != 2:
+        raise InputError(f"p_torso must be a sequence of targets, shape (n, 3); got {p.shape}")
+    start = REST_POSTURE if q_start is None else nao.check_arm(q_start)
+    if np.shape(start) != (4,):
+        raise InputError(f"q_start must be one posture, shape (4,); got {np.shape(start)}")
+    flat_p, q_pref, lead = _check_targets(nao, p, np.broadcast_to(start, p.shape[:1] + (4,)))
+    geometry = arm_geometry(nao, frame)
+    n = flat_p.shape[0]
+    q, found, radius = np.empty((n, 4)), np.empty(n, dtype=np.int8), np.empty(n)
+    args, chain, row = _kernel_args(geometry), nao.chain(frame), 0
+    while row < n:
+        row = solve_batch(*args, flat_p, q_pref, N_RADII, N_BISECT, True, row, q, found, radius)
+        if row < n:  # nothing on the ray: the nearest point, then on from the next target
+            q[row] = nearest_postures(geometry, chain, flat_p[row:row + 1], q_pref[row:row + 1])[0]
+            if row + 1 < n:
+                q_pref[row + 1] = q[row]
+            row += 1
+    return _result(nao, frame, flat_p, q, found, lead)
+
+
+def _result(nao, frame, flat_p, q, found, lead):
+    """The :class:`IKResult` of the postures ``q`` (n, 4) found as ``found`` (n,) says."""
+    status = np.array(STATUSES)[_FOUND_STATUS[found]]
     hand = nao.chain(frame).positions(q)
     residual = np.linalg.norm(hand - flat_p, axis=1)
     return IKResult(
@@ -149,10 +199,11 @@ def reachable(nao: Body, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray
         As :func:`solve_ik`.
     """
     flat_p, flat_pref, lead = _check_targets(nao, p_torso, None)
-    q = np.empty((flat_p.shape[0], 4))
-    ok, radius = np.empty(flat_p.shape[0], dtype=np.bool_), np.empty(flat_p.shape[0])
-    solve_batch(*_kernel_args(arm_geometry(nao, frame)), flat_p, flat_pref, 0, 0, q, ok, radius)
-    return ok.reshape(lead)
+    n = flat_p.shape[0]
+    found = np.empty(n, dtype=np.int8)
+    solve_batch(*_kernel_args(arm_geometry(nao, frame)), flat_p, flat_pref, 0, 0, False, 0,
+                np.empty((n, 4)), found, np.empty(n))
+    return (found == _FOUND_REACHED).reshape(lead)
 
 
 def _kernel_args(geometry):

@@ -280,9 +280,9 @@ def workspace(g: np.ndarray, grid: np.ndarray, grid_fine: np.ndarray) -> tuple:
 
 
 @entry
-def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect, q_out,
-                ok_out, radius_out):  # pragma: no cover - jitted
-    """The search for every row of ``p`` (n, 3) and ``q_pref`` (n, 4), or along its ray.
+def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect, track,
+                start, q_out, found_out, radius_out):  # pragma: no cover - jitted
+    """The search for every row of ``p`` (n, 3) and ``q_pref`` (n, 4), then along its ray.
 
     Parameters
     ----------
@@ -296,19 +296,34 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
         the target and the work arrays.
     p : ndarray, shape (n, 3), m
     q_pref : ndarray, shape (n, 4), rad
+        Preferred postures; with ``track``, row ``i + 1`` is overwritten by
+        the answer of row ``i``.
     n_radii, n_bisect : int
-        0, 0: each target itself. Else (pointing, :mod:`nao_kin.ik.pointing`) the
-        reachable point of largest radius on each shoulder->target ray:
-        ``n_radii`` radii from the outer workspace radius down to the inner
-        one; the first reachable one and its outer neighbour bracket the
-        largest reachable radius, refined by ``n_bisect`` bisections.
+        0, 0: each target itself. Else (pointing, :mod:`nao_kin.ik.pointing`)
+        each target, and where it is missed the reachable point of largest
+        radius on its shoulder->target ray: ``n_radii`` radii from the outer
+        workspace radius down to the inner one; the first reachable one and
+        its outer neighbour bracket the largest reachable radius, refined by
+        ``n_bisect`` bisections.
+    track : bool
+        Tracking: each row prefers the previous row's answer, and the batch
+        stops at the first row where nothing is found (its nearest point is
+        the caller's, who then goes on from the next row).
+    start : int
+        The first row solved.
     q_out : ndarray, shape (n, 4), rad
-        Written where ``ok_out``: the answer, clamped onto the limits.
-    ok_out : ndarray of bool, shape (n,)
-        Written: whether the target (or a point of its ray) is reached; False
-        for a ray from the shoulder centre.
+        Written where ``found_out > 0``: the answer, clamped onto the limits.
+    found_out : ndarray of int8, shape (n,)
+        Written: 1 where the target is reached, 2 where a point of its ray is
+        (never for a ray from the shoulder centre), 0 where nothing is found.
     radius_out : ndarray, shape (n,), m
-        Written for rays: the answer's radius.
+        Written: the answer's distance from the shoulder centre, for rays.
+
+    Returns
+    -------
+    int
+        With ``track``, the first row (from ``start``) where nothing was
+        found, or ``n``; else ``n``.
 
     Notes
     -----
@@ -316,63 +331,78 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
     called: numba compiles every kernel into each kernel that calls it again,
     and inlining a large function copies its IR at a cost that grows with the
     square of its size, so the few large pieces are called once from here.
+    Every search is a function of its point and preferred posture alone, so
+    a row's answer does not depend on the rows solved before it in the batch.
     """
-    ray = n_radii > 0
     r_in, r_out = g[G_RMIN], g[G_RMAX]
-    for i in range(p.shape[0]):
-        x = (p[i, 0], p[i, 1], p[i, 2])
-        d = (x[0] - g[G_S], x[1] - g[G_S + 1], x[2] - g[G_S + 2])
+    n = p.shape[0]
+    for i in range(start, n):
+        x0 = (p[i, 0], p[i, 1], p[i, 2])
+        d = (x0[0] - g[G_S], x0[1] - g[G_S + 1], x0[2] - g[G_S + 2])
         r = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-        ok_out[i] = False
-        if ray and r == 0.0:
-            continue
+        found_out[i] = 0
+        radius_out[i] = r
         for j in range(4):
             t[T_QP + j] = q_pref[i, j]
-        scanning, j, bisections = True, 0, n_bisect
-        s = s_in = s_out = r_out
-        while True:
-            if ray:
-                if scanning:
-                    s = r_out - j * (r_out - r_in) / (n_radii - 1)
-                elif bisections == 0 or s_out <= s_in:
-                    break
-                else:
-                    bisections -= 1
-                    s = 0.5 * (s_in + s_out)
-                x = (g[G_S] + s * d[0] / r, g[G_S + 1] + s * d[1] / r, g[G_S + 2] + s * d[2] / r)
-            # the search for x: steps 1 and 2, then step 3 (see the module's docstring)
-            w[W_COST] = np.inf
-            ok = _on_circle(g, t, x)
-            if ok:
-                crossings = _grid_steps(g, t, w, grid, grid_fine, tab, tab_fine)
-                tab_x = tab_fine if crossings else tab
-                ok = crossings and _explore_crossings(g, t, w, tab_x)
-                if not ok:  # arcs the grid steps over, at the margin's local maxima
-                    step = 2.0 * math.pi / tab_x.shape[2]
-                    ok = w[W_COST] < np.inf
-                    for _ in range(_N_EXPLORE):
-                        bound = -(_EXPLORE_MARGIN_RAD if ok else _HIDDEN_MARGIN_RAD)
-                        mk, mb = _next_maximum(tab_x, w[W_COST], bound)
-                        if mk < 0:
-                            break
-                        m3 = around(tab_x[mb, TAB_MARGIN], mk)
-                        tab_x[mb, TAB_COST, mk] = np.inf  # explored
-                        branch(g, t, mb)
-                        tol = EXACT_TOL_RAD if ok else FEASIBLE_TOL_RAD
-                        ok = explore(g, t, w, mk * step, step, m3, tol) or ok
-            if ok:
-                ok_out[i] = True
-                clamp_into(g, w, q_out[i])
-            if not ray:
+        for attempt in range(2 if n_radii > 0 else 1):
+            ray = attempt == 1
+            if found_out[i] > 0 or (ray and r == 0.0):
                 break
-            if scanning and ok:
-                s_in, scanning = s, False
-            elif scanning:
-                s_out, j = s, j + 1
-                if j == n_radii:
+            x = x0
+            scanning, j, bisections = True, 0, n_bisect
+            s = s_in = s_out = r_out
+            while True:
+                if ray:
+                    if scanning:
+                        s = r_out - j * (r_out - r_in) / (n_radii - 1)
+                    elif bisections == 0 or s_out <= s_in:
+                        break
+                    else:
+                        bisections -= 1
+                        s = 0.5 * (s_in + s_out)
+                    x = (g[G_S] + s * d[0] / r, g[G_S + 1] + s * d[1] / r,
+                         g[G_S + 2] + s * d[2] / r)
+                # the search for x: steps 1 and 2, then step 3 (see the module's docstring)
+                w[W_COST] = np.inf
+                ok = _on_circle(g, t, x)
+                if ok:
+                    crossings = _grid_steps(g, t, w, grid, grid_fine, tab, tab_fine)
+                    tab_x = tab_fine if crossings else tab
+                    ok = crossings and _explore_crossings(g, t, w, tab_x)
+                    if not ok:  # arcs the grid steps over, at the margin's local maxima
+                        step = 2.0 * math.pi / tab_x.shape[2]
+                        ok = w[W_COST] < np.inf
+                        for _ in range(_N_EXPLORE):
+                            bound = -(_EXPLORE_MARGIN_RAD if ok else _HIDDEN_MARGIN_RAD)
+                            mk, mb = _next_maximum(tab_x, w[W_COST], bound)
+                            if mk < 0:
+                                break
+                            m3 = around(tab_x[mb, TAB_MARGIN], mk)
+                            tab_x[mb, TAB_COST, mk] = np.inf  # explored
+                            branch(g, t, mb)
+                            tol = EXACT_TOL_RAD if ok else FEASIBLE_TOL_RAD
+                            ok = explore(g, t, w, mk * step, step, m3, tol) or ok
+                if ok:
+                    found_out[i] = 2 if ray else 1
+                    clamp_into(g, w, q_out[i])
+                if not ray:
                     break
-            elif ok:
-                s_in = s
-            else:
-                s_out = s
-        radius_out[i] = s_in
+                if scanning and ok:
+                    s_in, scanning = s, False
+                elif scanning:
+                    s_out, j = s, j + 1
+                    if j == n_radii:
+                        break
+                elif ok:
+                    s_in = s
+                else:
+                    s_out = s
+            if ray and found_out[i] > 0:
+                radius_out[i] = s_in
+        if track:
+            if found_out[i] == 0:
+                return i
+            if i + 1 < n:
+                for j in range(4):
+                    q_pref[i + 1, j] = q_out[i, j]
+    return n
