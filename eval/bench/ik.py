@@ -1,4 +1,9 @@
-"""The Nao's arm IK: the batched closed form against damped least squares on Pinocchio."""
+"""The Nao's arm IK: the batched closed form against damped least squares on Pinocchio.
+
+Beside it, the out-of-reach (pointing) IK batched against a per-target loop,
+and the pointing experiment's IK stage (seed 0's frames, tracking) in one
+batched call against a ``solve_ik`` call per frame.
+"""
 
 from __future__ import annotations
 
@@ -9,10 +14,17 @@ from eval.bench._core import BenchRow, best_time_s
 from nao_kin import NaoModel, solve_ik
 from nao_kin.bodies import get_body
 from nao_kin.bodies.registry import NAO
+from nao_kin.ik import pointing_angle_deg
+from nao_kin.ik.analytic import solve_ik_tracking
 
 NAME = "ik"
 GOAL_RATE = 100_000
 GOAL_RATIO = 100.0
+#: Goal of the out-of-reach (pointing) IK, targets/s (issue 15).
+GOAL_POINTING_RATE = 100_000
+#: A pointing answer is on the ray below this angle (deg): the limits' clamp moves the
+#: hand by < 4e-11 m at >= 0.147 m from the shoulder, ~1.6e-8 deg.
+ON_RAY_DEG = 1e-6
 #: A target counts as reached below this error (m), for both solvers.
 SUCCESS_M = 1e-3
 
@@ -74,9 +86,11 @@ class DampedLeastSquares:
 
 
 def run(quick: bool = False) -> list[BenchRow]:
-    """Time IK on hand points of random in-limit postures: all batched, a subset by DLS."""
+    """Time IK on hand points of random in-limit postures (all batched, a subset by DLS),
+    the pointing IK beyond them and the pointing experiment's IK stage."""
     nao = get_body(NAO)
-    n, n_loop, n_point = (2_000, 20, 20) if quick else (100_000, 200, 500)
+    n, n_loop, n_point = (2_000, 20, 20) if quick else (100_000, 200, 2_000)
+    n_point_loop = 10 if quick else 500
     rng = np.random.default_rng(0)
     q0 = rng.uniform(nao.arm_lower, nao.arm_upper, (n, nao.n_arm))
     p = nao.hand_position(q0)
@@ -96,37 +110,105 @@ def run(quick: bool = False) -> list[BenchRow]:
     dls_err = np.array([r[1] for r in runs])
     dls_ok = dls_err < SUCCESS_M
 
-    # beside it, the out-of-reach path: rays through reachable points, 1.5 times as far
-    p_far = nao.shoulder_position + 1.5 * (p[:n_point] - nao.shoulder_position)
-    solve_ik(nao, p_far[:2])
-    t_point = best_time_s(lambda: solve_ik(nao, p_far), repeat=1)
-
     ours_rate, base_rate = n / t_ours, n_loop / t_loop
     success_ours = float(ours_ok.mean())
     success_ours_subset = float(ours_ok[:n_loop].mean())
     success_dls = float(dls_ok.mean())
-    return [
-        BenchRow(
-            name="arm IK (reachable)",
-            unit="targets",
-            ours="closed form on the swivel circle, batched (numba, 1 core)",
-            ours_per_s=ours_rate,
-            baseline=f"Pinocchio damped least squares, <= {DLS_STARTS} random starts",
-            baseline_per_s=base_rate,
-            goal=f">= {GOAL_RATE:.0e}/s, >= {GOAL_RATIO:.0f}x, success >= DLS",
-            goal_met=bool(ours_rate >= GOAL_RATE and ours_rate / base_rate >= GOAL_RATIO
-                          and success_ours_subset >= success_dls),
-            extra={
-                "n_batched": n,
-                "n_dls": n_loop,
-                "success_threshold_m": SUCCESS_M,
-                "success_ours": success_ours,
-                "success_ours_on_dls_subset": success_ours_subset,
-                "success_dls": success_dls,
-                "max_error_ours_m": float(ours.residual_m.max()),
-                "median_error_dls_m": float(np.median(dls_err)),
-                "dls_iterations_per_target": float(np.mean([r[2] for r in runs])),
-                "pointing_targets_per_s": n_point / t_point,
-            },
-        )
-    ]
+    reach_row = BenchRow(
+        name="arm IK (reachable)",
+        unit="targets",
+        ours="closed form on the swivel circle, batched (numba, 1 core)",
+        ours_per_s=ours_rate,
+        baseline=f"Pinocchio damped least squares, <= {DLS_STARTS} random starts",
+        baseline_per_s=base_rate,
+        goal=f">= {GOAL_RATE:.0e}/s, >= {GOAL_RATIO:.0f}x, success >= DLS",
+        goal_met=bool(ours_rate >= GOAL_RATE and ours_rate / base_rate >= GOAL_RATIO
+                      and success_ours_subset >= success_dls),
+        extra={
+            "n_batched": n,
+            "n_dls": n_loop,
+            "success_threshold_m": SUCCESS_M,
+            "success_ours": success_ours,
+            "success_ours_on_dls_subset": success_ours_subset,
+            "success_dls": success_dls,
+            "max_error_ours_m": float(ours.residual_m.max()),
+            "median_error_dls_m": float(np.median(dls_err)),
+            "dls_iterations_per_target": float(np.mean([r[2] for r in runs])),
+        },
+    )
+    # out of reach: rays through reachable points, 1.5 times as far
+    p_far = nao.shoulder_position + 1.5 * (p[:n_point] - nao.shoulder_position)
+    return [reach_row, _pointing_row(nao, p_far, n_point_loop), _experiment_row(nao, quick)]
+
+
+def _pointing_row(nao, p_far: np.ndarray, n_loop: int) -> BenchRow:
+    """The out-of-reach IK, batched, against a ``solve_ik`` call per target."""
+    solve_ik(nao, p_far[:2])
+    t_batch = best_time_s(lambda: solve_ik(nao, p_far), repeat=1)
+    t_loop = best_time_s(lambda: [solve_ik(nao, x) for x in p_far[:n_loop]], repeat=1)
+    res = solve_ik(nao, p_far)
+    on = res.status == "pointing"
+    angle = pointing_angle_deg(nao, res.q[on], p_far[on])
+    rate = len(p_far) / t_batch
+    return BenchRow(
+        name="pointing IK (out of reach)",
+        unit="targets",
+        ours="closed-form searches along the ray (48 radii, 32 bisections), batched (numba)",
+        ours_per_s=rate,
+        baseline="the same, one solve_ik call per target",
+        baseline_per_s=n_loop / t_loop,
+        goal=f">= {GOAL_POINTING_RATE:.0e}/s, on the ray",
+        goal_met=bool(rate >= GOAL_POINTING_RATE and (angle < ON_RAY_DEG).all()),
+        extra={
+            "n_batched": len(p_far),
+            "n_loop": n_loop,
+            "n_pointing": int(on.sum()),
+            "on_ray_threshold_deg": ON_RAY_DEG,
+            "n_off_ray": int((angle >= ON_RAY_DEG).sum()),
+            "median_angle_deg": float(np.median(angle)) if angle.size else 0.0,
+        },
+    )
+
+
+def _experiment_row(nao, quick: bool) -> BenchRow:
+    """The pointing experiment's IK stage on seed 0's frames: one tracking call, or one per frame."""
+    from babbling import Observer
+    from eval.experiments.pointing import (
+        CAMERA_RATE_HZ,
+        log_frames,
+        person_for,
+        pointing_observation,
+    )
+    from eval.experiments.robots import rest_posture
+
+    cfg = person_for(nao)
+    if quick:
+        cfg = cfg.replace(n_detected=40)
+    observer = Observer(pointing_observation(nao), frame_rate_hz=CAMERA_RATE_HZ, body=nao)
+    log = log_frames(nao, cfg, observer, 0)
+    seen, frame = log.p_obs_m[log.detected], nao.marker_frame
+
+    def per_frame():
+        prev, out = rest_posture(nao), np.empty((len(seen), 4))
+        for i, x in enumerate(seen):
+            out[i] = prev = solve_ik(nao, x, q_preferred=prev, frame=frame).q
+        return out
+
+    solve_ik_tracking(nao, seen[:2], rest_posture(nao), frame)  # the marker's geometry, cached
+    t_batch = best_time_s(lambda: solve_ik_tracking(nao, seen, rest_posture(nao), frame),
+                          repeat=1)
+    t_loop = best_time_s(per_frame, repeat=1)
+    same = bool(np.array_equal(per_frame(),
+                               solve_ik_tracking(nao, seen, rest_posture(nao), frame).q))
+    return BenchRow(
+        name="pointing experiment IK stage (seed 0)",
+        unit="frames",
+        ours="one tracking call (solve_ik_tracking, a compiled loop)",
+        ours_per_s=len(seen) / t_batch,
+        baseline="one solve_ik call per frame, preferring the previous answer",
+        baseline_per_s=len(seen) / t_loop,
+        goal="the same postures, bit for bit",
+        goal_met=same,
+        extra={"n_frames": len(seen), "batched_s": t_batch, "per_frame_s": t_loop,
+               "identical": same},
+    )

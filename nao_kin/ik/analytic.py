@@ -145,9 +145,9 @@ def solve_ik_tracking(
     p = as_array(p_torso, (3,), "p_torso")
     if p.ndim != 2:
         raise InputError(f"p_torso must be a sequence of targets, shape (n, 3); got {p.shape}")
+    if q_start is not None and np.shape(q_start) != (4,):
+        raise InputError(f"q_start must be one posture, shape (4,); got {np.shape(q_start)}")
     start = REST_POSTURE if q_start is None else nao.check_arm(q_start)
-    if np.shape(start) != (4,):
-        raise InputError(f"q_start must be one posture, shape (4,); got {np.shape(start)}")
     flat_p, q_pref, lead = _check_targets(nao, p, np.broadcast_to(start, p.shape[:1] + (4,)))
     geometry = arm_geometry(nao, frame)
     n = flat_p.shape[0]
