@@ -171,7 +171,7 @@ def _pointing_row(nao, p_far: np.ndarray, n_loop: int) -> BenchRow:
 
 
 def _experiment_row(nao, quick: bool) -> BenchRow:
-    """The pointing experiment's IK stage on seed 0's frames: one tracking call, or one per frame."""
+    """The pointing experiment's IK stage on seed 0's frames: one tracking call, or per frame."""
     from babbling import Observer
     from eval.experiments.pointing import (
         CAMERA_RATE_HZ,
