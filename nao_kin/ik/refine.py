@@ -335,8 +335,8 @@ def explore(g, t, w, phi0, half, m3, tol):  # pragma: no cover - jitted
     h = 2.0 * half / _N_SUB
     f = np.inf
     for j in range(_N_SUB + 1):
-        if j == _N_SUB // 2 and m3[1] == m3[1]:  # the centre's margin, when known
-            v = max(-m3[1], 0.0)
+        if j == _N_SUB // 2 and m3[1] == m3[1] and m3[1] < -tol:  # the centre's, when known
+            v = -m3[1]  # (and outside: one within tol is evaluated, to be kept as the answer)
         else:
             v = max(-evaluate(g, t, w, phi0 - half + j * h, tol)[1], 0.0)
         w[W_SUB + j] = v
@@ -370,11 +370,13 @@ def settle_point(g, t, w, phi0, half, tol):  # pragma: no cover - jitted
 
     Prefers a posture exactly in limits (step 2 with :data:`EXACT_TOL_RAD`);
     keeps the one found when there is none (the arc is a point) or, when
-    ``tol`` is exact already, when it is cheaper. Returns True.
+    ``tol`` is exact already, when it is cheaper. Returns whether ``w`` holds
+    an answer (the posture found may have been dearer than none: never a
+    stale one).
     """
     save_answer(w, W_COST, W_KEPT)
     w[W_COST] = np.inf
     minimize_cost(g, t, w, phi0, half, UNKNOWN3, UNKNOWN3, EXACT_TOL_RAD)
     if w[W_COST] == np.inf or (tol <= EXACT_TOL_RAD and w[W_COST] > w[W_KEPT]):
         save_answer(w, W_KEPT, W_COST)  # nothing (better) exactly in limits here: keep what we had
-    return True
+    return w[W_COST] < np.inf

@@ -273,10 +273,14 @@ def clamp_into(g, w, q_out):  # pragma: no cover - jitted
 
 
 def workspace(g: np.ndarray, grid: np.ndarray, grid_fine: np.ndarray) -> tuple:
-    """Scratch arrays for :func:`solve_batch`: ``(tab, tab_fine, t, w)``."""
+    """Scratch arrays for :func:`solve_batch`: ``(tab, tab_fine, t, w)``.
+
+    ``w`` starts as NaN, not as whatever memory ``np.empty`` hands out: an
+    answer read before any was kept would then be the same in every process.
+    """
     nb = int(g[G_NS] * g[G_NE])
     return (np.empty((nb, 6, grid.shape[1])), np.empty((nb, 6, grid_fine.shape[1])),
-            np.empty(NT), np.empty(NW))
+            np.empty(NT), np.full(NW, np.nan))
 
 
 @entry
