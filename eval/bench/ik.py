@@ -1,6 +1,6 @@
 """The Nao's arm IK: the batched closed form against damped least squares on Pinocchio.
 
-Beside it, the out-of-reach (pointing) IK batched against a per-target loop,
+Beside it, the out-of-reach (pointing) IK against the exact ray search it shortcuts,
 and the pointing experiment's IK stage (seed 0's frames, tracking) in one
 batched call against a ``solve_ik`` call per frame.
 """
@@ -15,7 +15,9 @@ from nao_kin import NaoModel, solve_ik
 from nao_kin.bodies import get_body
 from nao_kin.bodies.registry import NAO
 from nao_kin.ik import pointing_angle_deg
+from nao_kin.ik.analytic import solve_ik as analytic_solve_ik
 from nao_kin.ik.analytic import solve_ik_tracking
+from nao_kin.ik.geometry import arm_geometry
 
 NAME = "ik"
 GOAL_RATE = 100_000
@@ -25,6 +27,9 @@ GOAL_POINTING_RATE = 100_000
 #: A pointing answer is on the ray below this angle (deg): the limits' clamp moves the
 #: hand by < 4e-11 m at >= 0.147 m from the shoulder, ~1.6e-8 deg.
 ON_RAY_DEG = 1e-6
+#: The same posture as the exact ray search's, up to round-off (rad): the elbow roll of the
+#: outer radius is flat to ~1e-16 m over ~5e-7 rad.
+SAME_Q_RAD = 1e-6
 #: A target counts as reached below this error (m), for both solvers.
 SUCCESS_M = 1e-3
 
@@ -142,30 +147,45 @@ def run(quick: bool = False) -> list[BenchRow]:
 
 
 def _pointing_row(nao, p_far: np.ndarray, n_loop: int) -> BenchRow:
-    """The out-of-reach IK, batched, against a ``solve_ik`` call per target."""
+    """The out-of-reach IK (the outer sphere in closed form first) against the exact ray search.
+
+    Both batched, on the same targets; the postures compared (``max_dq_rad``).
+    ``n_loop`` targets are also solved one ``solve_ik`` call each.
+    """
+    geometry = arm_geometry(nao)
     solve_ik(nao, p_far[:2])
-    t_batch = best_time_s(lambda: solve_ik(nao, p_far), repeat=1)
+    analytic_solve_ik(nao, p_far[:2], exact_ray=True)
+    t_batch = best_time_s(lambda: solve_ik(nao, p_far), repeat=3)
+    t_exact = best_time_s(lambda: analytic_solve_ik(nao, p_far, exact_ray=True), repeat=1)
     t_loop = best_time_s(lambda: [solve_ik(nao, x) for x in p_far[:n_loop]], repeat=1)
-    res = solve_ik(nao, p_far)
+    res, ref = solve_ik(nao, p_far), analytic_solve_ik(nao, p_far, exact_ray=True)
     on = res.status == "pointing"
     angle = pointing_angle_deg(nao, res.q[on], p_far[on])
+    max_dq = float(np.abs(res.q - ref.q).max()) if len(p_far) else 0.0
+    radius = np.linalg.norm(res.p_hand_torso[on] - nao.shoulder_position, axis=1)
+    outer = int((np.abs(radius - geometry.radius_range_m[1]) < 1e-12).sum())
     rate = len(p_far) / t_batch
     return BenchRow(
         name="pointing IK (out of reach)",
         unit="targets",
-        ours="closed-form searches along the ray (48 radii, 32 bisections), batched (numba)",
+        ours="the ray's point on the outer sphere in closed form, else the ray search "
+             "(numba, batched)",
         ours_per_s=rate,
-        baseline="the same, one solve_ik call per target",
-        baseline_per_s=n_loop / t_loop,
-        goal=f">= {GOAL_POINTING_RATE:.0e}/s, on the ray",
-        goal_met=bool(rate >= GOAL_POINTING_RATE and (angle < ON_RAY_DEG).all()),
+        baseline="the exact ray search alone (48 radii, 32 bisections), batched",
+        baseline_per_s=len(p_far) / t_exact,
+        goal=f">= {GOAL_POINTING_RATE:.0e}/s, on the ray, the exact search's postures",
+        goal_met=bool(rate >= GOAL_POINTING_RATE and (angle < ON_RAY_DEG).all()
+                      and np.array_equal(res.status, ref.status) and max_dq < SAME_Q_RAD),
         extra={
             "n_batched": len(p_far),
-            "n_loop": n_loop,
             "n_pointing": int(on.sum()),
+            "n_outer_sphere": outer,
             "on_ray_threshold_deg": ON_RAY_DEG,
             "n_off_ray": int((angle >= ON_RAY_DEG).sum()),
-            "median_angle_deg": float(np.median(angle)) if angle.size else 0.0,
+            "max_angle_deg": float(angle.max()) if angle.size else 0.0,
+            "max_dq_rad_vs_exact": max_dq,
+            "same_status_as_exact": bool(np.array_equal(res.status, ref.status)),
+            "per_call_loop_per_s": n_loop / t_loop,
         },
     )
 

@@ -58,7 +58,8 @@ _FOUND_STATUS = np.array([2, 0, 1])
 
 
 def solve_ik(
-    nao: Body, p_torso: object, q_preferred: object | None = None, frame: str = HAND_FRAME
+    nao: Body, p_torso: object, q_preferred: object | None = None, frame: str = HAND_FRAME,
+    *, exact_ray: bool = False,
 ) -> IKResult:
     """Arm postures that put the hand point on the targets, or point at them.
 
@@ -84,6 +85,12 @@ def solve_ik(
         fixed to the hand, e.g. the marker ``"LMarker"`` (the point the
         babbling observes). The closed form holds for any point fixed in the
         forearm, the wrist yaw at 0.
+    exact_ray : bool
+        Pointing answers by the search along the ray alone (48 radii, then
+        bisections, each an exact search: ~2,000 targets/s), the reference
+        of the default, which first tries the ray's point on the outer
+        sphere in closed form (:mod:`nao_kin.ik.outer`) and agrees with it
+        to round-off.
 
     Returns
     -------
@@ -104,8 +111,9 @@ def solve_ik(
     geometry = arm_geometry(nao, frame)
     n = flat_p.shape[0]
     q, found = np.empty((n, 4)), np.empty(n, dtype=np.int8)
-    solve_batch(*_kernel_args(geometry), flat_p, flat_pref, N_RADII, N_BISECT, False, 0, q,
-                found, np.empty(n))
+    closed_form = not exact_ray
+    solve_batch(*_kernel_args(geometry), flat_p, flat_pref, N_RADII, N_BISECT, closed_form, False,
+                0, q, found, np.empty(n))
     far = np.flatnonzero(found == _FOUND_NONE)
     if far.size:
         q[far] = nearest_postures(geometry, nao.chain(frame), flat_p[far], flat_pref[far])
@@ -113,7 +121,8 @@ def solve_ik(
 
 
 def solve_ik_tracking(
-    nao: Body, p_torso: object, q_start: object | None = None, frame: str = HAND_FRAME
+    nao: Body, p_torso: object, q_start: object | None = None, frame: str = HAND_FRAME,
+    *, exact_ray: bool = False,
 ) -> IKResult:
     """:func:`solve_ik` along a sequence of targets, each preferring the previous answer.
 
@@ -129,7 +138,7 @@ def solve_ik_tracking(
         The targets, in order.
     q_start : array-like, shape (4,), rad, optional
         The posture preferred for the first target; default :data:`REST_POSTURE`.
-    frame : str
+    frame, exact_ray
         As in :func:`solve_ik`.
 
     Returns
@@ -153,8 +162,10 @@ def solve_ik_tracking(
     n = flat_p.shape[0]
     q, found, radius = np.empty((n, 4)), np.empty(n, dtype=np.int8), np.empty(n)
     args, chain, row = _kernel_args(geometry), nao.chain(frame), 0
+    closed_form = not exact_ray
     while row < n:
-        row = solve_batch(*args, flat_p, q_pref, N_RADII, N_BISECT, True, row, q, found, radius)
+        row = solve_batch(*args, flat_p, q_pref, N_RADII, N_BISECT, closed_form, True, row, q,
+                          found, radius)
         if row < n:  # nothing on the ray: the nearest point, then on from the next target
             q[row] = nearest_postures(geometry, chain, flat_p[row:row + 1], q_pref[row:row + 1])[0]
             if row + 1 < n:
@@ -201,7 +212,7 @@ def reachable(nao: Body, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray
     flat_p, flat_pref, lead = _check_targets(nao, p_torso, None)
     n = flat_p.shape[0]
     found = np.empty(n, dtype=np.int8)
-    solve_batch(*_kernel_args(arm_geometry(nao, frame)), flat_p, flat_pref, 0, 0, False, 0,
+    solve_batch(*_kernel_args(arm_geometry(nao, frame)), flat_p, flat_pref, 0, 0, False, False, 0,
                 np.empty((n, 4)), found, np.empty(n))
     return (found == _FOUND_REACHED).reshape(lead)
 

@@ -40,11 +40,14 @@ R_1, R_2, R_3 = range(3)
 #: Offsets in :attr:`ArmGeometry.kernel_array`: the vectors (3 each, in the order of the
 #: ``V_*`` rows), the rotations (9 each, row-major), the limits (4 each), the lengths
 #: ``a``, ``b``, the radius range, the two subproblems (8 each), the numbers of shoulder and
-#: elbow root branches and the branches (2 slots each); ``NG`` entries in all.
+#: elbow root branches and the branches (2 slots each), the stretched arm (the hand vector
+#: ``G_PU``, its subproblem ``G_SUB_U``, elbow yaw and roll ``G_QX``: see
+#: :attr:`ArmGeometry.stretched`); ``NG`` entries in all.
 G_S, G_W1, G_W2P, G_W2, G_P2, G_W3, G_W4P, G_P4 = range(0, 24, 3)
 G_R1, G_R2, G_R3 = range(24, 51, 9)
 G_LO, G_HI, G_A, G_B, G_RMIN, G_RMAX = 51, 55, 59, 60, 61, 62
-G_SUB_S, G_SUB_E, G_NS, G_NE, G_SIGNS_S, G_SIGNS_E, NG = 63, 71, 79, 80, 81, 83, 85
+G_SUB_S, G_SUB_E, G_NS, G_NE, G_SIGNS_S, G_SIGNS_E = 63, 71, 79, 80, 81, 83
+G_PU, G_SUB_U, G_QX, NG = 85, 88, 96, 98
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,6 +80,12 @@ class ArmGeometry:
         Constants of the shoulder and elbow two-axis subproblems
         (:func:`nao_kin.ik.swivel.two_axes`): ``w1.w2``, ``1 / ((w1.w2)^2 - 1)``,
         ``w1 x w2``, ``1 / |w1 x w2|^2``, ``|p|^2``, ``w2.p``.
+    stretched : ndarray, shape (13,)
+        The arm at its outer radius (elbow yaw and roll of
+        ``q_radius_extremes[1]``), shoulder pitch and roll at 0: the hand
+        vector ``u`` in the joint-1 frame (m, ``|u|`` the outer radius), the
+        constants of the subproblem ``Rot(w1, q1) Rot(R2 w2, q2) u = v``
+        (as :attr:`subproblems`), the elbow yaw and roll (rad).
     seed_q : ndarray, shape (N_SEED_POSTURES, 4)
         Random in-limit postures (seed 0) with their hand points ``seed_p_torso``
         (m), the starts of the nearest-point search.
@@ -93,6 +102,7 @@ class ArmGeometry:
     radius_range_m: np.ndarray
     q_radius_extremes: np.ndarray
     subproblems: np.ndarray
+    stretched: np.ndarray
     seed_q: np.ndarray
     seed_p_torso: np.ndarray
 
@@ -135,6 +145,8 @@ class ArmGeometry:
         r_range, q_ext = _radius_extremes(chain, lower, upper)
         rng = np.random.default_rng(0)
         seed_q = rng.uniform(lower, upper, (N_SEED_POSTURES, 4))
+        q_out = q_ext[1] * np.array([0.0, 0.0, 1.0, 1.0])
+        u = R[0].T @ (chain.positions(q_out) - t[0])
         return cls(
             vectors=_frozen(vectors),
             rotations=_frozen(np.array(R[:3])),
@@ -147,6 +159,7 @@ class ArmGeometry:
             radius_range_m=_frozen(r_range),
             q_radius_extremes=_frozen(q_ext),
             subproblems=_frozen([_subproblem(w[0], w2p, p2), _subproblem(w[2], w4p, p4)]),
+            stretched=_frozen([*u, *_subproblem(w[0], w2p, u), *q_out[2:]]),
             seed_q=_frozen(seed_q),
             seed_p_torso=_frozen(chain.positions(seed_q)),
         )
@@ -160,7 +173,7 @@ class ArmGeometry:
         :attr:`vectors` row by row, the :attr:`rotations` row-major, the
         limits, ``a = |E - S|`` and ``b = |p_hand - E|``, the
         :attr:`radius_range_m`, the :attr:`subproblems`, then the numbers of
-        root branches and the branches (padded with 0). One array of one type:
+        root branches and the branches (padded with 0), :attr:`stretched`. One array of one type:
         the kernels compile once, and a kernel takes it as values
         (:func:`nao_kin.ik.jit.values`) where its loops must vectorize.
         """
@@ -174,6 +187,7 @@ class ArmGeometry:
         g[G_NS], g[G_NE] = len(self.shoulder_signs), len(self.elbow_signs)
         g[G_SIGNS_S:G_SIGNS_S + len(self.shoulder_signs)] = self.shoulder_signs
         g[G_SIGNS_E:G_SIGNS_E + len(self.elbow_signs)] = self.elbow_signs
+        g[G_PU:NG] = self.stretched
         return _frozen(g)
 
 

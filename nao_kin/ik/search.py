@@ -51,6 +51,7 @@ from nao_kin.ik.geometry import (
     NG,
 )
 from nao_kin.ik.jit import entry, inline, inline_ir, values
+from nao_kin.ik.outer import outer_sphere
 from nao_kin.ik.refine import (
     EXACT_TOL_RAD,
     FEASIBLE_TOL_RAD,
@@ -284,8 +285,9 @@ def workspace(g: np.ndarray, grid: np.ndarray, grid_fine: np.ndarray) -> tuple:
 
 
 @entry
-def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect, track,
-                start, q_out, found_out, radius_out):  # pragma: no cover - jitted
+def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect,
+                closed_form, track, start, q_out, found_out,
+                radius_out):  # pragma: no cover - jitted
     """The search for every row of ``p`` (n, 3) and ``q_pref`` (n, 4), then along its ray.
 
     Parameters
@@ -309,6 +311,11 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
         workspace radius down to the inner one; the first reachable one and
         its outer neighbour bracket the largest reachable radius, refined by
         ``n_bisect`` bisections.
+    closed_form : bool
+        Pointing: first the ray's point on the outer sphere in closed form
+        (:func:`nao_kin.ik.outer.outer_sphere`), the radii searched only where
+        it is out of the limits. False: the exact search alone (the
+        reference).
     track : bool
         Tracking: each row prefers the previous row's answer, and the batch
         stops at the first row where nothing is found (its nearest point is
@@ -351,6 +358,10 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
         for attempt in range(2 if n_radii > 0 else 1):
             ray = attempt == 1
             if found_out[i] > 0 or (ray and r == 0.0):
+                break
+            if ray and closed_form and outer_sphere(g, (d[0] / r, d[1] / r, d[2] / r),
+                                                    q_pref[i], q_out[i]):
+                found_out[i], radius_out[i] = 2, r_out
                 break
             x = x0
             scanning, j, bisections = True, 0, n_bisect

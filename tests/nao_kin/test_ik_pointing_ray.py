@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from nao_kin import pointing_angle_deg, solve_ik
-from nao_kin.ik import NEAREST, POINTING, reachable
+from nao_kin.ik import NEAREST, POINTING, analytic, reachable
 from nao_kin.ik.geometry import arm_geometry
 
 #: On the ray: the angle at the shoulder between the hand and the target (deg).
@@ -56,3 +56,17 @@ def test_nearest_only_where_no_point_of_the_ray_is_reached(nao, solved):
     radii = np.linspace(r_out, r_in, 97)  # not the search's own 48 radii
     on_ray = s + radii[None, :, None] * d[:, None, :]
     assert not reachable(nao, on_ray).any()
+
+
+def test_outer_sphere_closed_form_agrees_with_the_exact_ray_search(nao):
+    """The default (closed form on the outer sphere first) gives the exact search's answers."""
+    p = far_targets(nao, 2, n_any=0)
+    fast, exact = solve_ik(nao, p), analytic.solve_ik(nao, p, exact_ray=True)
+    assert np.array_equal(fast.status, exact.status)
+    pointing = fast.status == POINTING
+    radius = np.linalg.norm(fast.p_hand_torso - nao.shoulder_position, axis=1)
+    outer = pointing & (np.abs(radius - arm_geometry(nao).radius_range_m[1]) < 1e-12)
+    assert outer.sum() > 0.6 * len(p)  # most answers come from the closed form
+    np.testing.assert_allclose(fast.q, exact.q, rtol=0, atol=1e-6)
+    angle = pointing_angle_deg(nao, fast.q[pointing], p[pointing])
+    assert angle.max() < ON_RAY_DEG
