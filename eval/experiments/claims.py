@@ -2,7 +2,8 @@
 
 The rules are data (:data:`RULES`) and one function (:func:`judge`):
 
-- **test**: a two-sided paired t-test over seeds (``scipy.stats.ttest_rel``)
+- **test**: a two-sided paired t-test over seeds (:func:`~eval.experiments.stats.paired_t`,
+  as ``scipy.stats.ttest_rel``)
   on the per-seed means: for each seed, the mean error of the case the
   paper says is worse and of the case it says is better;
 - **effect**: the mean over seeds of (worse - better), in the measure's
@@ -28,7 +29,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from eval.errors import EvalInputError
-from eval.experiments.stats import SeedMean
+from eval.experiments.stats import SeedMean, paired_t
 
 REPRODUCED, REFUTED, NOT_SIGNIFICANT, NOT_TESTABLE = (
     "reproduced", "refuted", "not significant", "not testable")
@@ -104,10 +105,7 @@ def judge(worse, better, rules: Rules = RULES) -> Verdict:
     if float(np.ptp(d)) <= 1e-9 * max(float(np.abs(d).max()), np.finfo(float).tiny):
         t, p = None, (1.0 if diff.mean == 0.0 else 0.0)
     else:
-        from scipy import stats
-
-        res = stats.ttest_rel(a, b)
-        t, p = float(res.statistic), float(res.pvalue)
+        t, p = paired_t(a, b)
     if p < rules.alpha and diff.mean != 0.0:
         verdict = REPRODUCED if diff.mean > 0 else REFUTED
     else:

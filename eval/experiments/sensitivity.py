@@ -32,6 +32,7 @@ from eval.errors import EvalInputError
 from eval.experiments.metrics import model_errors
 from eval.experiments.presets import DEFAULT, Preset
 from eval.experiments.robots import NAO
+from eval.experiments.stats import t_quantile
 from eval.experiments.training import child_seeds, comma_list, train_pair
 from eval.io import write_json, write_text
 from eval.progress import Progress
@@ -243,14 +244,12 @@ def mean_ci(values: list[float], level: float = 0.95) -> tuple[float, float, flo
 
     Returns ``(mean, low, high)``; the interval is NaN with fewer than two values.
     """
-    from scipy import stats
-
     n = len(values)
     mean = math.fsum(values) / n
     if n < 2:
         return mean, math.nan, math.nan
     sd = math.sqrt(math.fsum((v - mean) ** 2 for v in values) / (n - 1))
-    half = float(stats.t.ppf(0.5 + level / 2, n - 1)) * sd / math.sqrt(n)
+    half = t_quantile(0.5 + level / 2, n - 1) * sd / math.sqrt(n)
     return mean, mean - half, mean + half
 
 

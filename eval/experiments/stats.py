@@ -16,6 +16,43 @@ import numpy as np
 from eval.errors import EvalInputError
 
 
+def t_quantile(q: float, df: int) -> float:
+    """Student's t quantile: ``scipy.stats.t.ppf(q, df)``, bit for bit.
+
+    Computed by :func:`scipy.special.stdtrit` (what ``scipy.stats.t`` calls):
+    importing ``scipy.stats`` takes most of a second, ``scipy.special`` a
+    fraction of it (a test checks the equality).
+    """
+    from scipy import special
+
+    return float(special.stdtrit(df, q))
+
+
+def paired_t(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """Two-sided paired t-test of ``a`` against ``b``: ``(t, p)``, as ``scipy.stats.ttest_rel``.
+
+    The same arithmetic as scipy's (``mean(d) / sqrt(var(d, ddof=1) / n)``
+    with ``d = a - b``, ``p = 2 * stdtr(n - 1, -|t|)``) without importing
+    ``scipy.stats`` (see :func:`t_quantile`); a test checks that both give the
+    same bits.
+
+    Parameters
+    ----------
+    a, b : ndarray, shape (n,)
+        Paired samples, ``n >= 2``.
+    """
+    from scipy import special
+
+    d = np.asarray(a, dtype=np.float64).ravel() - np.asarray(b, dtype=np.float64).ravel()
+    n = d.size
+    mean = np.mean(d)
+    var = np.mean((d - mean) ** 2) * (float(n) / (float(n) - 1.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = mean / np.sqrt(var / n)
+    p = 2 * special.stdtr(float(n - 1), -np.abs(t))
+    return float(t), float(p)
+
+
 @dataclass(frozen=True)
 class Summary:
     """Mean, standard deviation (ddof = 1) and count of a sample.
@@ -88,15 +125,13 @@ class SeedMean:
         EvalInputError
             If there is no value or the mean is not finite.
         """
-        from scipy import stats
-
         s = Summary.of(values)
         if s.n == 0 or not math.isfinite(s.mean):
             raise EvalInputError("a mean over seeds needs at least one finite value per seed, "
                                  f"got {values!r}")
         if s.n < 2:
             return cls(s.mean, None, 1, None, None, level)
-        half = float(stats.t.ppf(0.5 + level / 2, s.n - 1)) * s.sd / math.sqrt(s.n)
+        half = t_quantile(0.5 + level / 2, s.n - 1) * s.sd / math.sqrt(s.n)
         return cls(s.mean, s.sd, s.n, s.mean - half, s.mean + half, level)
 
     @property
@@ -118,7 +153,7 @@ class SeedMean:
 
 @dataclass(frozen=True)
 class PairedTTest:
-    """A paired-samples t-test (``scipy.stats.ttest_rel``): t, degrees of freedom, p."""
+    """A paired-samples t-test (:func:`paired_t`, as ``scipy.stats.ttest_rel``): t, df, p."""
 
     t: float
     df: int
@@ -128,12 +163,10 @@ class PairedTTest:
     @classmethod
     def of(cls, a: np.ndarray, b: np.ndarray) -> PairedTTest:
         """Test whether paired samples ``a`` and ``b`` (same shape) differ in mean."""
-        from scipy import stats
-
         a = np.asarray(a, dtype=np.float64).ravel()
         b = np.asarray(b, dtype=np.float64).ravel()
-        res = stats.ttest_rel(a, b)
-        return cls(float(res.statistic), int(a.size - 1), float(res.pvalue), float(np.mean(a - b)))
+        t, p = paired_t(a, b)
+        return cls(t, int(a.size - 1), p, float(np.mean(a - b)))
 
     def to_dict(self) -> dict:
         """Plain dict (for JSON)."""

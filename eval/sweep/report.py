@@ -21,6 +21,7 @@ import numpy as np
 import pyarrow as pa
 
 from eval.experiments.metrics import METRICS
+from eval.experiments.stats import t_quantile
 from eval.io import ResultFolder, write_text
 from eval.sweep.grid import Cell
 from som import MapSize
@@ -68,14 +69,12 @@ class CurvePoint:
 
 def mean_ci95(values: np.ndarray) -> tuple[float, float, float]:
     """Mean, SD (ddof 1) and the t-distribution 95% CI half-width of a sample."""
-    from scipy import stats
-
     v = np.asarray(values, dtype=np.float64)
     n = v.size
     if n < 2:
         return (float(v.mean()) if n else math.nan), math.nan, math.nan
     sd = float(v.std(ddof=1))
-    return float(v.mean()), sd, float(stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n))
+    return float(v.mean()), sd, t_quantile(0.975, n - 1) * sd / math.sqrt(n)
 
 
 def _map_area(label: str) -> tuple[int, str]:
