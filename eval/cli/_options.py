@@ -145,6 +145,29 @@ def add_force_option(parser: argparse.ArgumentParser, what: str) -> None:
                         "(docs/limits.md; never past the machine's memory)")
 
 
+def add_result_folder_options(parser: argparse.ArgumentParser, default: str,
+                              also: str = "") -> None:
+    """Add ``--out DIR`` (a result folder, written all or nothing) and its ``--force``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+    default : str
+        The folder when ``--out`` is not given.
+    also : str
+        What else ``--force`` replaces, for the help text (e.g. ``"a --fit-file
+        that is not a fit"``).
+    """
+    parser.add_argument("--out", default=default,
+                        help=f"output folder (default: {default}/), written all or nothing with "
+                        "a MANIFEST.json; a non-empty folder that is not an earlier run's is "
+                        "refused")
+    extra = f" (and {also})" if also else ""
+    parser.add_argument("--force", action="store_true",
+                        help=f"replace a non-empty --out folder that holds no MANIFEST.json"
+                        f"{extra}, and run past the soft memory bound (docs/limits.md)")
+
+
 def comma_choices(choices: Sequence[str], what: str) -> Callable[[str], list[str]]:
     """An argparse ``type`` for ``NAME[,NAME...]`` whose names must be among ``choices``.
 
@@ -191,6 +214,7 @@ __all__ = [
     "DeprecatedAlias",
     "add_dataset_option",
     "add_force_option",
+    "add_result_folder_options",
     "add_map_option",
     "add_robot_option",
     "comma_choices",

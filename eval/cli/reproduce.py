@@ -7,7 +7,13 @@ import argparse
 import eval.experiments.paper as paper
 from babbling.defaults import PERSON_DURATION_S
 from eval.cli import _types
-from eval.cli._options import DeprecatedAlias, add_map_option, add_robot_option, default_help
+from eval.cli._options import (
+    DeprecatedAlias,
+    add_map_option,
+    add_result_folder_options,
+    add_robot_option,
+    default_help,
+)
 from eval.experiments.defaults import DEFAULT_PRESET, PRESETS
 from eval.experiments.seeds import DEFAULT_SEEDS, seeds_text
 from som.defaults import PAPER_ITERATIONS
@@ -30,12 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "baseline, the person's distances scale with its arm, and there are no paper "
         "figures to compare with.",
     )
-    p.add_argument("--out", default="report",
-                   help="output folder (default: report/), written all or nothing with a "
-                   "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
-    p.add_argument("--force", action="store_true",
-                   help="replace a non-empty --out folder that holds no MANIFEST.json, and run "
-                   "past the soft memory bound (docs/limits.md)")
+    add_result_folder_options(p, "report")
     p.add_argument("--seeds", default=seeds_text(DEFAULT_SEEDS), metavar="SEEDS",
                    type=_types.seeds,
                    help=default_help("the seeds: a range 0-9, a list 0,3,5 or one seed 7",

@@ -7,6 +7,7 @@ import os
 import shlex
 
 from eval.cli import _types
+from eval.cli._options import add_result_folder_options
 from eval.experiments.defaults import (
     DEFAULT_PRESET,
     FIT_SEEDS,
@@ -36,13 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         f"{', '.join(FIT_SETTINGS)} on seeds {_span(FIT_SEEDS)}, judged on seeds "
         f"{_span(JUDGE_SEEDS)}, written where the preset reads it.",
     )
-    p.add_argument("--out", default="sensitivity",
-                   help="output folder (default sensitivity/), written all or nothing with a "
-                   "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
-    p.add_argument("--force", action="store_true",
-                   help="replace a non-empty --out folder that holds no MANIFEST.json (and a "
-                   "--fit-file that is not a fit), and run past the soft memory bound "
-                   "(docs/limits.md)")
+    add_result_folder_options(p, "sensitivity", also="a --fit-file that is not a fit")
     p.add_argument("--seeds", default="0-4", type=_types.seeds,
                    help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
     every = (*TABLE1_AXES, *POINTING_AXES)

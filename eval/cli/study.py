@@ -6,7 +6,12 @@ import argparse
 
 import eval.experiments.paper as paper
 from eval.cli import _types
-from eval.cli._options import add_map_option, add_robot_option, default_help
+from eval.cli._options import (
+    add_map_option,
+    add_result_folder_options,
+    add_robot_option,
+    default_help,
+)
 from eval.experiments.defaults import GROWTH_FROM, STUDY_SEED
 from som.defaults import PAPER_ITERATIONS
 
@@ -23,12 +28,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "readouts against that body's own IK. Writes tables, figures, results.json and "
         "README.md.",
     )
-    p.add_argument("--out", default="study",
-                   help="output folder (default: study/), written all or nothing with a "
-                   "MANIFEST.json; a non-empty folder that is not an earlier run's is refused")
-    p.add_argument("--force", action="store_true",
-                   help="replace a non-empty --out folder that holds no MANIFEST.json, and run "
-                   "past the soft memory bound (docs/limits.md)")
+    add_result_folder_options(p, "study")
     p.add_argument("--seed", type=_types.seed, default=STUDY_SEED,
                    help=default_help(f"the one seed, 0..{_types.MAX_SEED}", STUDY_SEED))
     add_robot_option(p)
