@@ -220,7 +220,7 @@ def reachable(nao: Body, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray
 def _kernel_args(geometry):
     """The kernels' leading arguments: geometry, the two grids and fresh scratch arrays."""
     g = geometry.kernel_array
-    return (g, *_GRIDS, *workspace(g, *_GRIDS))
+    return (g, *_GRIDS, geometry.elbow_table, *workspace(g, *_GRIDS))
 
 
 def _check_targets(nao, p_torso, q_preferred):

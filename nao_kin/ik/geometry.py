@@ -32,6 +32,8 @@ _COINCIDE_TOL_M = 1e-12
 _PARALLEL_COS = 1.0 - 1e-9
 #: How many in-limit postures seed the nearest-point search (fixed seed: deterministic).
 N_SEED_POSTURES = 32768
+#: Elbow yaw and roll samples of :attr:`ArmGeometry.elbow_table` (over each joint's range).
+N_ELBOW_YAW, N_ELBOW_ROLL = 64, 32
 
 #: Rows of :attr:`ArmGeometry.vectors`.
 V_SHOULDER, V_W1, V_W2P, V_W2, V_P2, V_W3, V_W4P, V_P4 = range(8)
@@ -89,6 +91,11 @@ class ArmGeometry:
     seed_q : ndarray, shape (N_SEED_POSTURES, 4)
         Random in-limit postures (seed 0) with their hand points ``seed_p_torso``
         (m), the starts of the nearest-point search.
+    elbow_table : ndarray, shape (N_ELBOW_YAW * N_ELBOW_ROLL, 6)
+        A grid of elbow postures over the elbow's limits, rows sorted by
+        radius, largest first: elbow yaw and roll (rad), the hand vector
+        ``u`` in the joint-1 frame with the shoulder at 0 (m) and ``|u|``
+        (m); the starts of :func:`nao_kin.ik.farthest.farthest_on_ray`.
     """
 
     vectors: np.ndarray
@@ -105,6 +112,7 @@ class ArmGeometry:
     stretched: np.ndarray
     seed_q: np.ndarray
     seed_p_torso: np.ndarray
+    elbow_table: np.ndarray
 
     @classmethod
     def from_model(cls, nao: Body, frame: str = HAND_FRAME) -> ArmGeometry:
@@ -162,6 +170,7 @@ class ArmGeometry:
             stretched=_frozen([*u, *_subproblem(w[0], w2p, u), *q_out[2:]]),
             seed_q=_frozen(seed_q),
             seed_p_torso=_frozen(chain.positions(seed_q)),
+            elbow_table=_frozen(_elbow_table(chain, lower, upper, R[0])),
         )
 
 
@@ -236,6 +245,18 @@ def _feasible_signs(
     signs = tuple(s for s, ok in ((1.0, max(values) > -1e-12), (-1.0, min(values) < 1e-12))
                   if ok)
     return signs
+
+
+def _elbow_table(chain, lower: np.ndarray, upper: np.ndarray, R1: np.ndarray) -> np.ndarray:
+    """:attr:`ArmGeometry.elbow_table`: the elbow grid, hand vectors and radii, farthest first."""
+    q3, q4 = np.meshgrid(np.linspace(lower[2], upper[2], N_ELBOW_YAW),
+                         np.linspace(lower[3], upper[3], N_ELBOW_ROLL), indexing="ij")
+    q = np.zeros((q3.size, 4))
+    q[:, 2], q[:, 3] = q3.ravel(), q4.ravel()
+    u = (chain.positions(q) - chain.fixed_t[0]) @ R1  # R1^T (p - S), row by row
+    r = np.linalg.norm(u, axis=1)
+    table = np.column_stack([q[:, 2:], u, r])
+    return np.ascontiguousarray(table[np.argsort(-r, kind="stable")])
 
 
 def _radius_extremes(chain, lower: np.ndarray, upper: np.ndarray):

@@ -38,6 +38,7 @@ import math
 
 import numpy as np
 
+from nao_kin.ik.farthest import farthest_on_ray
 from nao_kin.ik.geometry import (
     G_HI,
     G_LO,
@@ -285,7 +286,7 @@ def workspace(g: np.ndarray, grid: np.ndarray, grid_fine: np.ndarray) -> tuple:
 
 
 @entry
-def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect,
+def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect,
                 closed_form, track, start, q_out, found_out,
                 radius_out):  # pragma: no cover - jitted
     """The search for every row of ``p`` (n, 3) and ``q_pref`` (n, 4), then along its ray.
@@ -297,6 +298,8 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
     grid, grid_fine : ndarray, shape (2, K) and (2, K_fine)
         Cosines and sines of the swivel angles of the grid, and of the finer
         one searched when no grid posture is in limits.
+    elbow : ndarray, shape (n_elbow, 6)
+        :attr:`~nao_kin.ik.geometry.ArmGeometry.elbow_table` (pointing with ``closed_form``).
     tab, tab_fine, t, w : ndarray
         Scratch (:func:`workspace`): the grid tables (see :func:`_fill_grid`),
         the target and the work arrays.
@@ -313,9 +316,10 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
         ``n_bisect`` bisections.
     closed_form : bool
         Pointing: first the ray's point on the outer sphere in closed form
-        (:func:`nao_kin.ik.outer.outer_sphere`), the radii searched only where
-        it is out of the limits. False: the exact search alone (the
-        reference).
+        (:func:`nao_kin.ik.outer.outer_sphere`), where it is out of the limits
+        the farthest point by the elbow's search
+        (:func:`nao_kin.ik.farthest.farthest_on_ray`), the radii searched only
+        where that finds none. False: the exact search alone (the reference).
     track : bool
         Tracking: each row prefers the previous row's answer, and the batch
         stops at the first row where nothing is found (its nearest point is
@@ -359,10 +363,15 @@ def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_b
             ray = attempt == 1
             if found_out[i] > 0 or (ray and r == 0.0):
                 break
-            if ray and closed_form and outer_sphere(g, (d[0] / r, d[1] / r, d[2] / r),
-                                                    q_pref[i], q_out[i]):
-                found_out[i], radius_out[i] = 2, r_out
-                break
+            if ray and closed_form:
+                unit = (d[0] / r, d[1] / r, d[2] / r)
+                if outer_sphere(g, unit, q_pref[i], q_out[i]):
+                    found_out[i], radius_out[i] = 2, r_out
+                    break
+                r_far = farthest_on_ray(g, elbow, unit, q_pref[i], q_out[i])
+                if r_far > 0.0:
+                    found_out[i], radius_out[i] = 2, r_far
+                    break
             x = x0
             scanning, j, bisections = True, 0, n_bisect
             s = s_in = s_out = r_out

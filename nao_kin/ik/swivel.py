@@ -164,6 +164,21 @@ def angle_about(w, u, v):  # pragma: no cover - jitted
 
 
 @inline
+def two_axes_plane(w1, q, k):  # pragma: no cover - jitted
+    """The two planes' line of :func:`two_axes`: ``alpha``, ``beta`` and ``gamma^2`` (signed).
+
+    ``gamma^2 >= 0`` exactly when the subproblem has a root; its two roots
+    (``sign`` +1, -1) meet where it is 0.
+    """
+    c12, inv_den, inv_nn, pp, w2p = k[0], k[1], k[5], k[6], k[7]
+    w1q = dot(w1, q)
+    alpha = (c12 * w2p - w1q) * inv_den
+    beta = (c12 * w1q - w2p) * inv_den
+    g2 = (pp - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12) * inv_nn
+    return alpha, beta, g2
+
+
+@inline
 def two_axes(w1, w2, p, q, sign, k):  # pragma: no cover - jitted
     """Angles with ``Rot(w1, t1) Rot(w2, t2) p = q`` (Paden-Kahan subproblem 2).
 
@@ -180,11 +195,8 @@ def two_axes(w1, w2, p, q, sign, k):  # pragma: no cover - jitted
     t1, c1, s1, t2, c2, s2 : float
         The angles with their cosines and sines.
     """
-    c12, inv_den, n, inv_nn, pp, w2p = k[0], k[1], (k[2], k[3], k[4]), k[5], k[6], k[7]
-    w1q = dot(w1, q)
-    alpha = (c12 * w2p - w1q) * inv_den
-    beta = (c12 * w1q - w2p) * inv_den
-    g2 = (pp - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12) * inv_nn
+    n, pp = (k[2], k[3], k[4]), k[6]
+    alpha, beta, g2 = two_axes_plane(w1, q, k)
     gap = -g2 * np.float64(g2 < -_GAP_TOL * pp)
     g2 = max(g2, 0.0)
     z = axpy(sign * math.sqrt(g2), n, axpy(alpha, w1, (beta * w2[0], beta * w2[1], beta * w2[2])))
