@@ -27,9 +27,11 @@ GOAL_POINTING_RATE = 100_000
 #: A pointing answer is on the ray below this angle (deg): the limits' clamp moves the
 #: hand by < 4e-11 m at >= 0.147 m from the shoulder, ~1.6e-8 deg.
 ON_RAY_DEG = 1e-6
-#: The same posture as the exact ray search's, up to round-off (rad): the elbow roll of the
-#: outer radius is flat to ~1e-16 m over ~5e-7 rad.
-SAME_Q_RAD = 1e-6
+#: Radii equal to this (m): the exact ray search bisects to ~1e-12 m.
+SAME_RADIUS_M = 1e-10
+#: Where the farthest point is a flat maximum, postures this far apart (rad) reach radii
+#: equal to ~1e-13 m: the two searches may stop anywhere on such a ridge.
+RIDGE_RAD = 1e-4
 #: A target counts as reached below this error (m), for both solvers.
 SUCCESS_M = 1e-3
 
@@ -147,35 +149,47 @@ def run(quick: bool = False) -> list[BenchRow]:
 
 
 def _pointing_row(nao, p_far: np.ndarray, n_loop: int) -> BenchRow:
-    """The out-of-reach IK (the outer sphere in closed form first) against the exact ray search.
+    """The out-of-reach IK (closed form, then the elbow's search) against the exact ray search.
 
-    Both batched, on the same targets; the postures compared (``max_dq_rad``).
-    ``n_loop`` targets are also solved one ``solve_ik`` call each.
+    Both batched, on the same targets; ``n_loop`` targets also one
+    ``solve_ik`` call each. Judged: every answer on the ray, never nearer
+    the shoulder than the exact search's (to :data:`SAME_RADIUS_M`), and where
+    both reach the same radius, no farther from the preferred posture (to
+    :data:`RIDGE_RAD`).
     """
     geometry = arm_geometry(nao)
     solve_ik(nao, p_far[:2])
     analytic_solve_ik(nao, p_far[:2], exact_ray=True)
-    t_batch = best_time_s(lambda: solve_ik(nao, p_far), repeat=3)
+    t_batch = best_time_s(lambda: solve_ik(nao, p_far), repeat=5)
     t_exact = best_time_s(lambda: analytic_solve_ik(nao, p_far, exact_ray=True), repeat=1)
     t_loop = best_time_s(lambda: [solve_ik(nao, x) for x in p_far[:n_loop]], repeat=1)
     res, ref = solve_ik(nao, p_far), analytic_solve_ik(nao, p_far, exact_ray=True)
     on = res.status == "pointing"
     angle = pointing_angle_deg(nao, res.q[on], p_far[on])
-    max_dq = float(np.abs(res.q - ref.q).max()) if len(p_far) else 0.0
-    radius = np.linalg.norm(res.p_hand_torso[on] - nao.shoulder_position, axis=1)
+    s = nao.shoulder_position
+    radius = np.linalg.norm(res.p_hand_torso - s, axis=1)
+    radius_exact = np.linalg.norm(ref.p_hand_torso - s, axis=1)
+    both = on & (ref.status == "pointing")
+    dr = radius - radius_exact
+    same = both & (np.abs(dr) <= SAME_RADIUS_M)
+    q_pref = nao.rest_posture_rad
+    to_pref = np.linalg.norm(res.q - q_pref, axis=1) - np.linalg.norm(ref.q - q_pref, axis=1)
     outer = int((np.abs(radius - geometry.radius_range_m[1]) < 1e-12).sum())
     rate = len(p_far) / t_batch
+    never_nearer = bool((dr[both] >= -SAME_RADIUS_M).all())
+    no_farther_from_pref = bool((to_pref[same] <= RIDGE_RAD).all())
+    status_ok = bool(np.all(on | (res.status == ref.status)))
     return BenchRow(
         name="pointing IK (out of reach)",
         unit="targets",
-        ours="the ray's point on the outer sphere in closed form, else the ray search "
+        ours="the outer sphere in closed form, else a two-variable SQP over the elbow "
              "(numba, batched)",
         ours_per_s=rate,
         baseline="the exact ray search alone (48 radii, 32 bisections), batched",
         baseline_per_s=len(p_far) / t_exact,
-        goal=f">= {GOAL_POINTING_RATE:.0e}/s, on the ray, the exact search's postures",
-        goal_met=bool(rate >= GOAL_POINTING_RATE and (angle < ON_RAY_DEG).all()
-                      and np.array_equal(res.status, ref.status) and max_dq < SAME_Q_RAD),
+        goal=f">= {GOAL_POINTING_RATE:.0e}/s, on the ray, never nearer than the exact search",
+        goal_met=bool(rate >= GOAL_POINTING_RATE and (angle < ON_RAY_DEG).all() and never_nearer
+                      and no_farther_from_pref and status_ok),
         extra={
             "n_batched": len(p_far),
             "n_pointing": int(on.sum()),
@@ -183,8 +197,13 @@ def _pointing_row(nao, p_far: np.ndarray, n_loop: int) -> BenchRow:
             "on_ray_threshold_deg": ON_RAY_DEG,
             "n_off_ray": int((angle >= ON_RAY_DEG).sum()),
             "max_angle_deg": float(angle.max()) if angle.size else 0.0,
-            "max_dq_rad_vs_exact": max_dq,
-            "same_status_as_exact": bool(np.array_equal(res.status, ref.status)),
+            "n_pointing_where_exact_finds_none": int((on & (ref.status != "pointing")).sum()),
+            "n_same_radius_as_exact": int(same.sum()),
+            "n_farther_than_exact": int((both & (dr > SAME_RADIUS_M)).sum()),
+            "n_nearer_than_exact": int((both & (dr < -SAME_RADIUS_M)).sum()),
+            "max_farther_m": float(dr[both].max()) if both.any() else 0.0,
+            "n_same_posture_as_exact": int((same & (np.abs(res.q - ref.q).max(axis=1)
+                                                    < RIDGE_RAD)).sum()),
             "per_call_loop_per_s": n_loop / t_loop,
         },
     )

@@ -6,7 +6,9 @@ preferred one, :mod:`nao_kin.ik.search`), and falls back, in this order, to
 
 - ``"pointing"``: the reachable point of largest radius on the
   shoulder->target ray, the arm stretched towards the target as far as the
-  limits allow (exact on the ray; the radius found by bisection to ~1e-11 m);
+  limits allow (exact on the ray): on the outer sphere in closed form
+  (:mod:`nao_kin.ik.outer`), else by the elbow's search
+  (:mod:`nao_kin.ik.farthest`), else by the exact search along the ray;
 - ``"nearest"``: when no point of the ray can be reached (or the target is
   the shoulder centre and there is no ray), the nearest reachable point, by
   bounded least squares (:mod:`nao_kin.ik.nearest`).
@@ -88,9 +90,9 @@ def solve_ik(
     exact_ray : bool
         Pointing answers by the search along the ray alone (48 radii, then
         bisections, each an exact search: ~2,000 targets/s), the reference
-        of the default, which first tries the ray's point on the outer
-        sphere in closed form (:mod:`nao_kin.ik.outer`) and agrees with it
-        to round-off.
+        of the default (the outer sphere in closed form, then the elbow's
+        search, :mod:`nao_kin.ik.farthest`: ~177,000 targets/s), which is
+        never nearer the shoulder than it (``docs/ik.md``).
 
     Returns
     -------

@@ -17,7 +17,7 @@ in-limit arcs:
    soon as it meets a cheaper posture outside the limits
    (:func:`nao_kin.ik.refine.minimize_cost`); then the local maxima of the
    margin just outside the limits that are cheaper are explored for arcs
-   shorter than the grid step (:func:`_next_maximum`,
+   shorter than the grid step (:func:`~nao_kin.ik.grid.next_maximum`,
    :func:`nao_kin.ik.refine.explore`);
 3. when no grid posture is in limits, every arc is shorter than the grid step
    (targets on the workspace's boundary, e.g. made by postures with two or
@@ -47,9 +47,16 @@ from nao_kin.ik.geometry import (
     G_RMAX,
     G_RMIN,
     G_S,
-    G_SIGNS_E,
-    G_SIGNS_S,
     NG,
+)
+from nao_kin.ik.grid import (
+    NO_ROOT_MARGIN,
+    TAB_COST,
+    TAB_MARGIN,
+    TAB_Q,
+    branch,
+    fill_grid,
+    next_maximum,
 )
 from nao_kin.ik.jit import entry, inline, inline_ir, values
 from nao_kin.ik.outer import outer_sphere
@@ -64,18 +71,12 @@ from nao_kin.ik.refine import (
     evaluate,
     explore,
     illinois,
-    keep,
     minimize_cost,
     settle_point,
 )
 from nao_kin.ik.swivel import (
     NT,
     T_QP,
-    T_SE,
-    T_SS,
-    distance2,
-    margin,
-    posture,
     preferred_swivel,
     swivel_frame,
 )
@@ -87,52 +88,6 @@ _RADIUS_MARGIN_M = 1e-6
 _EXPLORE_MARGIN_RAD, _HIDDEN_MARGIN_RAD = 0.2, 1.0
 #: How many local maxima are explored at most.
 _N_EXPLORE = 6
-#: Grid margins below this (rad, negated) mark swivel angles with no root.
-_NO_ROOT_MARGIN = 5.0
-#: Rows of a grid table ``(n_branches, 6, K)``: cost, margin, the posture's four angles.
-TAB_COST, TAB_MARGIN, TAB_Q = 0, 1, 2
-
-
-@inline
-def branch(g, t, ib):  # pragma: no cover - jitted
-    """Select root branch ``ib`` (shoulder-major) in the target array ``t``."""
-    ne = int(g[G_NE])
-    t[T_SS], t[T_SE] = g[G_SIGNS_S + ib // ne], g[G_SIGNS_E + ib % ne]
-
-
-@inline_ir
-def _fill_grid(g, t, w, grid, tab):  # pragma: no cover - jitted
-    """Postures at the swivel angles of ``grid = [cos, sin]`` (2, K), every branch, into ``tab``.
-
-    ``tab``: rows :data:`TAB_COST`, :data:`TAB_MARGIN`, :data:`TAB_Q` per
-    branch; the loop over angles is branch-free and vectorizes (the geometry
-    and the target are values). Then makes the nearest in-limit posture the
-    answer in ``w`` if it beats it, and returns its ``(k, branch)``, or ``(-1, -1)``.
-    """
-    gv, tv = values(g, NG), values(t, NT)
-    cos_tab, sin_tab = grid[0], grid[1]
-    ne = int(g[G_NE])
-    nb, K = tab.shape[0], tab.shape[2]
-    for ib in range(nb):
-        sign_s, sign_e = g[G_SIGNS_S + ib // ne], g[G_SIGNS_E + ib % ne]
-        for k in range(K):
-            q, gap = posture(gv, tv, cos_tab[k], sin_tab[k], sign_s, sign_e)
-            tab[ib, TAB_MARGIN, k] = margin(q, gv, gap)
-            tab[ib, TAB_COST, k] = distance2(q, tv)
-            tab[ib, TAB_Q, k] = q[0]
-            tab[ib, TAB_Q + 1, k] = q[1]
-            tab[ib, TAB_Q + 2, k] = q[2]
-            tab[ib, TAB_Q + 3, k] = q[3]
-    best_k, best_b = np.int64(-1), np.int64(-1)
-    for ib in range(nb):
-        for k in range(K):
-            if tab[ib, TAB_MARGIN, k] >= -EXACT_TOL_RAD and tab[ib, TAB_COST, k] < w[W_COST]:
-                keep(w, tab[ib, TAB_COST, k], (tab[ib, TAB_Q, k], tab[ib, TAB_Q + 1, k],
-                                               tab[ib, TAB_Q + 2, k], tab[ib, TAB_Q + 3, k]))
-                best_k, best_b = k, ib
-    return best_k, best_b
-
-
 @inline
 def _inside(qj, j, side, g):  # pragma: no cover - jitted
     """Signed distance of joint ``j`` at ``qj`` inside its lower (``side`` 0) or upper (1) limit."""
@@ -181,7 +136,7 @@ def _explore_crossings(g, t, w, tab):  # pragma: no cover - jitted
         branch(g, t, ib)
         for k in range(K):
             k1 = (k + 1) % K
-            if min(tab[ib, TAB_MARGIN, k], tab[ib, TAB_MARGIN, k1]) < -_NO_ROOT_MARGIN:
+            if min(tab[ib, TAB_MARGIN, k], tab[ib, TAB_MARGIN, k1]) < -NO_ROOT_MARGIN:
                 continue
             for j in range(4):
                 qa, qb = tab[ib, TAB_Q + j, k], tab[ib, TAB_Q + j, k1]
@@ -201,25 +156,6 @@ def _explore_crossings(g, t, w, tab):  # pragma: no cover - jitted
                                                  g_b, FEASIBLE_TOL_RAD):
                         return settle_point(g, t, w, k * step, step, FEASIBLE_TOL_RAD)
     return False
-
-
-@inline_ir
-def _next_maximum(tab, cost_bound, margin_bound):  # pragma: no cover - jitted
-    """The highest local maximum of the margin in ``tab`` within ``(margin_bound, 0)``.
-
-    Only samples cheaper than ``cost_bound`` count. Returns ``(k, branch)``,
-    or ``(-1, -1)``.
-    """
-    nb, K = tab.shape[0], tab.shape[2]
-    mk, mb, mv = np.int64(-1), np.int64(-1), margin_bound
-    for ib in range(nb):
-        for k in range(K):
-            m = tab[ib, TAB_MARGIN, k]
-            if (mv < m < 0.0 and m >= tab[ib, TAB_MARGIN, (k - 1) % K]
-                    and m >= tab[ib, TAB_MARGIN, (k + 1) % K]
-                    and tab[ib, TAB_COST, k] < cost_bound):
-                mk, mb, mv = k, ib, m
-    return mk, mb
 
 
 @inline_ir
@@ -243,7 +179,7 @@ def _grid_steps(g, t, w, grid, grid_fine, tab, tab_fine):  # pragma: no cover - 
     phi_p = preferred_swivel(values(g, NG), values(t, NT))
     crossings = False
     while True:
-        best_k, best_b = _fill_grid(g, t, w, grid, tab)
+        best_k, best_b = fill_grid(g, t, w, grid, tab)
         if crossings:
             return True
         best_pb, c_p, m_p = np.int64(-1), np.inf, np.nan
@@ -398,7 +334,7 @@ def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_rad
                         ok = w[W_COST] < np.inf
                         for _ in range(_N_EXPLORE):
                             bound = -(_EXPLORE_MARGIN_RAD if ok else _HIDDEN_MARGIN_RAD)
-                            mk, mb = _next_maximum(tab_x, w[W_COST], bound)
+                            mk, mb = next_maximum(tab_x, w[W_COST], bound)
                             if mk < 0:
                                 break
                             m3 = around(tab_x[mb, TAB_MARGIN], mk)
