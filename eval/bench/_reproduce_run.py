@@ -140,7 +140,7 @@ def timed_run(seeds: str, jobs: int, out: str, quick: bool) -> dict:
 
     # the module (eval.experiments exports its function under the same name)
     rep = importlib.import_module("eval.experiments.reproduce")
-    figures.pyplot()
+    figures.new_figure((1, 1))  # matplotlib.figure and its Agg canvas imported
     t_imports = time.perf_counter()
     cfg = quick_config() if quick else rep.ReproduceConfig(seeds=seeds)
     clock = StageClock()

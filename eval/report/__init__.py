@@ -1,6 +1,8 @@
 """What the experiments show: figures, the report page, Table 1 in Markdown, 3-D scenes.
 
 - :mod:`~eval.report.figures`: matplotlib figures (PNG), written atomically;
+- :mod:`~eval.report.canvas`: a figure without pyplot (:func:`new_figure`), drawn
+  once and written as a PNG (:func:`save_figure`);
 - :mod:`~eval.report.tables`: Table 1 over seeds and the claims as Markdown
   (:func:`table1_markdown`, :func:`~eval.report.tables.claims_markdown`);
 - :mod:`~eval.report.page`: the ``README.md`` of a reproduce run, every
@@ -21,10 +23,10 @@ nothing of :mod:`eval.experiments`, which calls it.
 from nao_kin import _lazy
 
 __getattr__, __dir__ = _lazy.exports(__name__, {
-    "eval.report.figures": ("pyplot", "save_figure"),
+    "eval.report.canvas": ("new_figure", "save_figure"),
     "eval.report.page": ("render",),
     "eval.report.scene": ("build_scene",),
     "eval.report.tables": ("table1_markdown",),
 })
 
-__all__ = ["build_scene", "pyplot", "render", "save_figure", "table1_markdown"]
+__all__ = ["build_scene", "new_figure", "render", "save_figure", "table1_markdown"]

@@ -1,4 +1,8 @@
-"""The report's figures (matplotlib, PNG, readable without the text)."""
+"""The report's figures (matplotlib, PNG, readable without the text).
+
+Each is a figure of :func:`eval.report.canvas.new_figure` (no pyplot),
+drawn once and written by :func:`eval.report.canvas.save_figure`.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from eval.io import atomic_write
+from eval.report.canvas import DPI, new_figure, save_figure
 from nao_kin.viewer import lattice_edges
 
 #: Colours of the maps' models, largest first, the same in every figure; then the target's
@@ -16,37 +20,9 @@ TARGET_COLOR = "black"
 BASELINE_COLOR = "tab:green"
 
 
-def pyplot():
-    """matplotlib's pyplot on the Agg backend (files only, no display needed)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-#: Resolution of every figure, dots per inch.
-DPI = 110
 #: The lattice figure's size (inches) and its 3D axes' place in it (a fixed layout).
 LATTICE_SIZE_IN = (6.0, 5.5)
 LATTICE_ADJUST = {"left": -0.02, "right": 0.96, "bottom": 0.0, "top": 0.93}
-
-
-def save_figure(fig, path: Path, tight: bool = True) -> Path:
-    """Write ``fig`` as a PNG atomically (drawn once) and close it; returns ``path``.
-
-    ``tight`` crops the PNG to what is drawn (matplotlib's
-    ``bbox_inches="tight"``, which draws the figure twice: once to measure it);
-    otherwise the PNG is the figure's size at :data:`DPI`.
-    """
-
-    def write(f):
-        fig.savefig(f, format="png", dpi=DPI, bbox_inches="tight" if tight else None)
-
-    atomic_write(path, write)
-    pyplot().close(fig)
-    return path
 
 
 def lattice_figure(model, X_train: np.ndarray, path: Path, title: str, seed: int = 0) -> Path:
@@ -66,10 +42,9 @@ def lattice_figure(model, X_train: np.ndarray, path: Path, title: str, seed: int
     seed : int
         Seeds the choice of the (at most 4,000) training samples drawn.
     """
-    plt = pyplot()
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
-    fig = plt.figure(figsize=LATTICE_SIZE_IN)
+    fig = new_figure(LATTICE_SIZE_IN)
     fig.subplots_adjust(**LATTICE_ADJUST)
     ax = fig.add_subplot(projection="3d")
     rng = np.random.default_rng(seed)
@@ -109,8 +84,8 @@ def trajectory_figure(result, path: Path) -> Path:
         is the body's IK, labelled by its ``baseline_label``.
     path : Path
     """
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(9, 4))
+    fig = new_figure((9, 4))
+    ax = fig.subplots()
     t = result.t_s
     ax.plot(t, 1000 * result.target_true_m[:, 1], color=TARGET_COLOR, lw=1.6,
             label="object (true)")
@@ -139,8 +114,10 @@ def errors_figure(errors: dict[str, np.ndarray], path: Path, n_seeds: int = 1) -
     ``errors`` maps a row's label to its per-target reach errors, pooled
     over ``n_seeds`` seeds.
     """
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(10, 4.5))
+    # a fixed layout with room for the slanted names and the long y label (drawn once)
+    fig = new_figure((10, 5.0))
+    fig.subplots_adjust(bottom=0.17, top=0.9)
+    ax = fig.subplots()
     names = list(errors)
     ax.boxplot([errors[n] for n in names], showfliers=False)
     ax.set_xticks(range(1, len(names) + 1), names, rotation=25)
@@ -166,12 +143,12 @@ def table1_figure(cells: list, path: Path) -> Path:
     cells : list of eval.experiments.over_seeds.Table1Cell
     path : Path
     """
-    plt = pyplot()
     from matplotlib.ticker import NullLocator
 
     metrics = (("quantization_mm", "quantization error (mm)"), ("reach_mm", "reach error (mm)"),
                ("pointing_deg", "pointing angle (deg)"))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
+    fig = new_figure((13, 4.2))
+    axes = fig.subplots(1, 3)
     maps = list(dict.fromkeys(c.map for c in cells if not c.is_ik))
     n = cells[0].n_seeds
     for ax, (metric, label) in zip(axes, metrics, strict=True):
@@ -205,3 +182,8 @@ def table1_figure(cells: list, path: Path) -> Path:
     fig.suptitle(f"Table 1 over {n} seed(s): mean over seeds"
                  + (" with its 95% CI (t over seeds)" if n > 1 else " (1 seed: no CI)"))
     return save_figure(fig, path)
+
+
+__all__ = ["BASELINE_COLOR", "DPI", "LATTICE_ADJUST", "LATTICE_SIZE_IN", "MAP_COLORS",
+           "TARGET_COLOR", "errors_figure", "lattice_figure", "lattice_segments_mm",
+           "new_figure", "save_figure", "table1_figure", "trajectory_figure"]

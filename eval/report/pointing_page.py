@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from eval.report.figures import BASELINE_COLOR, MAP_COLORS, pyplot, save_figure
+from eval.report.canvas import new_figure, save_figure
+from eval.report.figures import BASELINE_COLOR, MAP_COLORS
 from eval.report.names import is_paper_robot, no_paper_figures, possessive
 
 #: A t-test at or below this p counts as showing a difference.
@@ -207,8 +208,8 @@ def pointing_section(summary: dict, figures: dict) -> str:
 
 def distance_figure(result, path: Path) -> Path:
     """Histogram of the object's distance from the shoulder (detected and lost), reach marked."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig = new_figure((7, 4))
+    ax = fig.subplots()
     r_mm = 1000.0 * result.distance_m
     bins = np.linspace(r_mm.min(), r_mm.max(), 41) if r_mm.size else 10
     ax.hist([r_mm[result.detected], r_mm[~result.detected]], bins=bins, stacked=True,
@@ -225,8 +226,8 @@ def distance_figure(result, path: Path) -> Path:
 
 def readings_figure(result, path: Path) -> Path:
     """Box plots of each model's error under both readings, detected frames (mm)."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig = new_figure((8, 4.5))
+    ax = fig.subplots()
     names, data, colors = [], [], []
     for reading, errors in (("winner", result.reading_errors("winner")),
                             ("posture", result.reading_errors("posture"))):

@@ -13,7 +13,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from eval.report.figures import MAP_COLORS, pyplot, save_figure
+from eval.report.canvas import new_figure, save_figure
+from eval.report.figures import MAP_COLORS
 
 #: How the page names the measures.
 MEASURE_NAMES = {"quantization_mm": "quantization (mm)", "reach_mm": "reach (mm)"}
@@ -75,9 +76,8 @@ def effects(rows: list[dict], measures: tuple[str, ...]) -> list[dict]:
 
 def axis_figure(rows: list[dict], axis: dict, measures: tuple[str, ...], path: Path) -> Path:
     """One axis: each cell's mean over seeds with its 95% CI, a panel per measure."""
-    plt = pyplot()
-    fig, panels = plt.subplots(1, len(measures), figsize=(5.2 * len(measures), 4.0),
-                               squeeze=False)
+    fig = new_figure((5.2 * len(measures), 4.0))
+    panels = fig.subplots(1, len(measures), squeeze=False)
     mine = [r for r in rows if r["axis"] == axis["name"]]
     values = list(dict.fromkeys(r["value"] for r in mine))
     switch = _categorical(values)
@@ -238,8 +238,8 @@ def pointing_effects(rows: list[dict], axis: str) -> list[dict]:
 
 def pointing_figure(rows: list[dict], axis: str, unit: str, path: Path) -> Path:
     """One pointing axis: the errors (both readings, both maps) and the shares, 95% CIs."""
-    plt = pyplot()
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10.4, 4.0))
+    fig = new_figure((10.4, 4.0))
+    left, right = fig.subplots(1, 2)
     mine = [r for r in rows if r["axis"] == axis]
     for panel, measures in ((left, [m for m in POINTING_NAMES if m.endswith("_mm")]),
                             (right, [m for m in POINTING_NAMES if m.endswith("_share")])):

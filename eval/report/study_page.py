@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from eval.report.figures import pyplot, save_figure
+from eval.report.canvas import new_figure, save_figure
 from eval.report.names import body_title, possessive
 
 #: The babbling strategies compared, in table order.
@@ -63,10 +63,10 @@ def write_figures(r: dict, out: Path) -> dict[str, str]:
     dict
         ``goal_<label>`` and ``readouts_<label>`` -> file name in ``out``.
     """
-    plt = pyplot()
     names: dict[str, str] = {}
     for label, part in r["maps"].items():
-        fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+        fig = new_figure((10, 4))
+        a, b = fig.subplots(1, 2)
         for name in STRATEGIES:
             rows = part["goal"][name]
             n = [row["n"] for row in rows]
@@ -83,7 +83,8 @@ def write_figures(r: dict, out: Path) -> dict[str, str]:
         b.set_yscale("log")
         fig.suptitle(f"Goal vs random babbling at equal numbers of samples, {label} maps")
         names[f"goal_{label}"] = save_figure(fig, out / f"goal_vs_random_{label}.png").name
-        fig, ax = plt.subplots(figsize=(6, 3.5))
+        fig = new_figure((6, 3.5))
+        ax = fig.subplots()
         reach = part["readouts"]["reach_mm"]
         ax.bar(list(reach), [s["mean"] for s in reach.values()], color="tab:blue")
         ax.axhline(r["goal_mm"], color="tab:red", ls="--", label=f"{r['goal_mm']:g} mm goal")

@@ -157,9 +157,8 @@ def plot_curves(points: list[CurvePoint], path: str | Path, metric: str = "reach
     The band is the 95% CI over seeds; the x axis is logarithmic when the
     minutes span a factor of 8 or more.
     """
-    from eval.report.figures import pyplot, save_figure
+    from eval.report.canvas import new_figure, save_figure
 
-    plt = pyplot()
     panels = panel_fields(points)
     by_panel: dict[tuple, list[CurvePoint]] = {}
     for p in points:
@@ -167,8 +166,8 @@ def plot_curves(points: list[CurvePoint], path: str | Path, metric: str = "reach
     n = max(len(by_panel), 1)
     ncols = min(n, 3)
     nrows = math.ceil(n / ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(5.2 * ncols, 4.0 * nrows), squeeze=False,
-                             sharey=True)
+    fig = new_figure((5.2 * ncols, 4.0 * nrows))
+    axes = fig.subplots(nrows, ncols, squeeze=False, sharey=True)
     xs = [p.train_minutes for p in points]
     log_x = bool(xs) and max(xs) >= 8 * min(xs)
     for ax, (values, group) in zip(axes.flat, by_panel.items(), strict=False):
