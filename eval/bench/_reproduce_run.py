@@ -135,12 +135,13 @@ def timed_run(seeds: str, jobs: int, out: str, quick: bool) -> dict:
     import joblib  # noqa: F401  (imported by the run over seeds)
     from numba.core.event import install_recorder
 
-    import eval.cli.reproduce  # noqa: F401  (what the command imports)
+    from eval.cli.reproduce import freeze_imports  # (and what the command imports)
     from eval.report import figures
 
     # the module (eval.experiments exports its function under the same name)
     rep = importlib.import_module("eval.experiments.reproduce")
     figures.new_figure((1, 1))  # matplotlib.figure and its Agg canvas imported
+    freeze_imports()  # as the command does after its imports
     t_imports = time.perf_counter()
     cfg = quick_config() if quick else rep.ReproduceConfig(seeds=seeds)
     clock = StageClock()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 
 import eval.experiments.paper as paper
 from babbling.defaults import PERSON_DURATION_S
@@ -73,6 +74,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def freeze_imports() -> None:
+    """Keep what is imported so far (numba, Pinocchio, ...) out of the garbage collector's scans.
+
+    Those objects live until the process ends; without this each full
+    collection walks all of them again (~0.1 s each on the 2-core machine,
+    a few per run). Results do not change.
+    """
+    gc.freeze()
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the reproduction, print Table 1 and the pointing summary."""
     from eval.cli._memory import check_runs, runs_bytes
@@ -80,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
     from eval.experiments.reproduce import ReproduceConfig, reproduce, stdout_text
     from nao_kin.bodies import get_body
 
+    freeze_imports()
     if len(args.map) < 2:
         raise EvalInputError(f"--map: reproduce needs at least two different sizes (the small "
                              f"and the large map), got {','.join(m.label for m in args.map)}")
