@@ -252,22 +252,23 @@ class PointingResult:
             cols += [f"{tag}_error_mm", f"{tag}_pointing_deg"]
             if tag in self.winners:
                 cols += [f"{tag}_winner_{a}_m" for a in "xyz"] + [f"{tag}_winner_error_mm"]
+        blocks = [self.t_s, self.target_true_m, self.target_obs_m, self.detected,
+                  self.reachable, *(getattr(self, name) for name in extra)]
+        for tag, tr in self.tracks.items():
+            blocks += [tr.q, tr.reached_m, tr.error_mm, tr.pointing_deg]
+            if tag in self.winners:
+                blocks += [self.winners[tag].winner_m, self.winners[tag].error_mm]
+        # one float64 table, its rows as Python floats: no numpy scalar per cell
+        table = np.column_stack([np.asarray(b, dtype=np.float64) for b in blocks])
+        status = (None if self.status is None else
+                  [FrameStatus(int(v)).name.lower() for v in self.status.tolist()])
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
-        w.writerow(cols + ([] if self.status is None else ["status"]))
-        for i in range(self.n_frames):
-            row = [self.t_s[i], *self.target_true_m[i], *self.target_obs_m[i],
-                   int(self.detected[i]), int(self.reachable[i])]
-            row += [getattr(self, name)[i] for name in extra]
-            for tag, tr in self.tracks.items():
-                row += [*tr.q[i], *tr.reached_m[i], tr.error_mm[i], tr.pointing_deg[i]]
-                if tag in self.winners:
-                    wt = self.winners[tag]
-                    row += [*wt.winner_m[i], wt.error_mm[i]]
-            cells = ["" if isinstance(v, float) and math.isnan(v) else f"{v:.9g}"
-                     for v in map(float, row)]
-            if self.status is not None:
-                cells.append(FrameStatus(int(self.status[i])).name.lower())
+        w.writerow(cols + ([] if status is None else ["status"]))
+        for i, row in enumerate(table.tolist()):
+            cells = ["" if math.isnan(v) else f"{v:.9g}" for v in row]
+            if status is not None:
+                cells.append(status[i])
             w.writerow(cells)
         return buf.getvalue()
 

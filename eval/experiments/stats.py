@@ -74,8 +74,10 @@ class Summary:
         """
         v = np.asarray(values, dtype=np.float64).ravel()
         n = int(v.size)
-        mean = math.fsum(v) / n if n else math.nan
-        sd = math.sqrt(math.fsum((v - mean) ** 2) / (n - 1)) if n > 1 else math.nan
+        # fsum over Python floats (``tolist``): the same exact sum, without a numpy
+        # scalar per element
+        mean = math.fsum(v.tolist()) / n if n else math.nan
+        sd = math.sqrt(math.fsum(((v - mean) ** 2).tolist()) / (n - 1)) if n > 1 else math.nan
         return cls(mean, sd, n)
 
     def to_dict(self) -> dict:
