@@ -80,3 +80,49 @@ def test_png_opens_and_is_the_figure_drawn(tmp_path):
     w, h = _png_size(path)
     assert image.shape[:2] == (h, w)
     assert image[..., :3].std() > 0.05  # something is drawn, not a blank canvas
+
+
+def _count_draws(monkeypatch) -> list:
+    """Every ``Figure.draw`` call (the figure drawn), in order."""
+    from matplotlib.figure import Figure
+
+    drawn = []
+    draw = Figure.draw
+
+    def counted(self, renderer):
+        drawn.append(self)
+        return draw(self, renderer)
+
+    monkeypatch.setattr(Figure, "draw", counted)
+    return drawn
+
+
+def test_tight_figure_is_drawn_once_and_cropped_to_its_ink(tmp_path, monkeypatch):
+    from eval.report.canvas import PAD_IN, ink_box
+
+    draws = _count_draws(monkeypatch)
+    fig = figures.new_figure((6.0, 4.0))
+    ax = fig.subplots()
+    ax.plot([0, 1], [0, 1])
+    ax.set_title("a title")
+    path = figures.save_figure(fig, tmp_path / "f.png")
+    assert draws == [fig]
+    w, h = _png_size(path)
+    assert w < 6.0 * figures.DPI and h < 4.0 * figures.DPI  # the blank border is cropped
+    import matplotlib.image
+
+    image = (matplotlib.image.imread(path) * 255).round().astype(np.uint8)
+    rgba = np.dstack([image, np.full(image.shape[:2], 255, np.uint8)])
+    r0, r1, c0, c1 = ink_box(rgba)
+    pad = round(PAD_IN * figures.DPI)
+    assert (r0, c0) == (pad, pad) and (h - 1 - r1, w - 1 - c1) == (pad, pad)
+
+
+def test_an_overflowing_figure_is_redrawn_with_nothing_lost(tmp_path, monkeypatch):
+    draws = _count_draws(monkeypatch)
+    fig = figures.new_figure((3.0, 2.0))
+    ax = fig.subplots()
+    ax.set_title("a title much longer than the figure is wide, " * 3)
+    path = figures.save_figure(fig, tmp_path / "f.png")
+    assert len(draws) == 3  # ours (overflowing), then matplotlib's measuring and tight draws
+    assert _png_size(path)[0] > 3.0 * figures.DPI  # wider than the figure: the title is whole
