@@ -26,8 +26,10 @@ command.
 from __future__ import annotations
 
 import os
+import queue
 import threading
-from collections.abc import Callable
+from collections import deque
+from collections.abc import Callable, Iterable
 
 #: How often a worker checks its parent, seconds.
 POLL_S = 0.2
@@ -71,4 +73,117 @@ def watched(fn: Callable, parent_pid: int, item: object) -> object:
     return fn(item)
 
 
-__all__ = ["ORPHAN_EXIT", "POLL_S", "watch_parent", "watched"]
+#: The thread-count variables a worker is started with (as joblib's loky backend does).
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS",
+               "VECLIB_MAXIMUM_THREADS", "NUMBA_NUM_THREADS", "NUMEXPR_NUM_THREADS")
+#: Seconds an idle worker waits for the next call before it ends (joblib's default).
+IDLE_TIMEOUT_S = 300
+
+
+def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
+                own: int | None = None, on_result: Callable | None = None) -> list:
+    """``[fn(item) for item in items]`` over this process and ``n_jobs - 1`` loky workers.
+
+    One queue of tasks, in order: whoever is free (this process between its
+    own tasks, or a worker, fed as soon as its last task returns) takes the
+    next. This process is one of the ``n_jobs``: it pays no start-up, and
+    what it computes is not pickled. ``own``, if given, is the index of an
+    item this process runs itself (not a worker), as soon as the items
+    before it have been taken. Each worker is given
+    ``cpu_count // n_jobs`` threads (:data:`THREAD_VARS`) and ends with this
+    process (:func:`watched`).
+
+    Parameters
+    ----------
+    fn : callable
+        Picklable (a module-level function); ``fn(item)`` for every item.
+    items : iterable
+        Picklable items.
+    n_jobs : int
+        Processes, this one included; 1 runs everything here, in order.
+    on_result : callable, optional
+        Called in this process with ``(item, result)`` as each result
+        arrives (progress), between this process's own tasks.
+
+    Returns
+    -------
+    list
+        The results, in the order of ``items``.
+    """
+    items = list(items)
+    if n_jobs <= 1 or len(items) <= 1:
+        out = []
+        for item in items:
+            out.append(fn(item))
+            if on_result is not None:
+                on_result(item, out[-1])
+        return out
+    from joblib.externals.loky import get_reusable_executor
+
+    threads = str(max(1, (os.cpu_count() or 1) // n_jobs))
+    executor = get_reusable_executor(max_workers=n_jobs - 1, timeout=IDLE_TIMEOUT_S,
+                                     env={name: threads for name in THREAD_VARS})
+    todo = deque(range(len(items)))
+    mine = own
+    if mine is not None:
+        todo.remove(mine)
+    arrived: queue.Queue = queue.Queue()
+    lock = threading.Lock()
+    state = {"running": 0, "stop": False}
+    me = os.getpid()
+
+    def feed() -> None:  # one task for a free worker (called under the lock)
+        if todo and not state["stop"]:
+            k = todo.popleft()
+            state["running"] += 1
+            executor.submit(watched, fn, me, items[k]).add_done_callback(
+                lambda future, k=k: done(k, future))
+
+    def done(k: int, future) -> None:  # in the executor's thread
+        with lock:
+            state["running"] -= 1
+            feed()
+        arrived.put((k, future))
+
+    def take_own() -> int | None:  # the next task of this process
+        nonlocal mine
+        with lock:
+            if mine is not None and (not todo or todo[0] > mine):
+                k, mine = mine, None
+                return k
+            return todo.popleft() if todo else None
+
+    results: dict[int, object] = {}
+
+    def collect(k: int, result: object) -> None:
+        results[k] = result
+        if on_result is not None:
+            on_result(items[k], result)
+
+    def drain(block: bool) -> None:
+        while True:
+            try:
+                k, future = arrived.get(block=block)
+            except queue.Empty:
+                return
+            collect(k, future.result())  # a worker's exception is raised here
+            if block:
+                return
+
+    try:
+        with lock:
+            for _ in range(n_jobs - 1):
+                feed()
+        while (k := take_own()) is not None:
+            collect(k, fn(items[k]))
+            drain(block=False)
+        while len(results) < len(items):
+            drain(block=True)
+    finally:
+        with lock:
+            state["stop"] = True
+    return [results[k] for k in range(len(items))]
+
+
+__all__ = ["IDLE_TIMEOUT_S", "ORPHAN_EXIT", "POLL_S", "THREAD_VARS", "share_tasks",
+           "watch_parent", "watched"]

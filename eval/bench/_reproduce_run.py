@@ -12,8 +12,9 @@ while it runs, the functions each stage calls are wrapped by a clock
 events (``numba:compile``: a compilation, or on a warm cache the loading
 of a compiled kernel) are recorded. A stage's time is its wall time less
 the compilation that happened in it; compilation is its own stage. With
-several jobs the seeds run in worker processes, which the clock does not
-reach: their stages are one, the seeds' wall time.
+several jobs the seeds run in this process and in worker processes, which
+the clock does not reach: their stages are one, the seeds' wall time (less
+this process's compilation, which stays its own stage).
 """
 
 from __future__ import annotations
@@ -152,11 +153,14 @@ def timed_run(seeds: str, jobs: int, out: str, quick: bool) -> dict:
     spans = [(e["t0"], e["t1"]) for e in events]
     stages = {"imports": t_imports - T_START_S,
               "numba compilation": sum(e["seconds"] for e in events)}
+    workers = rep.resolve_jobs(jobs, len(cfg.seeds)) > 1
     for stage in ("babbling", "training", "evaluation", "pointing experiment"):
-        stages[stage] = clock.seconds(stage) - _overlap_s(clock.intervals[stage], spans)
+        stages[stage] = 0.0
+        if not workers:  # with workers, this process's stages run beside theirs: one stage
+            stages[stage] = clock.seconds(stage) - _overlap_s(clock.intervals[stage], spans)
     in_seeds = clock.seconds("seeds in workers")
     stages["seeds in workers"] = 0.0
-    if jobs > 1:  # the in-process stages above are empty; the workers' time is one stage
+    if workers:
         stages["seeds in workers"] = in_seeds - _overlap_s(clock.intervals["seeds in workers"],
                                                            spans)
     stages["figures"] = clock.seconds("figures")

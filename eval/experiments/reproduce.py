@@ -209,35 +209,44 @@ def run_seeds(cfg: ReproduceConfig, *, jobs: int | None = None, on_seed=None,
               on_stage=None) -> list:
     """Every seed of ``cfg`` run (:func:`run_seed`), in seed order, over ``jobs`` processes.
 
-    joblib's loky processes, each resolving the body by its name; with one
-    job everything runs in this process. Each seed's results depend on its
-    seed only, so any ``jobs`` gives the same results. The first seed keeps
-    its models and training positions (for the figures). ``on_seed`` is
-    called with each seed as its results arrive (progress); ``on_stage``,
-    with one job only, with the name of each stage of each seed as it starts
+    This process and ``jobs - 1`` loky workers take the tasks from one queue
+    (:func:`eval.workers.share_tasks`): first the parts of a seed's compiled
+    kernels (:mod:`eval.experiments.warm_up`: on an empty numba cache each
+    part is compiled once, by one process, into the shared cache, instead of
+    every process compiling every kernel), then the seeds. The first seed,
+    which keeps its models and training positions (for the figures), runs
+    in this process (nothing to pickle). With one job everything runs here,
+    seeds only. Each seed's results depend on its seed only, so any ``jobs``
+    gives the same results. ``on_seed`` is called with each seed as its
+    results arrive (progress); ``on_stage``, with one job only, with the name
+    of each stage of each seed as it starts
     (:func:`~eval.experiments.seed_run.stage_names`).
     """
-    from joblib import Parallel, delayed
-
-    from eval.workers import watched
+    from eval.experiments.warm_up import PARTS
+    from eval.workers import share_tasks
 
     n_jobs = resolve_jobs(jobs, len(cfg.seeds))
     first = cfg.seeds[0]
     stages = on_stage if n_jobs == 1 else None
-    me = os.getpid()  # the workers end with this process (eval.workers)
-    tasks = (delayed(watched)(_run_one, me, (cfg, seed, seed == first, stages))
-             for seed in cfg.seeds)
-    out = []
-    for result in Parallel(n_jobs=n_jobs, backend="loky", return_as="generator")(tasks):
-        out.append(result)
-        if on_seed is not None:
+    warm = [("warm", cfg, part) for part in PARTS] if n_jobs > 1 else []
+    seeds = [("seed", cfg, seed, seed == first, stages) for seed in cfg.seeds]
+
+    def arrived(task: tuple, result) -> None:
+        if task[0] == "seed" and on_seed is not None:
             on_seed(result.seed)
-    return out
+
+    results = share_tasks(_run_task, warm + seeds, n_jobs, own=len(warm), on_result=arrived)
+    return results[len(warm):]
 
 
-def _run_one(task: tuple):
-    """:func:`run_seed` on one ``(cfg, seed, keep, on_stage)`` task (a worker's call)."""
-    return run_seed(*task)
+def _run_task(task: tuple):
+    """One task of :func:`run_seeds`: ``("warm", cfg, part)`` or ``("seed", cfg, seed, keep,
+    on_stage)`` (:func:`~eval.experiments.warm_up.warm_up`, :func:`run_seed`)."""
+    if task[0] == "warm":
+        from eval.experiments.warm_up import warm_up
+
+        return warm_up(task[2], task[1])
+    return run_seed(*task[1:])
 
 
 def claims_of(cfg: ReproduceConfig, cells: list, results: list) -> list:

@@ -1,0 +1,63 @@
+"""eval.workers.share_tasks (one queue over this process and loky workers) and the warm-up parts."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import pytest
+from numba.core.dispatcher import Dispatcher
+
+from eval.bench._reproduce_run import quick_config
+from eval.experiments.seed_run import run_seed
+from eval.experiments.warm_up import PARTS, warm_up
+from eval.workers import share_tasks
+
+
+def _square_and_pid(x: int) -> tuple[int, int]:
+    if x < 0:
+        raise ValueError(f"negative item {x}")
+    return x * x, os.getpid()
+
+
+def test_results_in_order_over_this_process_and_a_worker():
+    seen = []
+    out = share_tasks(_square_and_pid, range(12), 2, own=3,
+                      on_result=lambda item, result: seen.append(item))
+    assert [r[0] for r in out] == [x * x for x in range(12)]
+    assert out[3][1] == os.getpid()  # the own item ran here
+    assert {pid for _, pid in out} - {os.getpid()}  # and some in a worker
+    assert sorted(seen) == list(range(12))
+
+
+def test_one_job_runs_here_in_order():
+    seen = []
+    out = share_tasks(_square_and_pid, [2, 1, 3], 1, on_result=lambda i, r: seen.append(i))
+    assert out == [(4, os.getpid()), (1, os.getpid()), (9, os.getpid())] and seen == [2, 1, 3]
+
+
+def test_a_failing_task_raises_here():
+    with pytest.raises(ValueError, match="negative item -5"):
+        share_tasks(_square_and_pid, [1, 2, 3, -5, 4, 5], 2, own=0)
+
+
+def _overloads() -> dict[str, int]:
+    """Signatures held by every numba kernel of the packages (compiled or loaded from the cache)."""
+    out = {}
+    for name, module in list(sys.modules.items()):
+        if name.split(".")[0] in ("babbling", "nao_kin", "som"):
+            for attr, value in vars(module).items():
+                if isinstance(value, Dispatcher):
+                    out[f"{name}.{attr}"] = len(value.overloads)
+    return out
+
+
+def test_the_warm_up_parts_cover_a_seeds_kernels():
+    """After every part, a seed of the same config needs no kernel signature more."""
+    cfg = quick_config()
+    assert [warm_up(part, cfg) for part in PARTS] == list(PARTS)
+    before = _overloads()
+    run_seed(cfg, 0)
+    after = _overloads()
+    assert sum(before.values()) >= 8
+    assert {k: n for k, n in after.items() if n != before.get(k, 0)} == {}
