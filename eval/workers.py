@@ -81,7 +81,8 @@ IDLE_TIMEOUT_S = 300
 
 
 def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
-                own: int | None = None, on_result: Callable | None = None) -> list:
+                own: int | None = None, first: int = 0,
+                on_result: Callable | None = None) -> list:
     """``[fn(item) for item in items]`` over this process and ``n_jobs - 1`` loky workers.
 
     One queue of tasks, in order: whoever is free (this process between its
@@ -89,7 +90,8 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
     next. This process is one of the ``n_jobs``: it pays no start-up, and
     what it computes is not pickled. ``own``, if given, is the index of an
     item this process runs itself (not a worker), as soon as the items
-    before it have been taken. Each worker is given
+    before it have been taken. The ``first`` items all finish before any
+    later one starts (a worker free early waits). Each worker is given
     ``cpu_count // n_jobs`` threads (:data:`THREAD_VARS`) and ends with this
     process (:func:`watched`).
 
@@ -129,29 +131,41 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
         todo.remove(mine)
     arrived: queue.Queue = queue.Queue()
     lock = threading.Lock()
-    state = {"running": 0, "stop": False}
+    state = {"idle": n_jobs - 1, "unfinished": first, "stop": False}
     me = os.getpid()
 
-    def feed() -> None:  # one task for a free worker (called under the lock)
-        if todo and not state["stop"]:
+    def may_start(k: int) -> bool:
+        return k < first or state["unfinished"] == 0
+
+    def feed() -> None:  # tasks for the free workers (called under the lock)
+        while state["idle"] and todo and may_start(todo[0]) and not state["stop"]:
             k = todo.popleft()
-            state["running"] += 1
+            state["idle"] -= 1
             executor.submit(watched, fn, me, items[k]).add_done_callback(
                 lambda future, k=k: done(k, future))
 
+    def finished(k: int) -> None:  # called under the lock
+        state["unfinished"] -= k < first
+        feed()
+
     def done(k: int, future) -> None:  # in the executor's thread
         with lock:
-            state["running"] -= 1
-            feed()
+            state["idle"] += 1
+            finished(k)
         arrived.put((k, future))
 
-    def take_own() -> int | None:  # the next task of this process
+    def take_own() -> int | None:  # the next task of this process, None when there is none
         nonlocal mine
-        with lock:
-            if mine is not None and (not todo or todo[0] > mine):
-                k, mine = mine, None
-                return k
-            return todo.popleft() if todo else None
+        while True:
+            with lock:
+                if mine is not None and (not todo or todo[0] > mine) and may_start(mine):
+                    k, mine = mine, None
+                    return k
+                if todo and may_start(todo[0]) and (mine is None or todo[0] < mine):
+                    return todo.popleft()
+                if not todo and mine is None:
+                    return None
+            drain(block=True)  # the first items run in the workers: wait for one
 
     results: dict[int, object] = {}
 
@@ -172,10 +186,11 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
 
     try:
         with lock:
-            for _ in range(n_jobs - 1):
-                feed()
+            feed()
         while (k := take_own()) is not None:
             collect(k, fn(items[k]))
+            with lock:
+                finished(k)
             drain(block=False)
         while len(results) < len(items):
             drain(block=True)

@@ -213,7 +213,8 @@ def run_seeds(cfg: ReproduceConfig, *, jobs: int | None = None, on_seed=None,
     (:func:`eval.workers.share_tasks`): first the parts of a seed's compiled
     kernels (:mod:`eval.experiments.warm_up`: on an empty numba cache each
     part is compiled once, by one process, into the shared cache, instead of
-    every process compiling every kernel), then the seeds. The first seed,
+    every process compiling every kernel), then, once they are all done (so
+    that no process compiles a kernel another is compiling), the seeds. The first seed,
     which keeps its models and training positions (for the figures), runs
     in this process (nothing to pickle). With one job everything runs here,
     seeds only. Each seed's results depend on its seed only, so any ``jobs``
@@ -235,7 +236,8 @@ def run_seeds(cfg: ReproduceConfig, *, jobs: int | None = None, on_seed=None,
         if task[0] == "seed" and on_seed is not None:
             on_seed(result.seed)
 
-    results = share_tasks(_run_task, warm + seeds, n_jobs, own=len(warm), on_result=arrived)
+    results = share_tasks(_run_task, warm + seeds, n_jobs, own=len(warm), first=len(warm),
+                          on_result=arrived)
     return results[len(warm):]
 
 

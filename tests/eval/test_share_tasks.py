@@ -30,6 +30,20 @@ def test_results_in_order_over_this_process_and_a_worker():
     assert sorted(seen) == list(range(12))
 
 
+def _stamp(item: tuple) -> tuple[float, float]:
+    import time
+
+    t0 = time.monotonic()
+    time.sleep(item[1])
+    return t0, time.monotonic()
+
+
+def test_the_first_items_finish_before_the_others_start():
+    items = [("a", 0.3), ("b", 0.0), ("c", 0.0), ("d", 0.0), ("e", 0.0)]
+    out = share_tasks(_stamp, items, 2, own=3, first=2)
+    assert min(t0 for t0, _ in out[2:]) >= max(t1 for _, t1 in out[:2])
+
+
 def test_one_job_runs_here_in_order():
     seen = []
     out = share_tasks(_square_and_pid, [2, 1, 3], 1, on_result=lambda i, r: seen.append(i))
