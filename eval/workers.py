@@ -130,7 +130,9 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
     if mine is not None:
         todo.remove(mine)
     arrived: queue.Queue = queue.Queue()
-    lock = threading.Lock()
+    # reentrant: a task that has already ended when feed() attaches its callback runs done()
+    # at once, in feed()'s thread, which holds the lock
+    lock = threading.RLock()
     state = {"idle": n_jobs - 1, "unfinished": first, "stop": False}
     me = os.getpid()
 

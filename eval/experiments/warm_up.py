@@ -14,6 +14,9 @@ The parts, slowest first on an empty cache:
 
 - ``"ik"``: the body's IK on a few targets, within and beyond reach, one
   batch and one tracked sequence, and the reach errors it is judged by;
+- ``"pointing"``: the Nao's search for the farthest ray point off the outer
+  sphere (:func:`nao_kin.ik.analytic.load_kernels`), a kernel of its own that
+  the pointing experiment needs (nothing for a body with a numerical IK);
 - ``"babbling"``: a few seconds of a babbling session (forward kinematics,
   limit checks, head tracking and the marker detector);
 - ``"training"``: a small pair of maps trained and evaluated.
@@ -28,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 #: The parts of a seed's kernels, slowest first to compile (names of :func:`warm_up`).
-PARTS = ("ik", "babbling", "training")
+PARTS = ("ik", "pointing", "babbling", "training")
 #: The babbling part's session, minutes.
 BABBLING_MINUTES = 0.1
 #: The training part's maps and iterations.
@@ -59,6 +62,16 @@ def _warm_ik(config) -> None:
     reach_errors(body, np.ascontiguousarray(q), targets[detected], body.marker_frame)
 
 
+def _warm_pointing(config) -> None:
+    from nao_kin.bodies import get_body
+
+    body = get_body(config.robot)
+    if body.ik_closed_form:
+        from nao_kin.ik.analytic import load_kernels
+
+        load_kernels(body, body.marker_frame)
+
+
 def _warm_babbling(config) -> None:
     from babbling import babble
     from eval.experiments.presets import get_preset
@@ -86,7 +99,8 @@ def _warm_training(config) -> None:
     model_errors(body, model, X, frame=body.marker_frame)
 
 
-_PART_FUNCTIONS = {"ik": _warm_ik, "babbling": _warm_babbling, "training": _warm_training}
+_PART_FUNCTIONS = {"ik": _warm_ik, "pointing": _warm_pointing, "babbling": _warm_babbling,
+                   "training": _warm_training}
 
 
 def warm_up(part: str, config) -> str:

@@ -24,6 +24,7 @@ import numpy as np
 from nao_kin._checks import as_array, broadcast_rows
 from nao_kin.body import Body
 from nao_kin.errors import InputError
+from nao_kin.ik.farthest import farthest_batch
 from nao_kin.ik.geometry import arm_geometry
 from nao_kin.ik.nearest import nearest_postures
 from nao_kin.ik.result import STATUSES, IKResult
@@ -55,7 +56,7 @@ _GRIDS = (_swivel_grid(N_SWIVEL), _swivel_grid(N_SWIVEL_FINE))
 
 #: :func:`~nao_kin.ik.search.solve_batch`'s ``found_out`` codes, and the index of each
 #: one's status in :data:`~nao_kin.ik.result.STATUSES` (reached, pointing, nearest).
-_FOUND_NONE, _FOUND_REACHED, _FOUND_RAY = 0, 1, 2
+_FOUND_NONE, _FOUND_REACHED, _FOUND_RAY, _FOUND_LEFT = 0, 1, 2, 3
 _FOUND_STATUS = np.array([2, 0, 1])
 
 
@@ -114,8 +115,11 @@ def solve_ik(
     n = flat_p.shape[0]
     q, found = np.empty((n, 4)), np.empty(n, dtype=np.int8)
     closed_form = not exact_ray
-    solve_batch(*_kernel_args(geometry), flat_p, flat_pref, N_RADII, N_BISECT, closed_form, False,
-                0, q, found, np.empty(n))
+    args, radius = _kernel_args(geometry), np.empty(n)
+    solve_batch(*args, flat_p, flat_pref, N_RADII, N_BISECT, closed_form, False, 0, q, found,
+                radius)
+    _off_the_sphere(geometry, args, flat_p, flat_pref, np.flatnonzero(found == _FOUND_LEFT), q,
+                    found, radius)
     far = np.flatnonzero(found == _FOUND_NONE)
     if far.size:
         q[far] = nearest_postures(geometry, nao.chain(frame), flat_p[far], flat_pref[far])
@@ -168,12 +172,54 @@ def solve_ik_tracking(
     while row < n:
         row = solve_batch(*args, flat_p, q_pref, N_RADII, N_BISECT, closed_form, True, row, q,
                           found, radius)
-        if row < n:  # nothing on the ray: the nearest point, then on from the next target
+        if row < n and found[row] == _FOUND_LEFT:  # off the outer sphere
+            _off_the_sphere(geometry, args, flat_p, q_pref, np.array([row]), q, found, radius)
+        if row < n and found[row] == _FOUND_NONE:  # nothing on the ray: the nearest point
             q[row] = nearest_postures(geometry, chain, flat_p[row:row + 1], q_pref[row:row + 1])[0]
+        if row < n:  # then on from the next target
             if row + 1 < n:
                 q_pref[row + 1] = q[row]
             row += 1
     return _result(nao, frame, flat_p, q, found, lead)
+
+
+def load_kernels(nao: Body, frame: str = HAND_FRAME) -> None:
+    """Compile (or load from numba's cache) every kernel :func:`solve_ik` may run for ``frame``.
+
+    The search (:func:`~nao_kin.ik.search.solve_batch`) and the elbow's
+    search off the outer sphere (:func:`~nao_kin.ik.farthest.farthest_batch`,
+    otherwise compiled on its first use), each called on one target; for a
+    process that will need them and has time to spare now (e.g. in
+    parallel with other work on an empty cache).
+    """
+    geometry = arm_geometry(nao, frame)
+    p = np.ascontiguousarray(nao.shoulder_position[None, :] + [[0.0, 0.3, 0.0]])
+    q_pref = np.array(REST_POSTURE[None, :])
+    q, found, radius = np.empty((1, 4)), np.zeros(1, dtype=np.int8), np.empty(1)
+    solve_batch(*_kernel_args(geometry), p, q_pref, N_RADII, N_BISECT, True, False, 0, q, found,
+                radius)
+    farthest_batch(geometry.kernel_array, geometry.elbow_table, p, q_pref,
+                   np.zeros(1, dtype=np.int64), q, found, radius)
+
+
+def _off_the_sphere(geometry, args, p, q_pref, rows, q, found, radius):
+    """Answer ``rows`` (found 3: the outer sphere out of the limits) in place.
+
+    The elbow's search (:func:`~nao_kin.ik.farthest.farthest_batch`), then,
+    where it finds nothing, the exact search along the ray, then (found 0)
+    the caller's nearest point.
+    """
+    if rows.size == 0:
+        return
+    farthest_batch(geometry.kernel_array, geometry.elbow_table, p, q_pref, rows, q, found,
+                   radius)
+    rows = rows[found[rows] == _FOUND_LEFT]
+    if rows.size:
+        sub_q, sub_found, sub_radius = np.empty((rows.size, 4)), np.empty(rows.size, np.int8), \
+            np.empty(rows.size)
+        solve_batch(*args, np.ascontiguousarray(p[rows]), np.ascontiguousarray(q_pref[rows]),
+                    N_RADII, N_BISECT, False, False, 0, sub_q, sub_found, sub_radius)
+        q[rows], found[rows], radius[rows] = sub_q, sub_found, sub_radius
 
 
 def _result(nao, frame, flat_p, q, found, lead):
@@ -222,7 +268,7 @@ def reachable(nao: Body, p_torso: object, frame: str = HAND_FRAME) -> np.ndarray
 def _kernel_args(geometry):
     """The kernels' leading arguments: geometry, the two grids and fresh scratch arrays."""
     g = geometry.kernel_array
-    return (g, *_GRIDS, geometry.elbow_table, *workspace(g, *_GRIDS))
+    return (g, *_GRIDS, *workspace(g, *_GRIDS))
 
 
 def _check_targets(nao, p_torso, q_preferred):

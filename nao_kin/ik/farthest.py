@@ -65,13 +65,14 @@ from nao_kin.ik.geometry import (
     G_R1,
     G_R2,
     G_R3,
+    G_S,
     G_SUB_U,
     G_W1,
     G_W2P,
     G_W3,
     G_W4P,
 )
-from nao_kin.ik.jit import inline, kernel
+from nao_kin.ik.jit import entry, inline, kernel
 from nao_kin.ik.qp2 import N_TRUST_ROWS, merit, quadratic_step, subproblem_rows, violation
 from nao_kin.ik.refine import FEASIBLE_TOL_RAD
 from nao_kin.ik.swivel import cross, dot, mat_t_vec, rotate, two_axes
@@ -244,4 +245,32 @@ def farthest_on_ray(g, table, d, q_pref, q_row):  # pragma: no cover - jitted
     return r_best if best < np.inf else -1.0
 
 
-__all__ = ["climb", "farthest_on_ray", "hand_vector", "mirror_yaw", "shoulder_root"]
+@entry
+def farthest_batch(g, table, p, q_pref, rows, q_out, found_out,
+                   radius_out):  # pragma: no cover - jitted
+    """:func:`farthest_on_ray` for the rays through the targets ``p[rows]`` (from the shoulder).
+
+    Parameters
+    ----------
+    g, table : ndarray
+        As :func:`farthest_on_ray`'s.
+    p : ndarray, shape (n, 3), m
+        Targets (torso frame), none at the shoulder centre.
+    q_pref : ndarray, shape (n, 4), rad
+    rows : ndarray of int64, shape (m,)
+        The rows to answer.
+    q_out, found_out, radius_out : ndarray, shapes (n, 4), (n,) int8, (n,)
+        As :func:`nao_kin.ik.search.solve_batch`'s: where an answer is found,
+        the posture, 2 and its radius (m); the other rows are not written.
+    """
+    for k in range(rows.shape[0]):
+        i = rows[k]
+        d = (p[i, 0] - g[G_S], p[i, 1] - g[G_S + 1], p[i, 2] - g[G_S + 2])
+        r = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        r_far = farthest_on_ray(g, table, (d[0] / r, d[1] / r, d[2] / r), q_pref[i], q_out[i])
+        if r_far > 0.0:
+            found_out[i], radius_out[i] = 2, r_far
+
+
+__all__ = ["climb", "farthest_batch", "farthest_on_ray", "hand_vector", "mirror_yaw",
+           "shoulder_root"]

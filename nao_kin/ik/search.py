@@ -38,7 +38,6 @@ import math
 
 import numpy as np
 
-from nao_kin.ik.farthest import farthest_on_ray
 from nao_kin.ik.geometry import (
     G_HI,
     G_LO,
@@ -222,7 +221,7 @@ def workspace(g: np.ndarray, grid: np.ndarray, grid_fine: np.ndarray) -> tuple:
 
 
 @entry
-def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect,
+def solve_batch(g, grid, grid_fine, tab, tab_fine, t, w, p, q_pref, n_radii, n_bisect,
                 closed_form, track, start, q_out, found_out,
                 radius_out):  # pragma: no cover - jitted
     """The search for every row of ``p`` (n, 3) and ``q_pref`` (n, 4), then along its ray.
@@ -234,8 +233,6 @@ def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_rad
     grid, grid_fine : ndarray, shape (2, K) and (2, K_fine)
         Cosines and sines of the swivel angles of the grid, and of the finer
         one searched when no grid posture is in limits.
-    elbow : ndarray, shape (n_elbow, 6)
-        :attr:`~nao_kin.ik.geometry.ArmGeometry.elbow_table` (pointing with ``closed_form``).
     tab, tab_fine, t, w : ndarray
         Scratch (:func:`workspace`): the grid tables (see :func:`_fill_grid`),
         the target and the work arrays.
@@ -251,22 +248,24 @@ def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_rad
         its outer neighbour bracket the largest reachable radius, refined by
         ``n_bisect`` bisections.
     closed_form : bool
-        Pointing: first the ray's point on the outer sphere in closed form
-        (:func:`nao_kin.ik.outer.outer_sphere`), where it is out of the limits
-        the farthest point by the elbow's search
-        (:func:`nao_kin.ik.farthest.farthest_on_ray`), the radii searched only
-        where that finds none. False: the exact search alone (the reference).
+        Pointing: the ray's point on the outer sphere in closed form
+        (:func:`nao_kin.ik.outer.outer_sphere`); where it is out of the
+        limits the row is left to the caller (``found_out`` 3: the elbow's
+        search, :func:`nao_kin.ik.farthest.farthest_batch`, a kernel of its
+        own, compiled only when needed). False: the exact search along the
+        ray (the reference, and the fallback).
     track : bool
         Tracking: each row prefers the previous row's answer, and the batch
-        stops at the first row where nothing is found (its nearest point is
-        the caller's, who then goes on from the next row).
+        stops at the first row where nothing is found or that is left to the
+        caller (who answers it, then goes on from the next row).
     start : int
         The first row solved.
     q_out : ndarray, shape (n, 4), rad
         Written where ``found_out > 0``: the answer, clamped onto the limits.
     found_out : ndarray of int8, shape (n,)
         Written: 1 where the target is reached, 2 where a point of its ray is
-        (never for a ray from the shoulder centre), 0 where nothing is found.
+        (never for a ray from the shoulder centre), 3 where the row is left
+        to the caller (``closed_form``), 0 where nothing is found.
     radius_out : ndarray, shape (n,), m
         Written: the answer's distance from the shoulder centre, for rays.
 
@@ -274,7 +273,7 @@ def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_rad
     -------
     int
         With ``track``, the first row (from ``start``) where nothing was
-        found, or ``n``; else ``n``.
+        found or that is left to the caller, or ``n``; else ``n``.
 
     Notes
     -----
@@ -304,10 +303,8 @@ def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_rad
                 if outer_sphere(g, unit, q_pref[i], q_out[i]):
                     found_out[i], radius_out[i] = 2, r_out
                     break
-                r_far = farthest_on_ray(g, elbow, unit, q_pref[i], q_out[i])
-                if r_far > 0.0:
-                    found_out[i], radius_out[i] = 2, r_far
-                    break
+                found_out[i] = 3
+                break
             x = x0
             scanning, j, bisections = True, 0, n_bisect
             s = s_in = s_out = r_out
@@ -360,7 +357,7 @@ def solve_batch(g, grid, grid_fine, elbow, tab, tab_fine, t, w, p, q_pref, n_rad
             if ray and found_out[i] > 0:
                 radius_out[i] = s_in
         if track:
-            if found_out[i] == 0:
+            if found_out[i] == 0 or found_out[i] == 3:
                 return i
             if i + 1 < n:
                 for j in range(4):

@@ -75,3 +75,32 @@ def test_the_warm_up_parts_cover_a_seeds_kernels():
     after = _overloads()
     assert sum(before.values()) >= 8
     assert {k: n for k, n in after.items() if n != before.get(k, 0)} == {}
+
+
+def test_a_task_ended_before_its_callback_is_attached(monkeypatch):
+    """The executor hands back futures already done: their callbacks run at once, in the
+    feeding thread, under its lock (this hung share_tasks once)."""
+    import threading
+
+    from joblib.externals import loky
+
+    real = loky.get_reusable_executor
+
+    class Finished:  # an executor whose futures have ended when submit returns
+        def __init__(self, executor):
+            self.executor = executor
+
+        def submit(self, *args):
+            future = self.executor.submit(*args)
+            future.exception()  # waits for the end
+            return future
+
+    monkeypatch.setattr(loky, "get_reusable_executor", lambda **kw: Finished(real(**kw)))
+    out = {}
+    runner = threading.Thread(
+        target=lambda: out.setdefault("r", share_tasks(_square_and_pid, list(range(20)), 2)),
+        daemon=True)
+    runner.start()
+    runner.join(120)
+    assert not runner.is_alive(), "share_tasks hung"
+    assert [r for r, _ in out["r"]] == [k * k for k in range(20)]
