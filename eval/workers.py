@@ -120,11 +120,13 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
             if on_result is not None:
                 on_result(item, out[-1])
         return out
-    from joblib.externals.loky import get_reusable_executor
+    # joblib's own: the same reusable loky pool as joblib.Parallel's, set up as joblib
+    # expects it (a pool made by loky directly breaks a later Parallel in this process)
+    from joblib.executor import get_memmapping_executor
 
     threads = str(max(1, (os.cpu_count() or 1) // n_jobs))
-    executor = get_reusable_executor(max_workers=n_jobs - 1, timeout=IDLE_TIMEOUT_S,
-                                     env={name: threads for name in THREAD_VARS})
+    executor = get_memmapping_executor(n_jobs - 1, timeout=IDLE_TIMEOUT_S,
+                                       env={name: threads for name in THREAD_VARS})
     todo = deque(range(len(items)))
     mine = own
     if mine is not None:

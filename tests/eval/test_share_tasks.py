@@ -82,9 +82,9 @@ def test_a_task_ended_before_its_callback_is_attached(monkeypatch):
     feeding thread, under its lock (this hung share_tasks once)."""
     import threading
 
-    from joblib.externals import loky
+    from joblib import executor as joblib_executor
 
-    real = loky.get_reusable_executor
+    real = joblib_executor.get_memmapping_executor
 
     class Finished:  # an executor whose futures have ended when submit returns
         def __init__(self, executor):
@@ -95,7 +95,8 @@ def test_a_task_ended_before_its_callback_is_attached(monkeypatch):
             future.exception()  # waits for the end
             return future
 
-    monkeypatch.setattr(loky, "get_reusable_executor", lambda **kw: Finished(real(**kw)))
+    monkeypatch.setattr(joblib_executor, "get_memmapping_executor",
+                        lambda n, **kw: Finished(real(n, **kw)))
     out = {}
     runner = threading.Thread(
         target=lambda: out.setdefault("r", share_tasks(_square_and_pid, list(range(20)), 2)),
@@ -104,3 +105,11 @@ def test_a_task_ended_before_its_callback_is_attached(monkeypatch):
     runner.join(120)
     assert not runner.is_alive(), "share_tasks hung"
     assert [r for r, _ in out["r"]] == [k * k for k in range(20)]
+
+
+def test_joblib_parallel_works_after_share_tasks():
+    """Both use joblib's reusable loky pool (a pool made by loky directly broke Parallel)."""
+    from joblib import Parallel, delayed
+
+    share_tasks(_square_and_pid, [1, 2, 3], 2)
+    assert Parallel(n_jobs=2, backend="loky")(delayed(abs)(x) for x in (-1, -2)) == [1, 2]
