@@ -16,23 +16,28 @@ a problem in two variables with nine smooth inequality constraints (on one
 root branch), whose every point is exactly on the ray. :func:`farthest_on_ray`
 solves it by
 
-1. a start: the rows of the elbow table
+1. starts: each outer-sphere root's shoulder clamped onto its limits, the
+   elbow then put on the ray in closed form
+   (:func:`~nao_kin.ik.elbow.elbow_start`); where neither is in limits, the
+   first row with a shoulder root in limits of the elbow table
    (:attr:`~nao_kin.ik.geometry.ArmGeometry.elbow_table`, a grid of elbow
-   postures, largest radius first) down to the first one with a shoulder root
-   in limits;
-2. sequential quadratic programming from there on that root branch: the
-   objective's and the constraints' gradients and Hessians by central
-   differences on a 3 x 3 stencil, the quadratic subproblem solved exactly
-   in two variables (every vertex, edge and the interior, in a box trust
-   region), steps kept when they raise an exact-penalty merit;
-3. the answer when the steps fall below :data:`STEP_TOL_RAD` with every
-   limit met to :data:`~nao_kin.ik.refine.FEASIBLE_TOL_RAD`: of the roots
-   there, the one nearest the preferred posture.
+   postures, largest radius first);
+2. sequential quadratic programming from each start on its root branch
+   (:func:`climb`): the objective's and the constraints' gradients and
+   Hessians by central differences on a 3 x 3 stencil, the quadratic
+   subproblem solved exactly in two variables (:mod:`nao_kin.ik.qp2`: every
+   vertex, edge and the interior, in a box trust region), steps kept when
+   they raise an exact-penalty merit, until the steps fall below
+   :data:`STEP_TOL_RAD` with every limit met to
+   :data:`~nao_kin.ik.refine.FEASIBLE_TOL_RAD`;
+3. then from the best answer's mirror (:func:`mirror_yaw`: the same radius
+   at the mirrored elbow yaw); of the answers within :data:`TIE_M` of the
+   farthest, the root nearest the preferred posture.
 
-It is a local search from the grid's best: a reachable sliver of the ray
-farther out than any grid posture's reaches, and narrower than the grid, can
-be missed. Where it finds nothing (no start, or no convergence) the caller
-searches the ray (:func:`nao_kin.ik.search.solve_batch`). Measured against
+It is a local search: a reachable sliver of the ray farther out than every
+start's answer, and narrower than the grid, can be missed. Where it finds
+nothing (no start, or no convergence) the caller searches the ray
+(:func:`nao_kin.ik.search.solve_batch` without ``closed_form``). Measured against
 that exact ray search: ``docs/ik.md``.
 """
 
