@@ -170,8 +170,21 @@ def register_strategy(cls: type[StrategyConfig]) -> type[StrategyConfig]:
     return cls
 
 
+#: The package's strategies defined in modules of their own, which register them when
+#: imported: imported here when a name is asked for (``import babbling`` defers them).
+_BUILT_IN_MODULES = ("babbling.goal",)
+
+
+def _load_built_ins() -> None:
+    import importlib
+
+    for module in _BUILT_IN_MODULES:
+        importlib.import_module(module)
+
+
 def strategy_names() -> list[str]:
-    """The registered strategy names, sorted."""
+    """The registered strategy names, sorted (the package's own always among them)."""
+    _load_built_ins()
     return sorted(_REGISTRY)
 
 
@@ -188,6 +201,8 @@ def get_strategy(strategy: str | StrategyConfig, **params: object) -> StrategyCo
         if params:
             raise ConfigError("pass parameters with a strategy name, not with a configuration")
         return strategy
+    if isinstance(strategy, str) and strategy not in _REGISTRY:
+        _load_built_ins()
     if not isinstance(strategy, str) or strategy not in _REGISTRY:
         raise ConfigError(f"unknown strategy {strategy!r}; choose one of {strategy_names()}")
     return _REGISTRY[strategy].from_dict(params)

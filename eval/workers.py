@@ -120,13 +120,13 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
             if on_result is not None:
                 on_result(item, out[-1])
         return out
-    # joblib's own: the same reusable loky pool as joblib.Parallel's, set up as joblib
-    # expects it (a pool made by loky directly breaks a later Parallel in this process)
-    from joblib.executor import get_memmapping_executor
+    # a pool of its own, shut down at the end: not the reusable one that joblib.Parallel
+    # shares process-wide (whose workers other users may have ended or reconfigured)
+    from joblib.externals.loky import ProcessPoolExecutor
 
     threads = str(max(1, (os.cpu_count() or 1) // n_jobs))
-    executor = get_memmapping_executor(n_jobs - 1, timeout=IDLE_TIMEOUT_S,
-                                       env={name: threads for name in THREAD_VARS})
+    executor = ProcessPoolExecutor(max_workers=n_jobs - 1, timeout=IDLE_TIMEOUT_S,
+                                   env={name: threads for name in THREAD_VARS})
     todo = deque(range(len(items)))
     mine = own
     if mine is not None:
@@ -201,6 +201,8 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
     finally:
         with lock:
             state["stop"] = True
+        # on an error the workers still running are ended, not waited for
+        executor.shutdown(wait=len(results) == len(items), kill_workers=len(results) < len(items))
     return [results[k] for k in range(len(items))]
 
 

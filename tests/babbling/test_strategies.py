@@ -179,3 +179,16 @@ def test_registry_refuses_bad_or_clashing_classes():
 
     with pytest.raises(ConfigError, match="already registered"):
         register_strategy(Other)
+
+
+def test_the_packages_own_strategies_are_known_in_a_fresh_process():
+    """``import babbling`` defers babbling.goal; its strategy must still resolve by name."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = ("from babbling.strategies import get_strategy, strategy_names; "
+            "assert 'goal' in strategy_names(); print(get_strategy('goal').name)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=Path(__file__).resolve().parents[2], check=True)
+    assert out.stdout.strip() == "goal"

@@ -82,21 +82,23 @@ def test_a_task_ended_before_its_callback_is_attached(monkeypatch):
     feeding thread, under its lock (this hung share_tasks once)."""
     import threading
 
-    from joblib import executor as joblib_executor
+    from joblib.externals import loky
 
-    real = joblib_executor.get_memmapping_executor
+    real = loky.ProcessPoolExecutor
 
-    class Finished:  # an executor whose futures have ended when submit returns
-        def __init__(self, executor):
-            self.executor = executor
+    class Finished:  # a pool whose futures have ended when submit returns
+        def __init__(self, **kwargs):
+            self.executor = real(**kwargs)
 
         def submit(self, *args):
             future = self.executor.submit(*args)
             future.exception()  # waits for the end
             return future
 
-    monkeypatch.setattr(joblib_executor, "get_memmapping_executor",
-                        lambda n, **kw: Finished(real(n, **kw)))
+        def shutdown(self, **kwargs):
+            self.executor.shutdown(**kwargs)
+
+    monkeypatch.setattr(loky, "ProcessPoolExecutor", Finished)
     out = {}
     runner = threading.Thread(
         target=lambda: out.setdefault("r", share_tasks(_square_and_pid, list(range(20)), 2)),
@@ -108,7 +110,7 @@ def test_a_task_ended_before_its_callback_is_attached(monkeypatch):
 
 
 def test_joblib_parallel_works_after_share_tasks():
-    """Both use joblib's reusable loky pool (a pool made by loky directly broke Parallel)."""
+    """share_tasks' pool is its own: joblib's reusable one is left as joblib expects it."""
     from joblib import Parallel, delayed
 
     share_tasks(_square_and_pid, [1, 2, 3], 2)
