@@ -28,7 +28,7 @@ def test_fk_quick_rows():
     assert "hand FK" in table and "x" in table
 
 
-@pytest.mark.parametrize("name", ["babbling", "ik"])
+@pytest.mark.parametrize("name", ["babbling", "ik", "occlusion"])
 def test_quick_rows_of_other_benchmarks(name):
     rows = run_all([name], quick=True)
     assert rows and all(r.ours_per_s > 0 and r.baseline_per_s > 0 for r in rows)
