@@ -153,9 +153,12 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
         feed()
 
     def done(k: int, future) -> None:  # in the executor's thread
-        with lock:
-            state["idle"] += 1
-            finished(k)
+        try:
+            with lock:
+                state["idle"] += 1
+                finished(k)
+        except BaseException as error:  # a submit refused (a broken pool): raised in drain()
+            arrived.put((-1, error))
         arrived.put((k, future))
 
     def take_own() -> int | None:  # the next task of this process, None when there is none
@@ -184,6 +187,8 @@ def share_tasks(fn: Callable, items: Iterable, n_jobs: int, *,
                 k, future = arrived.get(block=block)
             except queue.Empty:
                 return
+            if k < 0:
+                raise future  # the pool refused a task (an exception in done())
             collect(k, future.result())  # a worker's exception is raised here
             if block:
                 return

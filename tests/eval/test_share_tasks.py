@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import sys
 
+import cloudpickle  # joblib's own dependency, the pickler of its loky workers
 import pytest
 from numba.core.dispatcher import Dispatcher
 
@@ -12,6 +13,10 @@ from eval.bench._reproduce_run import quick_config
 from eval.experiments.seed_run import run_seed
 from eval.experiments.warm_up import PARTS, warm_up
 from eval.workers import share_tasks
+
+# the workers unpickle this module's functions: by value, since pytest imports it under a
+# name (--import-mode=importlib) that a worker cannot import
+cloudpickle.register_pickle_by_value(sys.modules[__name__])
 
 
 def _square_and_pid(x: int) -> tuple[int, int]:
@@ -115,3 +120,43 @@ def test_joblib_parallel_works_after_share_tasks():
 
     share_tasks(_square_and_pid, [1, 2, 3], 2)
     assert Parallel(n_jobs=2, backend="loky")(delayed(abs)(x) for x in (-1, -2)) == [1, 2]
+
+
+def test_a_refused_task_raises_here_not_hangs(monkeypatch):
+    """A pool that refuses a later task (e.g. broken by a task that failed to unpickle in a
+    worker) raises in this process instead of leaving it waiting (this hung CI once)."""
+    import threading
+
+    from joblib.externals import loky
+    from joblib.externals.loky.process_executor import BrokenProcessPool
+
+    real = loky.ProcessPoolExecutor
+
+    class Refusing:  # takes the first task, refuses the others
+        def __init__(self, **kwargs):
+            self.executor, self.n = real(**kwargs), 0
+
+        def submit(self, *args):
+            self.n += 1
+            if self.n > 1:
+                raise BrokenProcessPool("refused")
+            return self.executor.submit(*args)
+
+        def shutdown(self, **kwargs):
+            self.executor.shutdown(**kwargs)
+
+    monkeypatch.setattr(loky, "ProcessPoolExecutor", Refusing)
+    out = {}
+
+    def run():
+        try:
+            # the worker's quick first task ends while this process sleeps on the second
+            share_tasks(_stamp, [("a", 0.0), ("b", 0.5), ("c", 0.5), ("d", 0.5)], 2)
+        except BrokenProcessPool as error:
+            out["error"] = error
+
+    runner = threading.Thread(target=run, daemon=True)
+    runner.start()
+    runner.join(120)
+    assert not runner.is_alive(), "share_tasks hung"
+    assert "refused" in str(out.get("error"))
