@@ -215,8 +215,8 @@ def _off_the_sphere(geometry, args, p, q_pref, rows, q, found, radius):
                    radius)
     rows = rows[found[rows] == _FOUND_LEFT]
     if rows.size:
-        sub_q, sub_found, sub_radius = np.empty((rows.size, 4)), np.empty(rows.size, np.int8), \
-            np.empty(rows.size)
+        sub_q, sub_radius = np.empty((rows.size, 4)), np.empty(rows.size)
+        sub_found = np.empty(rows.size, dtype=np.int8)
         solve_batch(*args, np.ascontiguousarray(p[rows]), np.ascontiguousarray(q_pref[rows]),
                     N_RADII, N_BISECT, False, False, 0, sub_q, sub_found, sub_radius)
         q[rows], found[rows], radius[rows] = sub_q, sub_found, sub_radius
