@@ -26,7 +26,7 @@ import dataclasses
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 import pinocchio as pin
@@ -35,6 +35,9 @@ from nao_kin._checks import as_array, check_limits, transposed_within_limits
 from nao_kin.camera import PinholeCamera
 from nao_kin.chain import SerialChain
 from nao_kin.errors import InputError, URDFError
+
+if TYPE_CHECKING:
+    from nao_kin.gaze.pitch_limits import PitchLimits
 
 
 @dataclass(frozen=True, eq=False)
@@ -228,13 +231,26 @@ class Body(ABC):
         """
         return self.chain(self.camera_frame).poses(self.check_head(q_head, clip))
 
+    @property
+    def head_pitch_limits(self) -> PitchLimits | None:
+        """A published yaw-dependent pitch range of the head, or None (the box limits only).
+
+        The Nao's is its anti-collision table (:mod:`nao_kin.gaze.pitch_limits`);
+        the other bodies publish none.
+        """
+        return None
+
     @abstractmethod
-    def look_at(self, p_base: object) -> tuple[np.ndarray, np.ndarray]:
+    def look_at(self, p_base: object, yaw_dependent_pitch: bool = False
+                ) -> tuple[np.ndarray, np.ndarray]:
         """Head angles that put ``p_base`` on the camera's optical axis.
 
         Parameters
         ----------
         p_base : array-like, shape (..., 3), m
+        yaw_dependent_pitch : bool
+            Also keep the pitch within :attr:`head_pitch_limits` at the chosen
+            yaw (no effect on a body without one).
 
         Returns
         -------

@@ -15,6 +15,7 @@ from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry
 from nao_kin.gaze import look_at as _look_at
+from nao_kin.gaze.pitch_limits import NAO_V5, PitchLimits
 from nao_kin.ik.analytic import REST_POSTURE
 from nao_kin.ik.analytic import reachable as _reachable
 from nao_kin.ik.analytic import solve_ik as _solve_ik
@@ -107,6 +108,11 @@ class NaoModel(Body):
             _gaze=gaze,
         )
 
+    @property
+    def head_pitch_limits(self) -> PitchLimits:
+        """The published yaw-dependent pitch range (:data:`nao_kin.gaze.pitch_limits.NAO_V5`)."""
+        return NAO_V5
+
     def arm_points(self, q_arm: object, clip: bool = False) -> np.ndarray:
         """Shoulder, elbow, wrist and hand positions for drawing, shape ``(..., 4, 3)`` (m)."""
         q = self.check_arm(q_arm, clip)
@@ -117,7 +123,8 @@ class NaoModel(Body):
         out[..., 3, :] = self._chains[HAND_FRAME].positions(q)
         return out
 
-    def look_at(self, p_torso: object) -> tuple[np.ndarray, np.ndarray]:
+    def look_at(self, p_torso: object, yaw_dependent_pitch: bool = False
+                ) -> tuple[np.ndarray, np.ndarray]:
         """Head angles that put ``p_torso`` on the bottom camera's optical axis.
 
         Closed form (see :mod:`nao_kin.gaze`), clipped to the head limits.
@@ -125,6 +132,10 @@ class NaoModel(Body):
         Parameters
         ----------
         p_torso : array-like, shape (..., 3), m
+        yaw_dependent_pitch : bool
+            Also keep the pitch within the anti-collision table at the
+            chosen yaw (:data:`nao_kin.gaze.pitch_limits.NAO_V5`); False
+            (the default): the box limits only.
 
         Returns
         -------
@@ -133,7 +144,8 @@ class NaoModel(Body):
             True where the limits (or a point too close to the head) kept the
             point off the optical axis.
         """
-        return _look_at(self._gaze, as_array(p_torso, (3,), "p_torso"))
+        table = self.head_pitch_limits if yaw_dependent_pitch else None
+        return _look_at(self._gaze, as_array(p_torso, (3,), "p_torso"), table)
 
     def solve_ik(self, p_base: object, q_preferred: object | None = None,
                  frame: str | None = None):

@@ -96,8 +96,8 @@ class UrdfBody(Body):
         """Where the body's choices came from (``spec.sources``)."""
         return self.spec.sources
 
-    def look_at(self, p_base: object, q_start: object | None = None
-                ) -> tuple[np.ndarray, np.ndarray]:
+    def look_at(self, p_base: object, yaw_dependent_pitch: bool = False,
+                q_start: object | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Head angles that put ``p_base`` on the optical axis, numerically.
 
         :func:`nao_kin.gaze.numeric.look_at_numeric` on the camera chain.
@@ -105,6 +105,10 @@ class UrdfBody(Body):
         Parameters
         ----------
         p_base : array-like, shape (..., 3), m
+        yaw_dependent_pitch : bool
+            No effect: these bodies publish no yaw-dependent pitch range
+            (:attr:`head_pitch_limits` is None); accepted so that every body
+            is called alike.
         q_start : array-like, shape (..., 2), rad, optional
             Starts (e.g. the head's current angles).
 

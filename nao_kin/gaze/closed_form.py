@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from nao_kin.errors import URDFError
+from nao_kin.gaze.pitch_limits import PitchLimits
 
 
 @dataclass(frozen=True)
@@ -85,13 +86,17 @@ class GazeGeometry:
         )
 
 
-def look_at(geometry: GazeGeometry, p_torso: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def look_at(geometry: GazeGeometry, p_torso: np.ndarray,
+            pitch_limits: PitchLimits | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Head angles putting ``p_torso`` on the optical axis, clipped to the limits.
 
     Parameters
     ----------
     geometry : GazeGeometry
     p_torso : ndarray, shape (..., 3), m, validated
+    pitch_limits : PitchLimits, optional
+        A yaw-dependent pitch range (:mod:`nao_kin.gaze.pitch_limits`) that
+        narrows the box limits at the chosen yaw; None keeps the box.
 
     Returns
     -------
@@ -130,6 +135,9 @@ def look_at(geometry: GazeGeometry, p_torso: np.ndarray) -> tuple[np.ndarray, np
         lam_best = np.where(take, lam, lam_best)
     pitch_free = np.where(too_close, phi, best)
     pitch = np.clip(pitch_free, geometry.lower[1], geometry.upper[1])
+    if pitch_limits is not None:
+        lo, hi = pitch_limits.bounds(yaw)
+        pitch = np.minimum(np.maximum(pitch, lo), hi)
     q = np.stack([yaw, pitch], axis=-1)
     # a point exactly on a limit stays "not clipped" despite round-off
     tol = 1e-9
