@@ -1,0 +1,323 @@
+"""The body's geometry and motion switched on one at a time: what each does to the results.
+
+Four switches make the synthetic experience more like the real robot's
+(:data:`SWITCHES`, each a :class:`~eval.experiments.presets.Preset` field):
+the arm hiding its own marker (occlusion), the arm-collision protection
+(self-collision), the head's yaw-dependent pitch range (head limits), and a
+pointing arm that moves under the babbling's joint limits rather than jumping
+(arm motion). :data:`CONDITIONS` runs the base preset with every switch
+off, with each one on alone, and with all on, on every seed.
+
+Each (condition, seed) is one task (:func:`condition_seed`), seeded as
+``reproduce`` seeds a seed (training and test sessions, models, pointing
+experiment: :func:`~eval.experiments.training.child_seeds`), so a condition
+changes the experience and nothing else. It measures (:data:`MEASURES`) the
+training session's detection rate and share of occluded frames, its
+workspace coverage (occupied 1 cm voxels of the detections), the babbling
+targets the collision protection changed, Table 1's cells (both measures,
+first shares), the IK's reach error on the test session, and the pointing
+experiment's errors of both maps and the IK.
+
+:func:`summarize` gives, per condition and measure, the mean over seeds with
+its 95% CI and the paired difference from ``none`` (same seeds) with its CI
+and two-sided paired t-test; where the paper gives a figure
+(:data:`PAPER_FIGURES`) also the paired change of the distance to it
+(:func:`direction`: ``towards`` or ``away`` only at p < 0.05, else ``no
+significant change``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import eval.experiments.paper as paper
+from babbling import Observer, babble, occupied_voxels
+from eval.errors import EvalInputError
+from eval.experiments.metrics import IK_LABEL
+from eval.experiments.pointing import pointing_observation, run_pointing
+from eval.experiments.presets import DEFAULT, Preset
+from eval.experiments.robots import NAO
+from eval.experiments.seed_run import pointing_means
+from eval.experiments.sensitivity import Protocol, mean_ci, rows_csv
+from eval.experiments.stats import paired_t
+from eval.experiments.table1 import FIRST, run_table1
+from eval.experiments.training import child_seeds, comma_list
+from eval.io import write_json, write_text
+from eval.progress import Progress
+from eval.sweep.engine import JoblibEngine
+from nao_kin.bodies import get_body
+
+#: The level of every interval and test here.
+ALPHA = 0.05
+#: The paper's sessions, iterations, maps and shares (``reproduce``'s).
+PAPER_PROTOCOL = Protocol()
+
+
+@dataclass(frozen=True)
+class Switch:
+    """One way the experience is made more like the real robot's.
+
+    Attributes
+    ----------
+    name : str
+        The condition's name.
+    field : str
+        The :class:`~eval.experiments.presets.Preset` field it sets.
+    on, off : object
+        The field's values with the switch on and off.
+    what : str
+        What it does (the report's words).
+    """
+
+    name: str
+    field: str
+    on: object
+    off: object
+    what: str
+
+
+#: Every switch (the one list: the CLI, the report and the docs read it).
+SWITCHES: tuple[Switch, ...] = (
+    Switch("occlusion", "occlusion", True, False,
+           "a detection needs a clear line of sight from the camera to the marker past the "
+           "body's collision geometry"),
+    Switch("self_collision", "self_collision", True, False,
+           "babbling targets whose path would bring the arm into the body are skipped"),
+    Switch("head_limits", "head_pitch_table", True, False,
+           "the head's pitch range narrows with its yaw (the published anti-collision table)"),
+    Switch("arm_motion", "arm_motion", "follow", "instant",
+           "in the pointing experiment the arm moves to each chosen posture under the "
+           "babbling's joint speed and acceleration limits instead of jumping to it"),
+)
+#: The conditions: every switch off, each alone, all together.
+CONDITIONS: tuple[str, ...] = ("none", *(s.name for s in SWITCHES), "all")
+
+
+def condition_preset(base: Preset, condition: str) -> Preset:
+    """``base`` with every switch off but those of ``condition`` (``"all"``: every one).
+
+    Raises
+    ------
+    EvalInputError
+        On an unknown condition (listing the valid ones).
+    """
+    if condition not in CONDITIONS:
+        raise EvalInputError(f"unknown condition {condition!r}; valid: {','.join(CONDITIONS)}")
+    return base.replace(**{s.field: (s.on if condition in (s.name, "all") else s.off)
+                           for s in SWITCHES})
+
+
+def select_conditions(only: object = None) -> tuple[str, ...]:
+    """The conditions named in ``only`` (comma list or sequence; None: all), ``none`` always first.
+
+    Raises
+    ------
+    EvalInputError
+        On an unknown name.
+    """
+    if only is None:
+        return CONDITIONS
+    names = [str(n) for n in comma_list(only, "--only")]
+    unknown = [n for n in names if n not in CONDITIONS]
+    if unknown:
+        raise EvalInputError(f"--only: unknown condition {unknown}; valid: "
+                             f"{','.join(CONDITIONS)}")
+    return tuple(c for c in CONDITIONS if c == "none" or c in names)
+
+
+def _cell(size_label: str, fraction: float, measure: str) -> str:
+    return f"table1 {size_label} {fraction:.0%} {measure}"
+
+
+#: The paper's figure for a measure, where it gives one (mm).
+PAPER_FIGURES: dict[str, float] = {
+    **{_cell(size.label, f, m): mean for (size, f), (mean, _) in paper.TABLE1.items()
+       for m in ("quantization_mm", "reach_mm")},
+    **{f"pointing {size.label} reach_mm": mean for size, (mean, _) in paper.POINTING.items()},
+}
+
+
+def condition_seed(preset: Preset, seed: int, protocol: Protocol = PAPER_PROTOCOL) -> dict:
+    """Every measure of one seed under ``preset`` (a condition), on the Nao.
+
+    Returns
+    -------
+    dict
+        Measure name -> value (see the module docstring); the names are the
+        same for every condition and seed of one protocol.
+    """
+    s_train, s_test, s_models, s_pointing = child_seeds(seed, 4)
+    body = get_body(NAO)
+    strategy, config = preset.strategy(body), preset.babbling_config()
+    train = babble(protocol.train_minutes, seed=s_train, strategy=strategy, body=body,
+                   config=config)
+    test = babble(protocol.test_minutes, seed=s_test, strategy=strategy, body=body,
+                  config=config)
+    out = {"detection_rate": train.detection_rate,
+           "occluded_share": float(np.mean(train.frames.status == OCCLUDED)),
+           "coverage_voxels": float(occupied_voxels(train.X)),
+           "collision_targets": float(train.collision_targets)}
+    rows, models = run_table1(body, train, test, maps=protocol.maps,
+                              fractions=protocol.fractions, seed=s_models,
+                              training=preset.training(protocol.n_iterations))
+    for row in rows:
+        if row.baseline is not None:
+            out["ik reach_mm"] = row.metrics["reach_mm"].mean
+        elif row.sample == FIRST:
+            for m in ("quantization_mm", "reach_mm"):
+                out[_cell(row.map, row.fraction, m)] = row.metrics[m].mean
+    full = max(protocol.fractions)
+    large, small = models[(protocol.maps[-1], full)], models[(protocol.maps[0], full)]
+    observer = Observer(pointing_observation(body, config.observation), config.tracking,
+                        body=body)
+    result = run_pointing(body, large, small, seed=s_pointing, observer=observer,
+                          arm_motion=preset.arm_motion)
+    means = pointing_means(result, {result.maps[0]: large, result.maps[1]: small})
+    for tag, values in means.items():
+        for m in ("reach_mm", "pointing_deg"):
+            out[f"pointing {tag} {m}"] = values[m]
+    ik = result.tracks[IK_LABEL]
+    out["pointing ik reach_mm"] = float(np.mean(ik.error_mm[result.detected]))
+    return out
+
+
+def _task(item: tuple) -> tuple[str, int, dict]:
+    condition, preset, seed, protocol = item
+    return condition, seed, condition_seed(preset, seed, protocol)
+
+
+@dataclass(frozen=True)
+class RealismResult:
+    """What :func:`run_realism` measured.
+
+    Attributes
+    ----------
+    conditions : tuple of str
+    seeds : tuple of int
+    protocol : Protocol
+    base : Preset
+    per_seed : dict
+        ``(condition, seed) -> {measure: value}``.
+    rows : list of dict
+        :func:`summarize`'s rows.
+    """
+
+    conditions: tuple[str, ...]
+    seeds: tuple[int, ...]
+    protocol: Protocol
+    base: Preset
+    per_seed: dict = field(repr=False)
+    rows: list = field(repr=False)
+
+
+def run_realism(conditions: tuple[str, ...] = CONDITIONS,
+                seeds: tuple[int, ...] = (0, 1, 2, 3, 4), *,
+                protocol: Protocol = PAPER_PROTOCOL, base: Preset = DEFAULT, n_jobs: int = 1,
+                progress: bool = True) -> RealismResult:
+    """Every condition on every seed (in parallel), then :func:`summarize`.
+
+    Raises
+    ------
+    EvalInputError
+        With fewer than two seeds (no interval), or ``none`` missing.
+    """
+    seeds = tuple(seeds)
+    if len(seeds) < 2:
+        raise EvalInputError(f"--seeds: give at least 2 seeds for the intervals, got {seeds}")
+    if "none" not in conditions:
+        raise EvalInputError("the conditions must include 'none' (the differences are from it)")
+    items = [(c, condition_preset(base, c), s, protocol) for c in conditions for s in seeds]
+    per_seed = {}
+    with Progress(len(items), "realism", enabled=progress) as bar:
+        for condition, seed, values in JoblibEngine(n_jobs).map_unordered(_task, items):
+            per_seed[(condition, seed)] = values
+            bar.update()
+    return RealismResult(tuple(conditions), seeds, protocol, base, per_seed,
+                         summarize(per_seed, conditions, seeds))
+
+
+def direction(distance_change: float, p_value: float) -> str:
+    """``towards`` / ``away`` from the paper when the paired change is significant, else none."""
+    if not (p_value < ALPHA) or distance_change == 0.0:
+        return "no significant change"
+    return "towards" if distance_change < 0 else "away"
+
+
+def _difference(a: list[float], b: list[float]) -> tuple[float, float, float, float]:
+    """Mean of ``a - b`` over seeds, its CI, and the paired t-test's p (1 when all zero)."""
+    diff = [x - y for x, y in zip(a, b, strict=True)]
+    mean, low, high = mean_ci(diff)
+    if all(d == 0.0 for d in diff):
+        return mean, low, high, 1.0
+    _, p = paired_t(np.array(a), np.array(b))
+    return mean, low, high, p
+
+
+def summarize(per_seed: dict, conditions: tuple[str, ...], seeds: tuple[int, ...]) -> list[dict]:
+    """Per condition and measure: mean and CI, the paired change from ``none``, towards the paper.
+
+    Returns
+    -------
+    list of dict
+        ``condition``, ``measure``, ``n_seeds``, ``mean``, ``ci_low``,
+        ``ci_high``; ``change``, ``change_ci_low``, ``change_ci_high``,
+        ``change_p`` (from ``none``; NaN for ``none`` itself); ``paper`` (NaN
+        where none) and ``vs_paper`` (:func:`direction`, ``""`` where not
+        applicable).
+    """
+    measures = list(per_seed[(conditions[0], seeds[0])])
+    rows = []
+    for condition in conditions:
+        for m in measures:
+            values = [per_seed[(condition, s)][m] for s in seeds]
+            base = [per_seed[("none", s)][m] for s in seeds]
+            mean, low, high = mean_ci(values)
+            row = {"condition": condition, "measure": m, "n_seeds": len(seeds), "mean": mean,
+                   "ci_low": low, "ci_high": high, "change": math.nan,
+                   "change_ci_low": math.nan, "change_ci_high": math.nan,
+                   "change_p": math.nan, "paper": PAPER_FIGURES.get(m, math.nan),
+                   "vs_paper": ""}
+            if condition != "none":
+                change = _difference(values, base)
+                row.update(zip(("change", "change_ci_low", "change_ci_high", "change_p"),
+                               change, strict=True))
+                if m in PAPER_FIGURES:
+                    ref = PAPER_FIGURES[m]
+                    d_mean, _, _, d_p = _difference([abs(v - ref) for v in values],
+                                                    [abs(v - ref) for v in base])
+                    row["vs_paper"] = direction(d_mean, d_p)
+            rows.append(row)
+    return rows
+
+
+def write_outputs(result: RealismResult, out_dir: str | Path, meta: dict) -> dict[str, Path]:
+    """Write ``realism.csv``, ``realism_seeds.csv``, ``realism.json`` and ``README.md``.
+
+    ``meta`` holds ``command``, ``wall_s`` and ``n_jobs``. Returns name ->
+    path of every file written.
+    """
+    from eval.report import realism_page as page
+
+    out = Path(out_dir)
+    switches = [{"name": s.name, "field": s.field, "on": s.on, "off": s.off, "what": s.what}
+                for s in SWITCHES]
+    meta = {**meta, "seeds": list(result.seeds), "protocol": result.protocol.to_dict(),
+            "preset": result.base.name, "conditions": list(result.conditions)}
+    seed_rows = [{"condition": c, "seed": s, "measure": m, "value": v}
+                 for (c, s), values in result.per_seed.items() for m, v in values.items()]
+    return {
+        "csv": write_text(out / "realism.csv", rows_csv(result.rows)),
+        "seeds_csv": write_text(out / "realism_seeds.csv", rows_csv(seed_rows)),
+        "json": write_json(out / "realism.json", {**meta, "switches": switches,
+                                                  "alpha": ALPHA, "rows": result.rows}),
+        "readme": write_text(out / "README.md", page.render(result.rows, switches, meta, ALPHA)),
+    }
+
+
+__all__ = ["ALPHA", "CONDITIONS", "PAPER_FIGURES", "SWITCHES", "RealismResult", "Switch",
+           "condition_preset", "condition_seed", "direction", "run_realism",
+           "select_conditions", "summarize", "write_outputs"]
