@@ -285,7 +285,16 @@ class TrackingConfig(Config):
         to 0.01 rad (:func:`middle_gaze`; the Nao: (0.51, -0.23)).
     initial_posture_rad : (float, float) or None
         Head angles at the start; None looks at the marker's first position.
+    yaw_dependent_pitch : bool
+        Keep the head's pitch within the body's published yaw-dependent range
+        (:attr:`nao_kin.body.Body.head_pitch_limits`: the Nao's anti-collision
+        table) as well as the box limits, in the gaze target and in every
+        frame; no effect on a body without one. Default False: the box
+        limits only (docs/realism.md says why).
     """
+
+    #: Fields added after the first release, left out of fingerprints at these values.
+    LATER_FIELDS: typing.ClassVar[dict[str, object]] = {"yaw_dependent_pitch": False}
 
     enabled: bool = True
     max_speed_rad_s: tuple[float, float] = (1.5, 1.5)
@@ -293,9 +302,12 @@ class TrackingConfig(Config):
     search_delay_s: float = 0.5
     search_posture_rad: tuple[float, float] | None = None
     initial_posture_rad: tuple[float, float] | None = None
+    yaw_dependent_pitch: bool = False
 
     def __post_init__(self) -> None:
         self._set("enabled", check_bool(self.enabled, "enabled"))
+        self._set("yaw_dependent_pitch", check_bool(self.yaw_dependent_pitch,
+                                                    "yaw_dependent_pitch"))
         self._set("max_speed_rad_s", check_vector(self.max_speed_rad_s, "max_speed_rad_s", 2,
                                                   0, 100))
         self._set("on_lost", check_option(self.on_lost, "on_lost", ON_LOST))

@@ -65,9 +65,10 @@ OPTIONS: dict[str, tuple[str, ...]] = {
     "schedule": tuple(SCHEDULES),
     "activation": tuple(sorted(ACTIVATIONS)),
     "hebbian_rule": tuple(HEBBIAN_RULES),
+    "arm_motion": ARM_MOTIONS,
 }
 #: The on/off fields.
-SWITCHES = ("standardize",)
+SWITCHES = ("standardize", "occlusion", "self_collision", "head_pitch_table")
 #: Every tunable field of a :class:`Preset`, in order.
 FIELDS = (*BOUNDS, *OPTIONS, *SWITCHES)
 
@@ -93,6 +94,14 @@ DEFAULT_RATIONALE: dict[str, str] = {
                     "rule is an option of the authors' library)",
     "standardize": "som.PAPER_TRAINING: off, the maps see raw metres and radians (the "
                    "authors' library standardizes; the paper does not say)",
+    "occlusion": "ObservationConfig's default (docs/realism.md: chosen from the realism "
+                 "study); the paper does not say whether the arm ever hid its marker",
+    "self_collision": "BabblingConfig's default (docs/realism.md); the real robot's "
+                      "arm-collision protection is on unless disabled",
+    "head_pitch_table": "TrackingConfig's default (docs/realism.md); the real robot's "
+                        "controller applies its anti-collision table",
+    "arm_motion": "the pointing experiment's default (docs/realism.md); the real arm moves "
+                  "under its motors' limits",
 }
 
 
@@ -123,6 +132,18 @@ class Preset:
     standardize : bool
         Standard-score normalisation of both maps' inputs
         (:attr:`som.TrainingConfig.standardize`).
+    occlusion : bool
+        The body's collision geometry hides the marker
+        (:attr:`babbling.ObservationConfig.occlusion`).
+    self_collision : bool
+        The arm-collision protection of the babbling
+        (:attr:`babbling.BabblingConfig.self_collision`).
+    head_pitch_table : bool
+        The head's yaw-dependent pitch range in tracking
+        (:attr:`babbling.TrackingConfig.yaw_dependent_pitch`).
+    arm_motion : str
+        How the pointing experiment's arm reaches each chosen posture
+        (``"instant"`` or ``"follow"``: :func:`eval.experiments.pointing.run_pointing`).
     rationale : dict
         Why each value is what it is (field name -> text).
     provenance : dict or None
@@ -141,6 +162,10 @@ class Preset:
     activation: str = PAPER_TRAINING.activation
     hebbian_rule: str = PAPER_TRAINING.hebbian_rule
     standardize: bool = PAPER_TRAINING.standardize
+    occlusion: bool = _CAMERA.occlusion
+    self_collision: bool = _BABBLING.self_collision.enabled
+    head_pitch_table: bool = _BABBLING.tracking.yaw_dependent_pitch
+    arm_motion: str = DEFAULT_ARM_MOTION
     rationale: dict = field(default_factory=lambda: dict(DEFAULT_RATIONALE), compare=False)
     provenance: dict | None = field(default=None, compare=False)
 

@@ -1,0 +1,101 @@
+"""The realism study: its conditions, its statistics and its page (fast, on made-up per-seed values)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from eval.cli.realism import CONDITION_NAMES
+from eval.errors import EvalInputError
+from eval.experiments.presets import DEFAULT
+from eval.experiments.realism import (
+    CONDITIONS,
+    PAPER_FIGURES,
+    SWITCHES,
+    condition_preset,
+    direction,
+    select_conditions,
+    summarize,
+)
+from eval.report.realism_page import findings, render
+
+SEEDS = (0, 1, 2, 3, 4)
+PAPER_CELL = "table1 15x15 100% reach_mm"
+
+
+def test_the_cli_names_the_same_conditions():
+    assert set(CONDITION_NAMES) == set(CONDITIONS) - {"none"}
+
+
+def test_each_condition_turns_on_exactly_its_switches():
+    for condition in CONDITIONS:
+        preset = condition_preset(DEFAULT, condition)
+        for s in SWITCHES:
+            on = condition in (s.name, "all")
+            assert getattr(preset, s.field) == (s.on if on else s.off), (condition, s.name)
+    with pytest.raises(EvalInputError, match="unknown condition"):
+        condition_preset(DEFAULT, "gravity")
+
+
+def test_select_conditions_keeps_none_first_and_refuses_unknown_names():
+    assert select_conditions("all,occlusion") == ("none", "occlusion", "all")
+    assert select_conditions(None) == CONDITIONS
+    with pytest.raises(EvalInputError, match="--only"):
+        select_conditions("occlusion,wind")
+
+
+def test_direction_needs_significance():
+    assert direction(-1.0, 0.01) == "towards"
+    assert direction(1.0, 0.01) == "away"
+    assert direction(-1.0, 0.2) == "no significant change"
+    assert direction(-1.0, math.nan) == "no significant change"
+
+
+def _per_seed(shift: dict) -> dict:
+    """``none`` near the paper's figure with seed noise; each condition shifted by ``shift``."""
+    paper = PAPER_FIGURES[PAPER_CELL]
+    noise = [0.3, -0.2, 0.1, -0.4, 0.2]
+    out = {}
+    for c in ("none", *shift):
+        for s, e in zip(SEEDS, noise, strict=True):
+            delta = shift.get(c, 0.0)
+            out[(c, s)] = {PAPER_CELL: paper + 5.0 + e + delta + 0.05 * s * (c != "none"),
+                           "detection_rate": 0.8 + 0.01 * e}
+    return out
+
+
+def test_summarize_reports_paired_changes_and_the_paper_direction():
+    per_seed = _per_seed({"occlusion": -3.0, "arm_motion": 4.0, "head_limits": 0.0})
+    conditions = ("none", "occlusion", "head_limits", "arm_motion")
+    rows = {(r["condition"], r["measure"]): r for r in summarize(per_seed, conditions, SEEDS)}
+    none = rows[("none", PAPER_CELL)]
+    assert none["n_seeds"] == 5 and none["ci_low"] < none["mean"] < none["ci_high"]
+    assert math.isnan(none["change"]) and none["vs_paper"] == ""
+    occ = rows[("occlusion", PAPER_CELL)]
+    assert occ["change_ci_low"] < occ["change"] < occ["change_ci_high"] < 0
+    assert occ["change_p"] < 0.05 and occ["vs_paper"] == "towards"
+    assert rows[("arm_motion", PAPER_CELL)]["vs_paper"] == "away"
+    # no paper figure for the detection rate: no direction, but the change is there
+    assert rows[("occlusion", "detection_rate")]["vs_paper"] == ""
+    assert rows[("occlusion", "detection_rate")]["change_p"] == 1.0  # all differences zero
+
+
+def test_the_page_states_only_significant_changes():
+    per_seed = _per_seed({"occlusion": -3.0, "head_limits": 0.0})
+    rows = summarize(per_seed, ("none", "occlusion", "head_limits"), SEEDS)
+    text = "\n".join(findings(rows, 0.05))
+    assert "**occlusion** changed (p < 0.05)" in text and "towards the paper's" in text
+    assert "**head_limits** changed (p < 0.05)" in text  # 0.05 s per seed: a real trend
+    flat = _per_seed({"head_limits": 0.0})
+    for key in flat:
+        if key[0] == "head_limits":
+            flat[key] = dict(flat[("none", key[1])])
+    rows = summarize(flat, ("none", "head_limits"), SEEDS)
+    assert "**head_limits** changed no measure significantly" in "\n".join(findings(rows, 0.05))
+    meta = {"command": "nao-pointing realism", "wall_s": 1.0, "n_jobs": 1, "seeds": list(SEEDS),
+            "protocol": {"train_minutes": 3, "test_minutes": 1, "n_iterations": 10},
+            "preset": "default"}
+    page = render(rows, [{"name": s.name, "field": s.field, "on": s.on, "what": s.what}
+                         for s in SWITCHES], meta, 0.05)
+    assert "| measure | paper | none | head_limits |" in page
