@@ -45,6 +45,7 @@ from babbling import BabblingConfig, ObservationConfig, Observer
 from babbling.observation import FrameStatus, ObservationNoise
 from babbling.person import PersonConfig, PersonTrajectory, person_trajectory
 from eval.errors import EvalInputError
+from eval.experiments.arm_motion import DEFAULT_ARM_MOTION, ArmMotion
 from eval.experiments.metrics import IK_LABEL, reach_errors
 from eval.experiments.pointing_result import (
     LOST_STATUSES,
@@ -69,16 +70,38 @@ NOISE_BLOCK = 4096
 
 
 @dataclasses.dataclass(frozen=True)
+class CameraFrames:
+    """Every camera frame (30 Hz) up to the last logged one, shape (m, ...), and the logged ones.
+
+    ``index`` (n,) is each logged frame's camera frame; ``p_obs_m`` is NaN
+    where the object was not detected. The moving arm is commanded on these.
+    """
+
+    p_true_m: np.ndarray
+    p_obs_m: np.ndarray
+    detected: np.ndarray
+    index: np.ndarray
+
+    def until(self, n_logged: int) -> CameraFrames:
+        """The camera frames up to the ``n_logged``-th logged frame."""
+        index = self.index[:n_logged]
+        m = int(index[-1]) + 1
+        return CameraFrames(self.p_true_m[:m], self.p_obs_m[:m], self.detected[:m], index)
+
+
+@dataclasses.dataclass(frozen=True)
 class LoggedFrames:
     """The logged frames: the object's path and what the camera made of it, shape (n, ...).
 
     ``status`` holds a :class:`~babbling.observation.FrameStatus` per frame;
-    ``p_obs_m`` is NaN where the object was not detected.
+    ``p_obs_m`` is NaN where the object was not detected. ``camera``: the
+    camera's frames behind them.
     """
 
     trajectory: PersonTrajectory
     p_obs_m: np.ndarray
     status: np.ndarray
+    camera: CameraFrames | None = None
 
     @property
     def detected(self) -> np.ndarray:
@@ -108,7 +131,9 @@ def _observe(body: Body, cfg: PersonConfig, observer: Observer, seqs: tuple,
                               t_s=np.arange(n_dense) / observer.frame_rate_hz)
     obs = observer.observe(dense.p_torso_m, None, noise=_noise(observer, seqs[1], n_dense))
     traj = PersonTrajectory(dense.t_s[idx], dense.p_torso_m[idx], dense.speed_m_s[idx])
-    return LoggedFrames(traj, obs.p_est_torso_m[idx], obs.status[idx])
+    camera = CameraFrames(dense.p_torso_m, obs.p_est_torso_m,
+                          obs.status == FrameStatus.DETECTED, idx)
+    return LoggedFrames(traj, obs.p_est_torso_m[idx], obs.status[idx], camera)
 
 
 def log_frames(body: Body, cfg: PersonConfig, observer: Observer, seed: int) -> LoggedFrames:
@@ -138,7 +163,8 @@ def log_frames(body: Body, cfg: PersonConfig, observer: Observer, seed: int) -> 
         if count[-1] >= cfg.n_detected:
             stop = int(np.searchsorted(count, cfg.n_detected)) + 1
             return LoggedFrames(PersonTrajectory(*(a[:stop] for a in dataclasses.astuple(
-                frames.trajectory))), frames.p_obs_m[:stop], frames.status[:stop])
+                frames.trajectory))), frames.p_obs_m[:stop], frames.status[:stop],
+                frames.camera.until(stop))
         if n_log == cfg.max_frames:
             lost = ", ".join(f"{s.name.lower()} {int((frames.status == s).sum())}"
                              for s in LOST_STATUSES)
@@ -156,6 +182,30 @@ def _hold(q: np.ndarray, detected: np.ndarray, start: np.ndarray) -> np.ndarray:
     last = np.maximum.accumulate(idx)
     out = np.where((last >= 0)[:, None], q[np.maximum(last, 0)], start)
     return out
+
+
+def _held(body: Body, q_seen: np.ndarray, detected: np.ndarray) -> np.ndarray:
+    """Postures of every frame, shape (n, n_arm): the detected frames' held, from rest."""
+    q = np.empty((len(detected), body.n_arm))
+    q[detected] = q_seen
+    return _hold(q, detected, rest_posture(body))
+
+
+def _camera_postures(body: Body, camera: CameraFrames, models: dict, frame: str) -> dict:
+    """Each model's chosen posture on every camera frame, shape (m, n_arm): the arm's commands.
+
+    As on the logged frames: the maps' on each detection, the IK's (tracking
+    from frame to frame when closed form), held between detections, from rest.
+    """
+    d = camera.detected
+    seen = camera.p_obs_m[d]
+    if not len(seen):
+        chosen = {tag: np.empty((0, body.n_arm)) for tag in (*models, IK_LABEL)}
+    else:
+        chosen = {tag: model.predict(seen) for tag, model in models.items()}
+        chosen[IK_LABEL] = (_ik_tracking(body, seen, frame)[0] if has_closed_form_ik(body)
+                            else np.array(solve_ik(body, seen, frame=frame).q))
+    return {tag: _held(body, q, d) for tag, q in chosen.items()}
 
 
 def _ik_tracking(body: Body, targets: np.ndarray, frame: str) -> tuple[np.ndarray, np.ndarray]:
@@ -241,6 +291,7 @@ def run_pointing(
     person: PersonConfig | None = None,
     seed: int = 0,
     observer: Observer | None = None,
+    arm_motion: str | ArmMotion = DEFAULT_ARM_MOTION,
 ) -> PointingResult:
     """Run the pointing experiment with two trained models and the body's IK.
 
@@ -260,6 +311,15 @@ def run_pointing(
     observer : babbling.Observer, optional
         Camera and head; by default the babbling defaults on ``body``
         (:func:`pointing_observation`) at the camera's frame rate.
+    arm_motion : {"instant", "follow"} or ArmMotion
+        How the arm reaches each chosen posture
+        (:class:`~eval.experiments.arm_motion.ArmMotion`). ``"instant"`` (the
+        default for now, so ``reproduce``'s numbers stay as they were; the
+        effects study decides): in the frame it is chosen. ``"follow"``: every
+        model, the IK alike, is chosen on every camera frame and commands an
+        arm that moves there under the babbling's joint speed and acceleration
+        limits, and the errors are those of where its marker really is on each
+        logged frame, lag included.
 
     Raises
     ------
@@ -269,6 +329,7 @@ def run_pointing(
     """
     body = as_body(body)
     frame = body.marker_frame
+    motion = ArmMotion.of(arm_motion)
     maps = (model_size(large).label, model_size(small).label)
     if maps[0] == maps[1]:
         raise EvalInputError(f"the two models must differ in map size; both are {maps[0]}")
@@ -289,11 +350,15 @@ def run_pointing(
         w[detected] = model.input_weights_[model.input_winner(seen)] if len(seen) else 0.0
         w = _hold(w, detected, np.full(3, np.nan))
         winners[tag] = WinnerTrack(w, 1000.0 * np.linalg.norm(w - p_obs, axis=-1))
+    if motion.moving:  # the camera frames' choices command the arm, seen on the logged frames
+        commands = _camera_postures(body, log.camera, dict(zip(maps, (large, small),
+                                                               strict=True)), frame)
+        dt_s = 1.0 / obs_model.frame_rate_hz
+        postures = {tag: motion.follow(q, rest_posture(body), dt_s)[log.camera.index]
+                    for tag, q in commands.items()}
     tracks = {}
     for tag in (*maps, IK_LABEL):
-        q = np.empty((len(detected), body.n_arm))
-        q[detected] = postures[tag]
-        q = _hold(q, detected, rest_posture(body))
+        q = postures[tag] if motion.moving else _held(body, postures[tag], detected)
         reached_m, _, angle = reach_errors(body, q, target_for, frame)
         err = 1000.0 * np.linalg.norm(reached_m - p_obs, axis=-1)  # NaN where not detected
         err_true = 1000.0 * np.linalg.norm(reached_m - traj.p_torso_m, axis=-1)
@@ -303,4 +368,5 @@ def run_pointing(
     return PointingResult(traj.t_s, traj.p_torso_m, p_obs, detected, reachable, tracks, maps,
                           body.name, ik_label(body), status=log.status, winners=winners,
                           distance_m=distance, speed_m_s=traj.speed_m_s,
-                          arm_reach_m=arm_reach_m(body), person=cfg)
+                          arm_reach_m=arm_reach_m(body), person=cfg,
+                          arm_motion=motion.to_dict())

@@ -105,6 +105,9 @@ class PointingResult:
         (:func:`eval.experiments.pointing.arm_reach_m`).
     person : babbling.person.PersonConfig, optional
         The motion and logging rule the run used (scaled to the body).
+    arm_motion : dict, optional
+        How the arm reached the chosen postures
+        (:meth:`eval.experiments.arm_motion.ArmMotion.to_dict`: ``mode``, limits).
     """
 
     t_s: np.ndarray
@@ -122,6 +125,7 @@ class PointingResult:
     speed_m_s: np.ndarray | None = None
     arm_reach_m: float = math.nan
     person: PersonConfig | None = None
+    arm_motion: dict | None = None
 
     @property
     def n_frames(self) -> int:
@@ -170,7 +174,9 @@ class PointingResult:
         share of detected frames the IK reaches; ``distance_m`` the object's
         distance from the shoulder over the logged frames, beside the arm's
         reach; ``person`` the person's config as run (scaled to the body);
-        ``paper`` the paper's figures (None on a body other than the Nao).
+        ``paper`` the paper's figures (None on a body other than the Nao);
+        ``arm_motion`` how the arm reached the chosen postures (``mode``
+        ``"instant"`` or ``"follow"``, and the follower's limits).
         """
         d = self.detected
         groups = self._groups()
@@ -208,6 +214,7 @@ class PointingResult:
             "readings": readings,
             "person": None if self.person is None else self.person.to_dict(),
             "paper": paper_figures(self.robot, self.maps),
+            "arm_motion": self.arm_motion,
         }
 
     def _lost(self) -> dict[str, int] | None:
