@@ -6,6 +6,7 @@ import argparse
 import sys
 from collections.abc import Callable, Mapping, Sequence
 
+from eval.experiments.defaults import ARM_MOTIONS, DEFAULT_ARM_MOTION
 from som import MapSize
 
 #: The body when ``--robot`` is not given: the paper's robot.
@@ -203,6 +204,18 @@ def comma_choices(choices: Sequence[str], what: str) -> Callable[[str], list[str
     return parse
 
 
+def add_arm_motion_option(p: argparse.ArgumentParser) -> None:
+    """``--arm-motion {instant,follow}``: how the pointing experiment's arm reaches its postures."""
+    p.add_argument("--arm-motion", default=DEFAULT_ARM_MOTION, choices=ARM_MOTIONS,
+                   help=default_help(
+                       "how the pointing experiment's arm reaches each chosen posture: instant "
+                       "(in the frame it is chosen) or follow (every model and the IK command "
+                       "an arm that moves there at the camera's 30 Hz under the babbling's "
+                       "joint limits, random_targets' max_speed_rad_s and max_accel_rad_s2; "
+                       "docs/pointing.md)", DEFAULT_ARM_MOTION,
+                       "as before; the effects study decides"))
+
+
 def default_help(text: str, value: object, note: str = "") -> str:
     """``"TEXT (default VALUE, NOTE)"``: a help text whose default is printed from the value."""
     shown = f"{value:g}" if isinstance(value, float) else str(value)
@@ -211,6 +224,7 @@ def default_help(text: str, value: object, note: str = "") -> str:
 
 __all__ = [
     "DEFAULT_ROBOT",
+    "add_arm_motion_option",
     "DeprecatedAlias",
     "add_dataset_option",
     "add_force_option",

@@ -10,6 +10,7 @@ from babbling.defaults import PERSON_DURATION_S
 from eval.cli import _types
 from eval.cli._options import (
     DeprecatedAlias,
+    add_arm_motion_option,
     add_map_option,
     add_result_folder_options,
     add_robot_option,
@@ -67,6 +68,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=default_help("frames the pointing experiment logs over its "
                                      f"{PERSON_DURATION_S:g} s",
                                      None, "the paper's t(1400)"))
+    add_arm_motion_option(p)
     p.add_argument("--preset", default=DEFAULT_PRESET, metavar="NAME", choices=PRESETS,
                    help=f"the settings the paper leaves unstated: one of {', '.join(PRESETS)} "
                    f"(default {DEFAULT_PRESET}; docs/sensitivity.md)")
@@ -100,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
                              maps=args.map,
                              person=ReproduceConfig().person.replace(
                                  n_frames=args.pointing_frames),
-                             preset=args.preset)
+                             preset=args.preset, arm_motion=args.arm_motion)
     body = get_body(args.robot)
     largest = max(args.map, key=lambda m: m.rows * m.cols)
     per_seed = runs_bytes((*args.map, largest), len(body.arm_joints), args.iterations,

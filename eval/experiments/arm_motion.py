@@ -32,11 +32,8 @@ import numpy as np
 
 from babbling.strategies import RandomTargets
 from eval.errors import EvalInputError
+from eval.experiments.defaults import ARM_MOTIONS, DEFAULT_ARM_MOTION
 
-#: The modes of :class:`ArmMotion`.
-ARM_MOTIONS = ("instant", "follow")
-#: The default mode (the coordinator decides later, from the effects study).
-DEFAULT_ARM_MOTION = "instant"
 #: The babbling strategy's field defaults: the limits the moving arm shares with babbling.
 _BABBLING = {f.name: f.default for f in dataclasses.fields(RandomTargets)}
 #: Joint speed limit of the babbling (``RandomTargets.max_speed_rad_s``), rad/s.
@@ -91,7 +88,7 @@ class ArmMotion:
 
     @classmethod
     def of(cls, value: str | ArmMotion | None) -> ArmMotion:
-        """``value`` as an ArmMotion: a mode's name (babbling's limits), or itself; None: default."""
+        """``value`` as an ArmMotion: a mode's name (babbling's limits) or itself; None: default."""
         if value is None:
             return cls()
         return value if isinstance(value, ArmMotion) else cls(mode=value)

@@ -25,6 +25,10 @@ JUDGE_SEEDS = tuple(range(10))
 TABLE1_AXES = ("speed", "accel", "workspace", "lr_end", "sigma_end", "noise", "outliers",
                "standardize", "schedule", "activation", "hebbian_rule")
 POINTING_AXES = ("person_radius",)
+#: How the pointing experiment's arm reaches its postures (:mod:`eval.experiments.arm_motion`),
+#: and the default: ``instant`` for now, until the effects study of issue 16 decides.
+ARM_MOTIONS = ("instant", "follow")
+DEFAULT_ARM_MOTION = ARM_MOTIONS[0]
 
-__all__ = ["DEFAULT_PRESET", "FIT_SEEDS", "FIT_SETTINGS", "GROWTH_FROM", "JUDGE_SEEDS",
-           "POINTING_AXES", "PRESETS", "STUDY_SEED", "TABLE1_AXES"]
+__all__ = ["ARM_MOTIONS", "DEFAULT_ARM_MOTION", "DEFAULT_PRESET", "FIT_SEEDS", "FIT_SETTINGS",
+           "GROWTH_FROM", "JUDGE_SEEDS", "POINTING_AXES", "PRESETS", "STUDY_SEED", "TABLE1_AXES"]

@@ -29,6 +29,7 @@ import numpy as np
 import eval.experiments.paper as paper
 from babbling.person import PersonConfig
 from eval.errors import EvalInputError
+from eval.experiments.arm_motion import DEFAULT_ARM_MOTION, ArmMotion
 from eval.experiments.claims import pointing_claims, table1_claims
 from eval.experiments.over_seeds import aggregate
 from eval.experiments.presets import get_preset
@@ -94,6 +95,10 @@ class ReproduceConfig:
         :func:`~eval.experiments.presets.preset_names`; default ``"default"``,
         the configs' defaults): the babbling strategy and session config and
         the training settings of every seed (:mod:`eval.experiments.presets`).
+    arm_motion : str
+        How the pointing experiment's arm reaches its postures (a mode of
+        :class:`~eval.experiments.arm_motion.ArmMotion`, with the babbling's
+        limits): ``"instant"`` (default, as before) or ``"follow"``.
     """
 
     seeds: tuple[int, ...] = DEFAULT_SEEDS
@@ -105,12 +110,14 @@ class ReproduceConfig:
     n_iterations: int = PAPER_TRAINING.n_iterations
     person: PersonConfig = field(default_factory=PersonConfig)
     preset: str = "default"
+    arm_motion: str = DEFAULT_ARM_MOTION
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "seeds", parse_seeds(self.seeds))
         if not isinstance(self.preset, str):
             raise EvalInputError(f"preset must be a preset's name, got {self.preset!r}")
         get_preset(self.preset)
+        ArmMotion(mode=self.arm_motion)
         robot_name(self.robot)
         for name in ("train_minutes", "test_minutes"):
             v = getattr(self, name)
@@ -144,6 +151,8 @@ class ReproduceConfig:
             flags.append(f"--robot {self.robot}")
         if self.preset != default.preset:
             flags.append(f"--preset {self.preset}")
+        if self.arm_motion != default.arm_motion:
+            flags.append(f"--arm-motion {self.arm_motion}")
         for flag, name in (("--map", "maps"), ("--train-minutes", "train_minutes"),
                            ("--test-minutes", "test_minutes"), ("--iterations", "n_iterations")):
             value = getattr(self, name)

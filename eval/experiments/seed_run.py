@@ -112,7 +112,8 @@ def run_seed(config, seed: int, keep: bool = False,
                               on_step=lambda done: stage(next(names)))
     full = max(config.fractions)
     large, small = models[(config.maps[-1], full)], models[(config.maps[0], full)]
-    pointing = run_pointing(body, large, small, person=config.person, seed=seeds["pointing"])
+    pointing = run_pointing(body, large, small, person=config.person, seed=seeds["pointing"],
+                            arm_motion=config.arm_motion)
     return SeedResult(seed, seeds, {"train": _session(train, config.train_minutes),
                                     "test": _session(test, config.test_minutes)},
                       rows, pointing, pointing_means(pointing, {pointing.maps[0]: large,
