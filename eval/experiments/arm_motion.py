@@ -46,8 +46,10 @@ def _limit(value, name: str, n_joints: int, allow_none: bool) -> np.ndarray:
     """One positive limit per joint, shape (n_joints,); inf for None where allowed."""
     if value is None and allow_none:
         return np.full(n_joints, np.inf)
-    arr = np.broadcast_to(np.asarray(value, dtype=np.float64), (n_joints,)) if (
-        np.ndim(value) == 0 or np.size(value) == n_joints) else None
+    try:
+        arr = np.broadcast_to(np.asarray(value, dtype=np.float64), (n_joints,))
+    except (TypeError, ValueError):
+        arr = None
     if arr is None or not (np.isfinite(arr).all() and (arr > 0).all()):
         raise EvalInputError(f"{name} must be a positive number or one per arm joint "
                              f"({n_joints}), got {value!r}")
@@ -117,7 +119,8 @@ def follow(q_cmd_rad: np.ndarray, start_rad: np.ndarray, max_speed_rad_s,
         The commanded posture of each frame.
     start_rad : ndarray, shape (k,), rad
         The posture before the first frame, at rest.
-    max_speed_rad_s : float or ndarray, shape (k,), rad/s
+    max_speed_rad_s : float, ndarray of shape (k,), or None, rad/s
+        None: no speed limit.
     max_accel_rad_s2 : float, ndarray of shape (k,), or None, rad/s^2
         None: no acceleration limit (full speed at once).
     dt_s : float
@@ -129,7 +132,7 @@ def follow(q_cmd_rad: np.ndarray, start_rad: np.ndarray, max_speed_rad_s,
         Row ``i``: the posture at the end of frame ``i``, after one step towards
         ``q_cmd_rad[i]``. Finite differences over ``dt_s`` (from ``start_rad``
         at rest) stay within the speed limit and their differences within the
-        acceleration limit. Infinite limits give ``q_cmd_rad`` itself.
+        acceleration limit. Without limits (None, None): ``q_cmd_rad`` itself.
     """
     q_cmd = np.ascontiguousarray(q_cmd_rad, dtype=np.float64)
     if q_cmd.ndim != 2:
@@ -143,6 +146,10 @@ def follow(q_cmd_rad: np.ndarray, start_rad: np.ndarray, max_speed_rad_s,
     out = np.empty_like(q_cmd)
     _follow_kernel(q_cmd, start, speed * dt_s, accel * dt_s * dt_s, out)
     return out
+
+
+#: A step passing its target by at most this (rad, relative to 1 + |target|) is rounding.
+_SNAP_RAD = 1e-14
 
 
 @numba.njit(cache=True, fastmath=False)
@@ -180,9 +187,10 @@ def _follow_kernel(q_cmd, start, v_step, u_step, out):  # pragma: no cover - jit
             s = min(max(s, -v), v)
             target = q_cmd[i, j]
             q = q + s
-            # s never passes the target (|s| <= |e| towards it); rounding may, by an ulp
-            if s == e or (e >= 0.0 and s >= 0.0 and q > target) or (
-                    e <= 0.0 and s <= 0.0 and q < target):
+            # the braking curve never passes a target but by rounding (a few ulps): snap
+            # onto it; a step braking after a jump behind the arm passes it as it must
+            passed = (e >= 0.0 and q > target) or (e <= 0.0 and q < target)
+            if s == e or (passed and abs(q - target) <= _SNAP_RAD * (1.0 + abs(target))):
                 q = target
             out[i, j] = q
             s_prev = s
