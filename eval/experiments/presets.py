@@ -65,7 +65,6 @@ OPTIONS: dict[str, tuple[str, ...]] = {
     "schedule": tuple(SCHEDULES),
     "activation": tuple(sorted(ACTIVATIONS)),
     "hebbian_rule": tuple(HEBBIAN_RULES),
-    "arm_motion": ARM_MOTIONS,
 }
 #: The on/off fields.
 SWITCHES = ("standardize", "occlusion", "self_collision", "head_pitch_table")
@@ -100,8 +99,6 @@ DEFAULT_RATIONALE: dict[str, str] = {
                       "arm-collision protection is on unless disabled",
     "head_pitch_table": "TrackingConfig's default (docs/realism.md); the real robot's "
                         "controller applies its anti-collision table",
-    "arm_motion": "the pointing experiment's default (docs/realism.md); the real arm moves "
-                  "under its motors' limits",
 }
 
 
@@ -141,9 +138,7 @@ class Preset:
     head_pitch_table : bool
         The head's yaw-dependent pitch range in tracking
         (:attr:`babbling.TrackingConfig.yaw_dependent_pitch`).
-    arm_motion : str
-        How the pointing experiment's arm reaches each chosen posture
-        (``"instant"`` or ``"follow"``: :func:`eval.experiments.pointing.run_pointing`).
+
     rationale : dict
         Why each value is what it is (field name -> text).
     provenance : dict or None
@@ -165,7 +160,6 @@ class Preset:
     occlusion: bool = _CAMERA.occlusion
     self_collision: bool = _BABBLING.self_collision.enabled
     head_pitch_table: bool = _BABBLING.tracking.yaw_dependent_pitch
-    arm_motion: str = DEFAULT_ARM_MOTION
     rationale: dict = field(default_factory=lambda: dict(DEFAULT_RATIONALE), compare=False)
     provenance: dict | None = field(default=None, compare=False)
 

@@ -80,7 +80,9 @@ class Switch:
     what: str
 
 
-#: Every switch (the one list: the CLI, the report and the docs read it).
+#: Every switch (the one list: the CLI, the report and the docs read it). ``arm_motion``
+#: is the pointing experiment's setting (:func:`eval.experiments.pointing.run_pointing`), the
+#: others are :class:`~eval.experiments.presets.Preset` fields.
 SWITCHES: tuple[Switch, ...] = (
     Switch("occlusion", "occlusion", True, False,
            "a detection needs a clear line of sight from the camera to the marker past the "
@@ -97,8 +99,14 @@ SWITCHES: tuple[Switch, ...] = (
 CONDITIONS: tuple[str, ...] = ("none", *(s.name for s in SWITCHES), "all")
 
 
-def condition_preset(base: Preset, condition: str) -> Preset:
+def condition_settings(base: Preset, condition: str) -> tuple[Preset, str]:
     """``base`` with every switch off but those of ``condition`` (``"all"``: every one).
+
+    Returns
+    -------
+    preset : Preset
+    arm_motion : str
+        The pointing experiment's arm motion.
 
     Raises
     ------
@@ -107,8 +115,9 @@ def condition_preset(base: Preset, condition: str) -> Preset:
     """
     if condition not in CONDITIONS:
         raise EvalInputError(f"unknown condition {condition!r}; valid: {','.join(CONDITIONS)}")
-    return base.replace(**{s.field: (s.on if condition in (s.name, "all") else s.off)
-                           for s in SWITCHES})
+    values = {s.field: (s.on if condition in (s.name, "all") else s.off) for s in SWITCHES}
+    arm_motion = values.pop("arm_motion")
+    return base.replace(**values), arm_motion
 
 
 def select_conditions(only: object = None) -> tuple[str, ...]:
@@ -141,8 +150,9 @@ PAPER_FIGURES: dict[str, float] = {
 }
 
 
-def condition_seed(preset: Preset, seed: int, protocol: Protocol = PAPER_PROTOCOL) -> dict:
-    """Every measure of one seed under ``preset`` (a condition), on the Nao.
+def condition_seed(preset: Preset, arm_motion: str, seed: int,
+                   protocol: Protocol = PAPER_PROTOCOL) -> dict:
+    """Every measure of one seed under a condition's settings, on the Nao.
 
     Returns
     -------
@@ -175,7 +185,7 @@ def condition_seed(preset: Preset, seed: int, protocol: Protocol = PAPER_PROTOCO
     observer = Observer(pointing_observation(body, config.observation), config.tracking,
                         body=body)
     result = run_pointing(body, large, small, seed=s_pointing, observer=observer,
-                          arm_motion=preset.arm_motion)
+                          arm_motion=arm_motion)
     means = pointing_means(result, {result.maps[0]: large, result.maps[1]: small})
     for tag, values in means.items():
         for m in ("reach_mm", "pointing_deg"):
@@ -186,8 +196,8 @@ def condition_seed(preset: Preset, seed: int, protocol: Protocol = PAPER_PROTOCO
 
 
 def _task(item: tuple) -> tuple[str, int, dict]:
-    condition, preset, seed, protocol = item
-    return condition, seed, condition_seed(preset, seed, protocol)
+    condition, settings, seed, protocol = item
+    return condition, seed, condition_seed(*settings, seed, protocol)
 
 
 @dataclass(frozen=True)
@@ -230,7 +240,7 @@ def run_realism(conditions: tuple[str, ...] = CONDITIONS,
         raise EvalInputError(f"--seeds: give at least 2 seeds for the intervals, got {seeds}")
     if "none" not in conditions:
         raise EvalInputError("the conditions must include 'none' (the differences are from it)")
-    items = [(c, condition_preset(base, c), s, protocol) for c in conditions for s in seeds]
+    items = [(c, condition_settings(base, c), s, protocol) for c in conditions for s in seeds]
     per_seed = {}
     with Progress(len(items), "realism", enabled=progress) as bar:
         for condition, seed, values in JoblibEngine(n_jobs).map_unordered(_task, items):
@@ -319,5 +329,5 @@ def write_outputs(result: RealismResult, out_dir: str | Path, meta: dict) -> dic
 
 
 __all__ = ["ALPHA", "CONDITIONS", "PAPER_FIGURES", "SWITCHES", "RealismResult", "Switch",
-           "condition_preset", "condition_seed", "direction", "run_realism",
+           "condition_settings", "condition_seed", "direction", "run_realism",
            "select_conditions", "summarize", "write_outputs"]

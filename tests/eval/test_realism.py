@@ -13,7 +13,7 @@ from eval.experiments.realism import (
     CONDITIONS,
     PAPER_FIGURES,
     SWITCHES,
-    condition_preset,
+    condition_settings,
     direction,
     select_conditions,
     summarize,
@@ -30,12 +30,13 @@ def test_the_cli_names_the_same_conditions():
 
 def test_each_condition_turns_on_exactly_its_switches():
     for condition in CONDITIONS:
-        preset = condition_preset(DEFAULT, condition)
+        preset, arm_motion = condition_settings(DEFAULT, condition)
         for s in SWITCHES:
             on = condition in (s.name, "all")
-            assert getattr(preset, s.field) == (s.on if on else s.off), (condition, s.name)
+            got = arm_motion if s.field == "arm_motion" else getattr(preset, s.field)
+            assert got == (s.on if on else s.off), (condition, s.name)
     with pytest.raises(EvalInputError, match="unknown condition"):
-        condition_preset(DEFAULT, "gravity")
+        condition_settings(DEFAULT, "gravity")
 
 
 def test_select_conditions_keeps_none_first_and_refuses_unknown_names():
