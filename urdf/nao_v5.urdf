@@ -26,7 +26,9 @@
              30 mm.
 
   Geometry: primitives only (boxes, cylinders, spheres), sized like the real
-  links, so that any viewer can draw the robot without mesh files.
+  links, so that any viewer can draw the robot without mesh files. Fixed
+  links (no joints of the model) add the pelvis, the thighs (standing) and the
+  right arm at rest, for self-collision and occlusion (docs/bodies.md).
 -->
 <robot name="nao_v5_left_arm">
 
@@ -277,5 +279,122 @@
       <geometry><box size="0.030 0.030 0.002"/></geometry>
       <material name="marker_black"/>
     </visual>
+  </link>
+
+  <!-- ================= fixed geometry for self-collision and occlusion =================
+       Fixed joints only: the model's joints (nq, nv) and every FK stay as they were.
+       Sources of every figure: docs/bodies.md ("The Nao's collision geometry"). -->
+
+  <!-- pelvis: from the torso box's bottom (z -0.050) down to the hip axes
+       (HipOffsetZ 85 mm), as wide as the two thighs (2 x HipOffsetY 50 mm + 2 x 35 mm) -->
+  <joint name="Pelvis_fixed" type="fixed">
+    <parent link="torso"/>
+    <child link="Pelvis"/>
+    <origin xyz="0 0 -0.085" rpy="0 0 0"/>
+  </joint>
+  <link name="Pelvis">
+    <visual>
+      <origin xyz="-0.005 0 0.0175" rpy="0 0 0"/>
+      <geometry><box size="0.080 0.170 0.035"/></geometry>
+      <material name="torso_grey"/>
+    </visual>
+    <collision>
+      <origin xyz="-0.005 0 0.0175" rpy="0 0 0"/>
+      <geometry><box size="0.080 0.170 0.035"/></geometry>
+    </collision>
+  </link>
+
+  <!-- thighs, legs straight (standing, all leg joints 0): from the hip (HipOffsetY 50 mm,
+       HipOffsetZ 85 mm) down ThighLength 100 mm to the knee, radius 35 mm -->
+  <joint name="LThigh_fixed" type="fixed">
+    <parent link="torso"/>
+    <child link="LThigh"/>
+    <origin xyz="0 0.050 -0.085" rpy="0 0 0"/>
+  </joint>
+  <link name="LThigh">
+    <visual>
+      <origin xyz="0 0 -0.050" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.100"/></geometry>
+      <material name="torso_grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0 -0.050" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.100"/></geometry>
+    </collision>
+  </link>
+  <joint name="RThigh_fixed" type="fixed">
+    <parent link="torso"/>
+    <child link="RThigh"/>
+    <origin xyz="0 -0.050 -0.085" rpy="0 0 0"/>
+  </joint>
+  <link name="RThigh">
+    <visual>
+      <origin xyz="0 0 -0.050" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.100"/></geometry>
+      <material name="torso_grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0 -0.050" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.100"/></geometry>
+    </collision>
+  </link>
+
+  <!-- the right arm at rest while the left arm babbles: hanging by the side,
+       RShoulderPitch 1.5708 (pi/2, down), RShoulderRoll -0.10 (10 cm out at the hand),
+       RElbowYaw 0, RElbowRoll 0.0349 (its straightest limit), RWristYaw 0;
+       mirrored left-arm links (ShoulderOffsetY -98 mm, ElbowOffsetY -15 mm) -->
+  <joint name="RShoulderPitch_rest" type="fixed">
+    <parent link="torso"/>
+    <child link="RShoulder_rest"/>
+    <origin xyz="0 -0.098 0.100" rpy="0 1.5707963267948966 0"/>
+  </joint>
+  <link name="RShoulder_rest"/>
+  <joint name="RShoulderRoll_rest" type="fixed">
+    <parent link="RShoulder_rest"/>
+    <child link="RBicep_rest"/>
+    <origin xyz="0 0 0" rpy="0 0 -0.10"/>
+  </joint>
+  <link name="RBicep_rest">
+    <visual>
+      <origin xyz="0.0525 -0.0075 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.024" length="0.085"/></geometry>
+      <material name="arm_orange"/>
+    </visual>
+    <collision>
+      <origin xyz="0.0525 -0.0075 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.024" length="0.085"/></geometry>
+    </collision>
+  </link>
+  <joint name="RElbowRoll_rest" type="fixed">
+    <parent link="RBicep_rest"/>
+    <child link="RForeArm_rest"/>
+    <origin xyz="0.105 -0.015 0" rpy="0 0 0.0349"/>
+  </joint>
+  <link name="RForeArm_rest">
+    <visual>
+      <origin xyz="0.028 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.021" length="0.056"/></geometry>
+      <material name="arm_orange"/>
+    </visual>
+    <collision>
+      <origin xyz="0.028 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.021" length="0.056"/></geometry>
+    </collision>
+  </link>
+  <joint name="RWristYaw_rest" type="fixed">
+    <parent link="RForeArm_rest"/>
+    <child link="r_wrist_rest"/>
+    <origin xyz="0.05595 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="r_wrist_rest">
+    <visual>
+      <origin xyz="0.035 0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.070 0.035 0.030"/></geometry>
+      <material name="hand_white"/>
+    </visual>
+    <collision>
+      <origin xyz="0.035 0 -0.005" rpy="0 0 0"/>
+      <geometry><box size="0.070 0.035 0.030"/></geometry>
+    </collision>
   </link>
 </robot>

@@ -39,7 +39,9 @@ def _segment_point_distance(a, b, p):
 
 def test_shapes_come_from_the_geometry_model(nao):
     occ = occluders(nao)
-    assert occ.names == ("torso_0", "LBicep_0", "LForeArm_0", "l_wrist_0")
+    assert occ.names == ("torso_0", "LBicep_0", "LForeArm_0", "l_wrist_0", "LThigh_0",
+                         "Pelvis_0", "RBicep_rest_0", "RForeArm_rest_0", "r_wrist_rest_0",
+                         "RThigh_0")
     assert occ.excluded == ("Head_0",)
     gm = occ.geometry_model
     forearm = gm.geometryObjects[gm.getGeometryId("LForeArm_0")].geometry
