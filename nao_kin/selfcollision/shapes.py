@@ -1,0 +1,196 @@
+"""The self-collision pairs and the primitive shapes they are checked on.
+
+:class:`CollisionPairs` reads the URDF's collision geometry through Pinocchio
+(``pin.buildGeomFromUrdf(..., pin.COLLISION)``), like
+:class:`~nao_kin.occlusion.Occluders`, and keeps the pairs that matter when the
+arm babbles: every object moved by an arm joint (on the Nao the upper arm,
+forearm and hand) against every object not moved by one (torso, pelvis,
+thighs, the right arm at rest, the head). Left out are the *neighbours along
+the chain*: an arm object against the first link with collision geometry
+above its own (links without geometry, such as the Nao's shoulder, are walked
+through), i.e. the upper arm against the torso it hangs from, which touch at
+the shoulder by construction.
+
+The pairs are also registered in the GeometryModel (``addCollisionPair``),
+so that ``pin.computeDistances`` / ``pin.computeCollisions`` (coal) answer on
+exactly the same pairs (:mod:`nao_kin.selfcollision.reference`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from nao_kin.bodies.urdf_body import express_in
+from nao_kin.body import Body
+from nao_kin.chain import SerialChain
+from nao_kin.errors import URDFError
+from nao_kin.occlusion.shapes import _chain_to_joint, _moved
+from nao_kin.selfcollision import _kernel
+
+
+@dataclass(frozen=True, eq=False)
+class CollisionPairs:
+    """The arm's self-collision pairs and the kernel's shape table.
+
+    Build with :meth:`from_body`.
+
+    Attributes
+    ----------
+    names : tuple of str
+        GeometryModel names of the objects in the table (shape ``k`` is object ``k``).
+    pairs : tuple of (str, str)
+        The checked pairs (arm object, other object).
+    geometry_model : pinocchio.GeometryModel
+        The whole collision model with :attr:`pairs` registered (coal's reference).
+    kinds, firsts : ndarray of int64, shape (n_shapes,)
+    sizes : ndarray, shape (n_shapes, 3), m
+    pair_a, pair_b : ndarray of int64, shape (n_pairs,)
+        Shape indices of each pair.
+    moved_by_head : bool
+        Whether a checked object moves with the head joints.
+    """
+
+    names: tuple[str, ...]
+    pairs: tuple[tuple[str, str], ...]
+    geometry_model: pin.GeometryModel = field(repr=False)
+    kinds: np.ndarray = field(repr=False)
+    firsts: np.ndarray = field(repr=False)
+    sizes: np.ndarray = field(repr=False)
+    pair_a: np.ndarray = field(repr=False)
+    pair_b: np.ndarray = field(repr=False)
+    moved_by_head: bool = False
+    _point_chains: tuple = field(repr=False, default=())  # (SerialChain, "arm" | "head")
+
+    @classmethod
+    def from_body(cls, body: Body, include_head: bool = True) -> CollisionPairs:
+        """Read ``body``'s collision geometry and choose its pairs.
+
+        ``include_head=False`` leaves out the objects moved by the head joints
+        (babbling checks the arm's path before the head's tracking is known).
+
+        Raises
+        ------
+        URDFError
+            If the geometry cannot be read or holds a shape other than a box,
+            cylinder, capsule or sphere.
+        """
+        model = body.model
+        try:
+            gm = pin.buildGeomFromUrdf(model, str(body.urdf_path), pin.COLLISION,
+                                       package_dirs=[str(d) for d in body.package_dirs])
+        except (RuntimeError, ValueError) as exc:
+            raise URDFError(f"cannot read the collision geometry of {str(body.urdf_path)!r}: "
+                            f"{exc}") from None
+        root_base = SerialChain.from_model(model, (), body.base_frame)
+        T_base_root = np.eye(4)
+        T_base_root[:3, :3] = root_base.end_R.T
+        T_base_root[:3, 3] = -root_base.end_R.T @ root_base.end_t
+        objects = list(gm.geometryObjects)
+        sides = [_side(body, o.parentJoint) for o in objects]
+        has_geometry = {o.parentFrame for o in objects}
+        pairs = [(a, b) for a, oa in enumerate(objects) if sides[a] == "arm"
+                 for b, ob in enumerate(objects)
+                 if sides[b] == "fixed" or (sides[b] == "head" and include_head)
+                 and ob.parentFrame != _neighbour(model, oa.parentFrame, has_geometry)]
+        used = sorted({k for p in pairs for k in p})
+        names, chains, kinds, firsts, sizes = [], [], [], [], []
+        for k in used:
+            obj = objects[k]
+            kind, local_points, size = _primitive(obj)
+            chain, side = _chain_to_joint(body, obj.parentJoint, obj.name)
+            chain = express_in(T_base_root, chain)
+            kinds.append(kind)
+            firsts.append(len(chains))
+            sizes.append(size)
+            chains += [(_moved(chain, obj.placement.act(p)), side) for p in local_points]
+            names.append(obj.name)
+        index = {k: used.index(k) for k in used}
+        for a, b in pairs:
+            gm.addCollisionPair(pin.CollisionPair(a, b))
+        return cls(
+            names=tuple(names),
+            pairs=tuple((objects[a].name, objects[b].name) for a, b in pairs),
+            geometry_model=gm,
+            kinds=np.array(kinds, dtype=np.int64), firsts=np.array(firsts, dtype=np.int64),
+            sizes=np.array(sizes, dtype=np.float64).reshape(-1, 3),
+            pair_a=np.array([index[a] for a, _ in pairs], dtype=np.int64),
+            pair_b=np.array([index[b] for _, b in pairs], dtype=np.int64),
+            moved_by_head=any(sides[k] == "head" for k in used),
+            _point_chains=tuple(chains),
+        )
+
+    @property
+    def n_points(self) -> int:
+        """Points per frame the shapes need."""
+        return len(self._point_chains)
+
+    def points(self, qT_arm: np.ndarray, qT_head: np.ndarray | None) -> np.ndarray:
+        """The shapes' points for a batch of frames.
+
+        Parameters
+        ----------
+        qT_arm : ndarray, shape (n_arm, n), C-contiguous, rad, within the limits
+        qT_head : ndarray, shape (n_head, n), rad, or None (needs
+            :attr:`moved_by_head` False)
+
+        Returns
+        -------
+        ndarray, shape (n, n_points, 3), m, base frame
+        """
+        n = qT_arm.shape[1]
+        out = np.empty((n, self.n_points, 3))
+        for k, (chain, side) in enumerate(self._point_chains):
+            qT = qT_arm if side == "arm" else qT_head
+            if chain.n_joints == 0:
+                out[:, k] = chain.end_t
+            else:
+                out[:, k] = chain.positions_transposed(np.ascontiguousarray(qT[: chain.n_joints]))
+        return out
+
+
+def _side(body: Body, joint_id: int) -> str:
+    """``"arm"``, ``"head"`` or ``"fixed"``: which joints move an object on ``joint_id``."""
+    model = body.model
+    j = joint_id
+    while j > 0:
+        if model.names[j] in body.arm_joints:
+            return "arm"
+        if model.names[j] in body.head_joints:
+            return "head"
+        j = model.parents[j]
+    return "fixed"
+
+
+def _neighbour(model: pin.Model, frame: int, has_geometry: set) -> int:
+    """The first link above link ``frame`` that holds collision geometry (-1: none)."""
+    f = model.frames[frame].parentFrame
+    while f > 0:
+        if model.frames[f].type == pin.FrameType.BODY and f in has_geometry:
+            return f
+        f = model.frames[f].parentFrame
+    return -1
+
+
+def _primitive(obj: pin.GeometryObject) -> tuple[int, list, tuple]:
+    """The kernel's kind, the points in the object's frame and the sizes."""
+    g = obj.geometry
+    name = type(g).__name__
+    if name == "Sphere":
+        return _kernel.SPHERE, [np.zeros(3)], (g.radius, 0.0, 0.0)
+    if name == "Cylinder":
+        return _kernel.CYLINDER, [np.zeros(3), *np.eye(3)], (g.radius, float(g.halfLength), 0.0)
+    if name == "Capsule":
+        h = float(g.halfLength)
+        return (_kernel.CAPSULE, [np.array([0.0, 0.0, -h]), np.array([0.0, 0.0, h])],
+                (g.radius, 0.0, 0.0))
+    if name == "Box":
+        return _kernel.BOX, [np.zeros(3), *np.eye(3)], tuple(float(v) for v in g.halfSide)
+    raise URDFError(f"collision geometry {obj.name!r} is a {name}; self-collision handles "
+                    f"boxes, cylinders, capsules and spheres only (give the URDF primitive "
+                    f"collision shapes)")
+
+
+__all__ = ["CollisionPairs"]
