@@ -14,7 +14,8 @@ See ``docs/babbling.md``.
 from nao_kin import _lazy
 
 __getattr__, __dir__ = _lazy.exports(__name__, {
-    "babbling.config": ("BabblingConfig", "Config", "ObservationConfig", "TrackingConfig"),
+    "babbling.config": ("BabblingConfig", "Config", "ObservationConfig", "SelfCollisionConfig",
+                        "TrackingConfig"),
     "babbling.dataset": ("BabblingDataset", "DatasetSummary"),
     "babbling.errors": ("BabblingError", "ConfigError", "CorruptFileError", "DataError",
         "DatasetFileError", "ForeignFileError", "SchemaVersionError"),
@@ -48,6 +49,7 @@ __all__ = [
     "GoalRollout",
     "Observation",
     "ObservationConfig",
+    "SelfCollisionConfig",
     "ObservationNoise",
     "Observer",
     "RandomTargets",

@@ -342,6 +342,41 @@ def middle_gaze(body: Body) -> tuple[float, ...]:
 
 
 @dataclass(frozen=True)
+class SelfCollisionConfig(Config):
+    """The arm-collision protection: babbling keeps the arm clear of the rest of the body.
+
+    Off by default for now, so that every existing dataset and Table 1 stay
+    bit-identical; the coordinator decides the default from the effects study
+    (issue 16). With it on, a target whose straight path would bring the arm
+    within ``margin_m`` of the torso, pelvis, thighs or the other arm is
+    skipped and the next one drawn (``random_targets``, synchronized); a
+    colliding posture is drawn again (``uniform``). docs/babbling.md.
+
+    Attributes
+    ----------
+    enabled : bool
+    margin_m : float
+        Safety margin (m); :data:`nao_kin.selfcollision.MARGIN_M` (10 mm) says
+        where it comes from.
+    tolerance_m : float
+        How much closer than the margin a path may come between its checked
+        samples (m, below ``margin_m``, so a clear path never touches).
+    """
+
+    enabled: bool = False
+    margin_m: float = 0.010
+    tolerance_m: float = 0.005
+
+    def __post_init__(self) -> None:
+        self._set("enabled", check_bool(self.enabled, "enabled"))
+        self._set("margin_m", check_float(self.margin_m, "margin_m", 0, 1))
+        self._set("tolerance_m", check_float(self.tolerance_m, "tolerance_m", 0, 1))
+        if self.tolerance_m >= self.margin_m:
+            raise ConfigError(f"self_collision tolerance_m {self.tolerance_m} must be below "
+                              f"margin_m {self.margin_m}, or a clear path could touch")
+
+
+@dataclass(frozen=True)
 class BabblingConfig(Config):
     """Everything about a session except the strategy (which has its own configuration).
 
@@ -356,13 +391,21 @@ class BabblingConfig(Config):
         command (servo delay, >= 0).
     observation : ObservationConfig
     tracking : TrackingConfig
+    self_collision : SelfCollisionConfig
+        The arm-collision protection (off by default, see there).
     """
+
+    #: Fields added after the first release: left out of dataset fingerprints at
+    #: their defaults, so that every dataset made before keeps its fingerprint.
+    LATER_FIELDS: typing.ClassVar[dict[str, object]] = {
+        "self_collision": SelfCollisionConfig()}
 
     frame_rate_hz: float = 30.0
     arm_encoder_noise_rad: float = 0.0017
     arm_lag_frames: int = 1
     observation: ObservationConfig = field(default_factory=ObservationConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
+    self_collision: SelfCollisionConfig = field(default_factory=SelfCollisionConfig)
 
     def __post_init__(self) -> None:
         self._set("frame_rate_hz", check_float(self.frame_rate_hz, "frame_rate_hz", 0, 1000))
@@ -371,6 +414,7 @@ class BabblingConfig(Config):
         self._set("arm_lag_frames", check_int(self.arm_lag_frames, "arm_lag_frames", 0))
         check_instance(self.observation, "observation", ObservationConfig)
         check_instance(self.tracking, "tracking", TrackingConfig)
+        check_instance(self.self_collision, "self_collision", SelfCollisionConfig)
 
     def bind(self, body: Body) -> BabblingConfig:
         """The observation and tracking configurations bound to ``body``."""

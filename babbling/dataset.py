@@ -66,6 +66,7 @@ class DatasetSummary:
     bbox_max_m: tuple[float, float, float]
     n_voxels_1cm: int
     status_counts: dict = field(default_factory=dict)
+    self_collision_skipped: int | None = None
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -91,6 +92,10 @@ class BabblingDataset:
     minutes : float or None
         The requested duration.
     source : {"synthetic", "real"}
+    self_collision_skipped : int or None
+        Targets (or postures) the arm-collision protection skipped in the
+        session (:class:`~babbling.config.SelfCollisionConfig`); None when it
+        was off. Kept in memory only: not yet in the file format.
     """
 
     frames: Frames
@@ -100,6 +105,7 @@ class BabblingDataset:
     minutes: float | None = None
     source: str = "synthetic"
     layout: BodyLayout = NAO_LAYOUT
+    self_collision_skipped: int | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.frames, Frames):
@@ -236,6 +242,7 @@ class BabblingDataset:
             n_voxels_1cm=occupied_voxels(self._X, voxel_m),
             status_counts={FrameStatus(int(c)).name: int(k) for c, k in
                            zip(codes, counts, strict=True)},
+            self_collision_skipped=self.self_collision_skipped,
         )
 
     # ------------------------------------------------------------- metadata

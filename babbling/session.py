@@ -41,16 +41,19 @@ class SessionDraws:
     arm_noise_rad : ndarray, shape (n, n_arm)
         Arm encoder errors.
     observation : ObservationNoise
+    self_collision_skipped : int or None
+        Targets (or postures) the arm-collision protection skipped; None when it is off.
     """
 
     arm_cmd_rad: np.ndarray
     arm_noise_rad: np.ndarray
     observation: ObservationNoise
+    self_collision_skipped: int | None = None
 
     def head(self, n: int) -> SessionDraws:
         """The draws of the first ``n`` frames."""
         return SessionDraws(self.arm_cmd_rad[:n], self.arm_noise_rad[:n],
-                            self.observation.head(n))
+                            self.observation.head(n), self.self_collision_skipped)
 
 
 def n_frames_for(minutes: float, frame_rate_hz: float) -> int:
@@ -76,8 +79,16 @@ def draw_session(
         outside the joint limits.
     """
     s_strategy, s_arm, s_obs = np.random.SeedSequence(seed).spawn(3)
-    q_cmd = strategy.trajectory(n_frames, config.frame_rate_hz,
-                                np.random.default_rng(s_strategy), body)
+    rng = np.random.default_rng(s_strategy)
+    skipped = None
+    if config.self_collision.enabled:
+        from babbling._selfcollision import PathGuard
+
+        guard = PathGuard(body, config.self_collision.margin_m, config.self_collision.tolerance_m)
+        q_cmd, skipped = strategy.trajectory_free(n_frames, config.frame_rate_hz, rng, body,
+                                                  guard)
+    else:
+        q_cmd = strategy.trajectory(n_frames, config.frame_rate_hz, rng, body)
     q_cmd = np.array(q_cmd, dtype=np.float64, order="C")  # ours: the dataset keeps it
     if q_cmd.shape != (n_frames, body.n_arm):
         raise ConfigError(
@@ -94,7 +105,7 @@ def draw_session(
     arm_noise = np.random.default_rng(s_arm).standard_normal((n_frames, body.n_arm))
     arm_noise *= config.arm_encoder_noise_rad
     obs_noise = observer.draw_noise(n_frames, np.random.default_rng(s_obs))
-    return SessionDraws(q_cmd, arm_noise, obs_noise)
+    return SessionDraws(q_cmd, arm_noise, obs_noise, skipped)
 
 
 def arm_motion(
@@ -185,7 +196,8 @@ def babble(
     report("dataset")
     frames = session_frames(config.frame_rate_hz, draws, q_meas, hand, marker, obs)
     return BabblingDataset(frames, layout=BodyLayout.of(body), config=config, strategy=strategy,
-                           seed=seed, minutes=minutes)
+                           seed=seed, minutes=minutes,
+                           self_collision_skipped=draws.self_collision_skipped)
 
 
 def session_frames(

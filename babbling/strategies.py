@@ -89,6 +89,18 @@ class StrategyConfig(Config):
         """
         raise NotImplementedError
 
+    def trajectory_free(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator,
+                        body: Body, guard: object) -> tuple[np.ndarray, int]:
+        """Commanded arm postures kept clear of self-collision, and how many draws were skipped.
+
+        Takes :meth:`trajectory`'s arguments and a
+        :class:`~babbling._selfcollision.PathGuard`. Strategies that cannot
+        keep their motion clear raise :class:`ConfigError` (the default).
+        """
+        raise ConfigError(f"strategy {self.name!r} does not support self_collision yet; "
+                          f"use random_targets (synchronized) or uniform, or switch "
+                          f"self_collision off")
+
     def bind(self, body: Body) -> StrategyConfig:
         """This strategy for ``body``: ranges and per-joint values resolved and checked.
 
@@ -284,6 +296,48 @@ class RandomTargets(StrategyConfig):
             out[:, k] = _motion.sample_segments(waypoints[:, k], V, A, T, s.dwell_s, t_s)
         return out
 
+    #: Candidate targets checked per call of the guard.
+    _WINDOW: ClassVar[int] = 32
+
+    def trajectory_free(self, n_frames, frame_rate_hz, rng, body, guard):
+        """Targets whose straight path comes within the margin are skipped (the next drawn).
+
+        Deterministic by ``rng``: the same draws as :meth:`trajectory`, some of them
+        skipped. The count returned is of the skipped targets the session reached.
+        """
+        s = self.bind(body)
+        if not s.synchronized:
+            raise ConfigError("self_collision needs random_targets with synchronized=True "
+                              "(straight paths between targets)")
+        t_s = np.arange(n_frames) / frame_rate_hz
+        v = np.array(s.max_speed_rad_s)
+        a = None if s.max_accel_rad_s2 is None else np.array(s.max_accel_rad_s2)
+        start = s._start(s.start_rad)
+        if not guard.postures_free(start[None])[0]:
+            raise ConfigError(f"the start posture {tuple(start)} is within the self-collision "
+                              f"margin; give start_rad clear of the body")
+        accepted, skipped_at = [start], []
+        while True:
+            block = rng.uniform(s.low, s.high, (s._BLOCK, body.n_arm))
+            j = 0
+            while j < len(block):
+                cand = block[j:j + s._WINDOW]
+                free = guard.segments_free(np.vstack([accepted[-1][None], cand]))
+                f = int(np.argmin(free)) if not free.all() else len(cand)
+                accepted.extend(cand[:f])
+                if f < len(cand):
+                    skipped_at.append(len(accepted) - 1)  # the segment from this waypoint
+                    f += 1
+                j += f
+            waypoints = np.array(accepted)
+            V, A, T = _motion.segment_profiles(waypoints, v, a)
+            if np.sum(T + s.dwell_s) > t_s[-1]:
+                break
+        starts = np.cumsum(T + s.dwell_s)
+        last = int(np.searchsorted(starts, t_s[-1], side="right"))  # the last segment used
+        out = _motion.sample_segments(waypoints, V, A, T, s.dwell_s, t_s)
+        return out, int(np.sum(np.array(skipped_at, dtype=np.int64) <= last))
+
 
 @register_strategy
 @dataclass(frozen=True)
@@ -310,6 +364,20 @@ class Uniform(StrategyConfig):
     def trajectory(self, n_frames, frame_rate_hz, rng, body):
         s = self.bind(body)
         return rng.uniform(s.low, s.high, (n_frames, body.n_arm))
+
+    def trajectory_free(self, n_frames, frame_rate_hz, rng, body, guard):
+        """Postures within the margin are drawn again; the count is of the frames redrawn."""
+        q = self.trajectory(n_frames, frame_rate_hz, rng, body)
+        s = self.bind(body)
+        bad = np.flatnonzero(~guard.postures_free(q))
+        n_redrawn = bad.size
+        for _ in range(1000):
+            if not bad.size:
+                return q, int(n_redrawn)
+            q[bad] = rng.uniform(s.low, s.high, (bad.size, body.n_arm))
+            bad = bad[~guard.postures_free(q[bad])]
+        raise ConfigError("uniform: postures kept colliding after 1000 redraws; the ranges "
+                          "lie within the self-collision margin")
 
 
 @register_strategy

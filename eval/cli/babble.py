@@ -41,17 +41,31 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="Parquet file to write (default: do not save); an existing file that "
                    "is not a dataset is refused (--force)")
     add_force_option(p, "replace an --out file that is not a dataset")
+    p.add_argument("--self-collision", action="store_true",
+                   help="arm-collision protection: skip targets whose path brings the arm "
+                   "within 10 mm of the body (random_targets, uniform; default off)")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
 
+#: The strategies the arm-collision protection supports.
+SELF_COLLISION_STRATEGIES = ("random_targets", "uniform")
+
+
 def run(args: argparse.Namespace) -> int:
     """Generate, save, and print the summary on stdout."""
+    from babbling.config import BabblingConfig, SelfCollisionConfig
     from babbling.session import STAGES, babble
     from eval.cli._memory import check_session
     from eval.cli._paths import check_out_file, is_dataset_file
+    from eval.errors import EvalInputError
     from nao_kin.bodies import get_body
 
+    if getattr(args, "self_collision", False) and args.strategy not in SELF_COLLISION_STRATEGIES:
+        raise EvalInputError(f"--self-collision works with --strategy "
+                             f"{' or '.join(SELF_COLLISION_STRATEGIES)}, not {args.strategy}")
+    config = BabblingConfig(self_collision=SelfCollisionConfig(
+        enabled=bool(getattr(args, "self_collision", False))))
     body = get_body(args.robot)
     if args.out:
         check_out_file(args.out, what="a dataset written by nao-pointing", ours=is_dataset_file,
@@ -68,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
             bar.label = f"babbling: {name:<10}"
 
         t0 = time.perf_counter()
-        dataset = babble(args.minutes, args.seed, args.strategy, body, progress=stage)
+        dataset = babble(args.minutes, args.seed, args.strategy, body, config, progress=stage)
         bar.update(1)
         elapsed = time.perf_counter() - t0
         if args.out:
@@ -124,6 +138,8 @@ def format_summary(dataset, args: argparse.Namespace, elapsed_s: float) -> str:
         lines += workspace_lines(s.bbox_min_m, s.bbox_max_m)
     lines += head_lines(dataset)
     lines.append(f"occupied voxels   {s.n_voxels_1cm:,} of 1 cm")
+    if s.self_collision_skipped is not None:
+        lines.append(f"self-collision    {s.self_collision_skipped:,} targets skipped")
     lines.append(f"generated in      {elapsed_s:.2f} s")
     if args.out:
         lines.append(f"written to        {args.out}")

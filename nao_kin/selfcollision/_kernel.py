@@ -100,24 +100,50 @@ def _box_axes(pts, i, first):  # pragma: no cover - jitted
     return c, axes
 
 
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t):  # pragma: no cover - jitted
+    """Distance to the box of the point ``P + t D`` in box coordinates."""
+    out = 0.0
+    g = abs(P0 + t * D0) - h0
+    if g > 0.0:
+        out += g * g
+    g = abs(P1 + t * D1) - h1
+    if g > 0.0:
+        out += g * g
+    g = abs(P2 + t * D2) - h2
+    if g > 0.0:
+        out += g * g
+    return math.sqrt(out)
+
+
 @numba.njit(**EXACT_OPTIONS)
 def _segment_box(p, d, c, axes, half):  # pragma: no cover - jitted
     """Distance from the segment ``p + t d`` to the solid box (golden section, convex)."""
+    P = np.empty(3)
+    D = np.empty(3)
+    for k in range(3):
+        P[k] = (p[0] - c[0]) * axes[k, 0] + (p[1] - c[1]) * axes[k, 1] + (p[2] - c[2]) * axes[k, 2]
+        D[k] = d[0] * axes[k, 0] + d[1] * axes[k, 1] + d[2] * axes[k, 2]
+    P0, P1, P2, D0, D1, D2 = P[0], P[1], P[2], D[0], D[1], D[2]
+    h0, h1, h2 = half[0], half[1], half[2]
     lo, hi = 0.0, 1.0
     t1 = hi - _INV_PHI * (hi - lo)
     t2 = lo + _INV_PHI * (hi - lo)
-    f1 = _point_box(p + t1 * d, c, axes, half)
-    f2 = _point_box(p + t2 * d, c, axes, half)
+    f1 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1)
+    f2 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2)
     for _ in range(GOLDEN_STEPS):
         if f1 <= f2:
             hi, t2, f2 = t2, t1, f1
             t1 = hi - _INV_PHI * (hi - lo)
-            f1 = _point_box(p + t1 * d, c, axes, half)
+            f1 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1)
         else:
             lo, t1, f1 = t1, t2, f2
             t2 = lo + _INV_PHI * (hi - lo)
-            f2 = _point_box(p + t2 * d, c, axes, half)
-    return min(f1, f2, _point_box(p, c, axes, half), _point_box(p + d, c, axes, half))
+            f2 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2)
+        if f1 == 0.0 or f2 == 0.0:
+            return 0.0
+    return min(f1, f2, _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, 0.0),
+               _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, 1.0))
 
 
 @numba.njit(**EXACT_OPTIONS)
@@ -254,8 +280,10 @@ def min_distances(pts, kinds, firsts, sizes, pair_a, pair_b, margin_m, out_d, ou
             a, b = pair_a[p], pair_b[p]
             ca, ra = _bounding(pts, i, kinds[a], firsts[a], sizes[a])
             cb, rb = _bounding(pts, i, kinds[b], firsts[b], sizes[b])
-            gap = ca - cb
-            if math.sqrt(gap @ gap) - ra - rb > margin_m:
+            g0 = ca[0] - cb[0]
+            g1 = ca[1] - cb[1]
+            g2 = ca[2] - cb[2]
+            if math.sqrt(g0 * g0 + g1 * g1 + g2 * g2) - ra - rb > margin_m:
                 continue
             d = pair_distance(pts, i, kinds[a], firsts[a], sizes[a],
                               kinds[b], firsts[b], sizes[b])

@@ -93,7 +93,7 @@ class CollisionPairs:
         has_geometry = {o.parentFrame for o in objects}
         pairs = [(a, b) for a, oa in enumerate(objects) if sides[a] == "arm"
                  for b, ob in enumerate(objects)
-                 if sides[b] == "fixed" or (sides[b] == "head" and include_head)
+                 if (sides[b] == "fixed" or (sides[b] == "head" and include_head))
                  and ob.parentFrame != _neighbour(model, oa.parentFrame, has_geometry)]
         used = sorted({k for p in pairs for k in p})
         names, chains, kinds, firsts, sizes = [], [], [], [], []

@@ -1,0 +1,44 @@
+"""Self-collision: constructed postures, and the compiled kernel against coal on random ones."""
+
+import numpy as np
+import pytest
+
+from nao_kin.bodies import get_body
+from nao_kin.selfcollision import MARGIN_M, collision_pairs, in_collision, min_distance
+from nao_kin.selfcollision import reference as ref
+
+
+@pytest.fixture(scope="module")
+def nao():
+    return get_body("nao")
+
+
+def test_pairs_leave_out_the_chain_neighbour(nao):
+    pairs = collision_pairs(nao).pairs
+    assert ("LBicep_0", "torso_0") not in pairs  # the upper arm hangs from the torso
+    assert ("l_wrist_0", "torso_0") in pairs and ("LForeArm_0", "RThigh_0") in pairs
+    assert all(a in ("LBicep_0", "LForeArm_0", "l_wrist_0") for a, _ in pairs)
+
+
+def test_hand_into_the_torso_collides_arm_forward_does_not(nao):
+    forward = np.array([0.0, 0.0, 0.0, -0.0349])  # arm stretched forward
+    hugging = np.array([1.2, -0.3142, 0.0, -1.5446])  # arm down, hand bent into the belly
+    d_coal = ref.min_distance(nao, np.array([forward, hugging]))
+    assert d_coal[0] > 3 * MARGIN_M and d_coal[1] < 0.0
+    assert not in_collision(nao, forward) and in_collision(nao, hugging)
+
+
+def test_kernel_is_a_lower_bound_and_agrees_with_coal(nao):
+    rng = np.random.default_rng(16)
+    n = 2000
+    q = rng.uniform(nao.arm_lower, nao.arm_upper, (n, nao.n_arm))
+    qh = rng.uniform(nao.head_lower, nao.head_upper, (n, nao.n_head))
+    ours, _ = min_distance(nao, q, qh, margin_m=1.0)
+    coal = ref.min_distance(nao, q, qh)
+    clear = coal > 0
+    assert (ours[clear] <= coal[clear] + 1e-7).all()  # never above the true distance
+    flag_ours, flag_coal = ours <= MARGIN_M, coal <= MARGIN_M
+    assert not (flag_coal & ~flag_ours).any()  # conservative: nothing missed
+    extra = flag_ours & ~flag_coal
+    # the extra flags lie within 3 mm beyond the margin (cylinder rims, box edges)
+    assert (coal[extra] < MARGIN_M + 0.003).all() and extra.mean() < 0.01
