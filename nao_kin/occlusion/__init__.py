@@ -75,17 +75,25 @@ def line_of_sight_blocked(occ: Occluders, p_cam: np.ndarray, p_marker: np.ndarra
     """
     n = p_cam.shape[0]
     out = np.empty(n, dtype=np.int64)
+    tables = occ.arrays()
     p_cam = np.ascontiguousarray(p_cam, dtype=np.float64)
     p_marker = np.ascontiguousarray(p_marker, dtype=np.float64)
     for a in range(0, n, CHUNK):
         b = min(a + CHUNK, n)
-        pts = occ.points(np.ascontiguousarray(qT_arm[:, a:b]),
-                         np.ascontiguousarray(qT_head[:, a:b]))
+        pts = occ.points(np.ascontiguousarray(qT_arm[:, a:b]))
         cam, mark, part = p_cam[a:b], p_marker[a:b], out[a:b]
-        run_split(lambda s, e, pts=pts, cam=cam, mark=mark, part=part: _kernel.first_hit(
-            cam, mark, pts, occ.kinds, occ.firsts, occ.sizes, occ.owner,
-            float(end_margin_m), part, s, e), b - a, default_threads(b - a), _kernel.BLOCK)
+        head = _head_rows(qT_head[:, a:b])
+        run_split(lambda s, e, pts=pts, cam=cam, mark=mark, part=part, head=head:
+                  _kernel.first_hit(cam, mark, pts, tables, head, float(end_margin_m), part, s,
+                                    e), b - a, default_threads(b - a), _kernel.BLOCK)
     return out
+
+
+def _head_rows(qT_head: np.ndarray) -> np.ndarray:
+    """Head angles ``(n_head, n)`` as the kernel's rows ``(n, 2)`` (zeros without a head)."""
+    rows = np.zeros((qT_head.shape[1], 2))
+    rows[:, : qT_head.shape[0]] = qT_head[:2].T
+    return rows
 
 
 def first_occluder(body: Body, q_arm: object, q_head: object) -> np.ndarray:

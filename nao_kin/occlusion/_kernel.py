@@ -19,14 +19,52 @@ is the same in every process.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
+import numpy as np
 
 from nao_kin._jit import EXACT_OPTIONS
 
 SPHERE, CYLINDER, BOX = 0, 1, 2
 #: Frames per block (split boundaries are multiples of it).
 BLOCK = 256
+
+
+class OccluderArrays(NamedTuple):
+    """:class:`~nao_kin.occlusion.shapes.Occluders`' tables as the kernels take them.
+
+    The first four describe the shapes whose points (``pts``, per frame, base
+    frame) are computed before the loop; the ``head_*`` ones the shapes moved
+    by head joints, whose points ``head_points`` (shape (1, n, 3)) are fixed in
+    their object's frame, placed per frame by :func:`object_pose`. See the
+    attributes of :class:`~nao_kin.occlusion.shapes.Occluders`.
+    """
+
+    kinds: np.ndarray
+    firsts: np.ndarray
+    sizes: np.ndarray
+    owner: np.ndarray
+    head_kinds: np.ndarray
+    head_firsts: np.ndarray
+    head_sizes: np.ndarray
+    head_owner: np.ndarray
+    head_object: np.ndarray
+    head_points: np.ndarray
+    head_chain_R: np.ndarray
+    head_chain_t: np.ndarray
+    head_chain_axes: np.ndarray
+    head_chain_n: np.ndarray
+    head_end_R: np.ndarray
+    head_end_t: np.ndarray
+
+
+def no_occluders() -> OccluderArrays:
+    """Empty tables (occlusion off): the same types, so the loop compiles once."""
+    i = np.zeros(0, dtype=np.int64)
+    return OccluderArrays(i, i, np.zeros((0, 3)), i, i, i, np.zeros((0, 3)), i, i,
+                          np.zeros((1, 0, 3)), np.zeros((0, 2, 3, 3)), np.zeros((0, 2, 3)),
+                          np.zeros((0, 2, 3)), i, np.zeros((0, 3, 3)), np.zeros((0, 3)))
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
@@ -94,8 +132,87 @@ def _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kind, first, size):  # pragma: no c
     return lo <= hi
 
 
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def object_pose(occ, k, pan, tilt, R, t):  # pragma: no cover - jitted
+    """Head object ``k``'s frame (base frame) at head angles ``(pan, tilt)``, into ``R``, ``t``.
+
+    ``F_1 Rot(a_1, pan) [F_2 Rot(a_2, tilt)] E`` (Rodrigues), as
+    :class:`~nao_kin.chain.SerialChain` composes it.
+    """
+    for r in range(3):
+        for c in range(3):
+            R[r, c] = 1.0 if r == c else 0.0
+        t[r] = 0.0
+    for j in range(occ.head_chain_n[k]):
+        q = pan if j == 0 else tilt
+        a0, a1, a2 = (occ.head_chain_axes[k, j, 0], occ.head_chain_axes[k, j, 1],
+                      occ.head_chain_axes[k, j, 2])
+        c, s = math.cos(q), math.sin(q)
+        v = 1.0 - c
+        rot = ((c + v * a0 * a0, v * a0 * a1 - s * a2, v * a0 * a2 + s * a1),
+               (v * a1 * a0 + s * a2, c + v * a1 * a1, v * a1 * a2 - s * a0),
+               (v * a2 * a0 - s * a1, v * a2 * a1 + s * a0, c + v * a2 * a2))
+        _compose(R, t, occ.head_chain_R[k, j], occ.head_chain_t[k, j])
+        for r in range(3):  # R <- R rot
+            x0, x1, x2 = R[r, 0], R[r, 1], R[r, 2]
+            for cc in range(3):
+                R[r, cc] = x0 * rot[0][cc] + x1 * rot[1][cc] + x2 * rot[2][cc]
+    _compose(R, t, occ.head_end_R[k], occ.head_end_t[k])
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def _compose(R, t, A, b):  # pragma: no cover - jitted
+    """``(R, t) <- (R, t) (A, b)``: ``t += R b``, ``R = R A``."""
+    for r in range(3):
+        t[r] += R[r, 0] * b[0] + R[r, 1] * b[1] + R[r, 2] * b[2]
+    for r in range(3):
+        x0, x1, x2 = R[r, 0], R[r, 1], R[r, 2]
+        for c in range(3):
+            R[r, c] = x0 * A[0, c] + x1 * A[1, c] + x2 * A[2, c]
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, occ, pan, tilt, end_margin_m, R,
+            t):  # pragma: no cover - jitted
+    """The first occluder on the segment from ``p0`` to ``q`` (base frame), or -1.
+
+    The segment stops ``end_margin_m`` short of ``q``. ``pts[i]`` holds the
+    frame's points of the shapes placed before the loop; the head objects are
+    placed at ``(pan, tilt)``, the segment moved into each one's frame.
+    ``R`` (3, 3) and ``t`` (3,) are scratch.
+    """
+    dx, dy, dz = qx - p0x, qy - p0y, qz - p0z
+    dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if dist <= end_margin_m:
+        return -1
+    scale = (dist - end_margin_m) / dist
+    dx, dy, dz = dx * scale, dy * scale, dz * scale
+    for s in range(occ.kinds.shape[0]):
+        if _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, occ.kinds[s], occ.firsts[s],
+                 occ.sizes[s]):
+            return occ.owner[s]
+    placed = -1
+    lx, ly, lz, ex, ey, ez = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    for s in range(occ.head_kinds.shape[0]):
+        k = occ.head_object[s]
+        if k != placed:  # the segment in object k's frame: R^T (p - t), R^T d
+            object_pose(occ, k, pan, tilt, R, t)
+            mx, my, mz = p0x - t[0], p0y - t[1], p0z - t[2]
+            lx = R[0, 0] * mx + R[1, 0] * my + R[2, 0] * mz
+            ly = R[0, 1] * mx + R[1, 1] * my + R[2, 1] * mz
+            lz = R[0, 2] * mx + R[1, 2] * my + R[2, 2] * mz
+            ex = R[0, 0] * dx + R[1, 0] * dy + R[2, 0] * dz
+            ey = R[0, 1] * dx + R[1, 1] * dy + R[2, 1] * dz
+            ez = R[0, 2] * dx + R[1, 2] * dy + R[2, 2] * dz
+            placed = k
+        if _hits(lx, ly, lz, ex, ey, ez, occ.head_points, 0, occ.head_kinds[s],
+                 occ.head_firsts[s], occ.head_sizes[s]):
+            return occ.head_owner[s]
+    return -1
+
+
 @numba.njit(nogil=True, **EXACT_OPTIONS)
-def first_hit(p_cam, p_marker, pts, kinds, firsts, sizes, owner, end_margin_m, out,
+def first_hit(p_cam, p_marker, pts, occ, q_head, end_margin_m, out,
               start, stop):  # pragma: no cover - jitted
     """For the frames ``start:stop``, the first occluder the line of sight passes through.
 
@@ -105,31 +222,21 @@ def first_hit(p_cam, p_marker, pts, kinds, firsts, sizes, owner, end_margin_m, o
         The camera's optical centre and the marker, base frame.
     pts : ndarray, shape (n, n_points, 3), m
         The shapes' points (module docstring), base frame.
-    kinds, firsts : ndarray of int64, shape (n_shapes,)
-        Each shape's kind and the index of its first point in ``pts``.
-    sizes : ndarray, shape (n_shapes, 3), m
-    owner : ndarray of int64, shape (n_shapes,)
-        The occluder (geometry object) each shape belongs to.
+    occ : OccluderArrays
+    q_head : ndarray, shape (n, 2), rad
+        Head angles, pan then tilt (any values when ``occ`` has no head objects).
     end_margin_m : float
         The segment stops this far short of the marker.
     out : ndarray of int64, shape (n,)
         Written: the ``owner`` of the first shape hit, or -1 for a clear line.
     """
+    R = np.empty((3, 3))
+    t = np.empty(3)
     for i in range(start, stop):
-        p0x, p0y, p0z = p_cam[i, 0], p_cam[i, 1], p_cam[i, 2]
-        dx = p_marker[i, 0] - p0x
-        dy = p_marker[i, 1] - p0y
-        dz = p_marker[i, 2] - p0z
-        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-        out[i] = -1
-        if dist <= end_margin_m:
-            continue
-        scale = (dist - end_margin_m) / dist
-        dx, dy, dz = dx * scale, dy * scale, dz * scale
-        for s in range(kinds.shape[0]):
-            if _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kinds[s], firsts[s], sizes[s]):
-                out[i] = owner[s]
-                break
+        out[i] = blocked(p_cam[i, 0], p_cam[i, 1], p_cam[i, 2], p_marker[i, 0], p_marker[i, 1],
+                         p_marker[i, 2], pts, i, occ, q_head[i, 0], q_head[i, 1],
+                         end_margin_m, R, t)
 
 
-__all__ = ["BLOCK", "BOX", "CYLINDER", "SPHERE", "first_hit"]
+__all__ = ["BLOCK", "BOX", "CYLINDER", "SPHERE", "OccluderArrays", "blocked", "first_hit",
+           "no_occluders", "object_pose"]

@@ -8,9 +8,25 @@ a box, cylinder, capsule or sphere fixed to a joint; its few defining points
 from the base frame with the arm joints (or the head joints) on its path
 active, evaluated by the batched FK kernels.
 
+Objects moved by head joints (other than those fixed to the camera's link)
+cannot be placed before the head's posture is known: they are kept apart
+(``head_*`` arrays), each with its own short chain of head joints, and the
+kernel moves the line of sight into the object's frame at the frame's head
+posture instead (:func:`nao_kin.occlusion._kernel.object_pose`).
+
+Mesh objects (the example-robot-data bodies) are replaced by the oriented box
+around their vertices (:mod:`nao_kin.occlusion.standin`); the stored
+``geometry_model`` holds those boxes, so coal's reference sees the same
+geometry.
+
 Left out: every object fixed to the camera's own link (the camera looks out
 through that shell: on the Nao the head's sphere, which contains the optical
-centre, would otherwise hide everything).
+centre, would otherwise hide everything); and every object moved by all the
+arm joints (rigid with the marker) whose shape contains the marker's centre:
+the example-robot-data bodies' markers are frames inside the hand, modelled
+as seen from every side (an LED, a ball), so the hand's shell around them
+does not hide them; the rest of the hand still does. The Nao's marker lies
+outside its hand box, which is kept.
 """
 
 from __future__ import annotations
@@ -26,6 +42,7 @@ from nao_kin.body import Body
 from nao_kin.chain import SerialChain
 from nao_kin.errors import URDFError
 from nao_kin.occlusion import _kernel
+from nao_kin.occlusion.standin import with_stand_ins
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +64,24 @@ class Occluders:
         Pinocchio's placements ``oMg`` are in the root frame.
     kinds, firsts, owner : ndarray of int64, shape (n_shapes,)
     sizes : ndarray, shape (n_shapes, 3), m
-        The kernel's shape table (a capsule is three shapes of one owner).
+        The kernel's shape table of the objects placed before the loop (moved
+        by arm joints, or by none) (a capsule is three shapes of one owner).
+    head_kinds, head_firsts, head_owner, head_object : ndarray of int64, shape (n_head_shapes,)
+    head_sizes : ndarray, shape (n_head_shapes, 3), m
+        The same for the objects moved by head joints; ``head_firsts`` index
+        ``head_points`` and ``head_object`` the rows of the ``head_chain_*`` arrays.
+    head_points : ndarray, shape (n_head_points, 3), m
+        Their points in their own object frame (constant).
+    head_chain_R, head_chain_t, head_chain_axes : ndarray, shapes (n_head_objects, 2, 3, 3),
+        (n_head_objects, 2, 3), (n_head_objects, 2, 3)
+        Each head object's chain from the base frame (as
+        :class:`~nao_kin.chain.SerialChain` stores it; padded to two joints).
+    head_chain_n : ndarray of int64, shape (n_head_objects,)
+        Its number of head joints (1: the pan joint; 2: pan and tilt).
+    head_end_R, head_end_t : ndarray, shapes (n_head_objects, 3, 3), (n_head_objects, 3)
+        The object's frame in its last head joint's frame.
+    volume_ratios : dict of str to float
+        For each mesh replaced by its box: box volume over mesh hull volume.
     """
 
     names: tuple[str, ...]
@@ -58,6 +92,19 @@ class Occluders:
     firsts: np.ndarray = field(repr=False)
     sizes: np.ndarray = field(repr=False)
     owner: np.ndarray = field(repr=False)
+    head_kinds: np.ndarray = field(repr=False)
+    head_firsts: np.ndarray = field(repr=False)
+    head_sizes: np.ndarray = field(repr=False)
+    head_owner: np.ndarray = field(repr=False)
+    head_object: np.ndarray = field(repr=False)
+    head_points: np.ndarray = field(repr=False)
+    head_chain_R: np.ndarray = field(repr=False)
+    head_chain_t: np.ndarray = field(repr=False)
+    head_chain_axes: np.ndarray = field(repr=False)
+    head_chain_n: np.ndarray = field(repr=False)
+    head_end_R: np.ndarray = field(repr=False)
+    head_end_t: np.ndarray = field(repr=False)
+    volume_ratios: dict = field(repr=False)
     _point_chains: tuple = field(repr=False)  # (SerialChain, "arm" | "head") per point
 
     @classmethod
@@ -73,40 +120,45 @@ class Occluders:
         """
         model = body.model
         try:
-            gm = pin.buildGeomFromUrdf(model, str(body.urdf_path), pin.COLLISION,
-                                       package_dirs=[str(d) for d in body.package_dirs])
+            raw = pin.buildGeomFromUrdf(model, str(body.urdf_path), pin.COLLISION,
+                                        package_dirs=[str(d) for d in body.package_dirs])
         except (RuntimeError, ValueError) as exc:
             raise URDFError(f"cannot read the collision geometry of {str(body.urdf_path)!r}: "
                             f"{exc}") from None
+        gm, ratios = with_stand_ins(raw)
         root_base = SerialChain.from_model(model, (), body.base_frame)
         T_base_root = np.eye(4)
         T_base_root[:3, :3] = root_base.end_R.T
         T_base_root[:3, 3] = -root_base.end_R.T @ root_base.end_t
         camera_joint = model.frames[model.getFrameId(body.camera_frame)].parentJoint
+        around_marker = _around_marker(body, gm)
         names, excluded, chains = [], [], []
-        kinds, firsts, sizes, owner = [], [], [], []
+        arm_table, head_table = _Table(), _Table()
+        head_points, head_chains = [], []
         for obj in gm.geometryObjects:
-            if obj.parentJoint == camera_joint:
-                excluded.append(obj.name)
-                continue
             shapes, local_points = _primitive(obj)
             chain, side = _chain_to_joint(body, obj.parentJoint, obj.name)
+            if obj.parentJoint == camera_joint or (
+                    obj.name in around_marker and chain.joint_names == tuple(body.arm_joints)):
+                excluded.append(obj.name)
+                continue
             chain = express_in(T_base_root, chain)
-            first = len(chains)
-            for p in local_points:  # placement of the object in its joint, then the point
-                chains.append((_moved(chain, obj.placement.act(p)), side))
-            for kind, offset, size in shapes:
-                kinds.append(kind)
-                firsts.append(first + offset)
-                sizes.append(size)
-                owner.append(len(names))
+            if side == "head":  # placed in the loop: the object's frame, points in it
+                head_table.add(shapes, len(head_points), len(names), len(head_chains))
+                head_points.extend(local_points)
+                head_chains.append(_moved(chain, obj.placement.translation,
+                                          obj.placement.rotation))
+            else:
+                arm_table.add(shapes, len(chains), len(names), 0)
+                for p in local_points:  # placement of the object in its joint, then the point
+                    chains.append(_moved(chain, obj.placement.act(p)))
             names.append(obj.name)
         return cls(
             names=tuple(names), excluded=tuple(excluded), geometry_model=gm,
-            T_base_root=T_base_root,
-            kinds=np.array(kinds, dtype=np.int64), firsts=np.array(firsts, dtype=np.int64),
-            sizes=np.array(sizes, dtype=np.float64).reshape(-1, 3),
-            owner=np.array(owner, dtype=np.int64), _point_chains=tuple(chains),
+            T_base_root=T_base_root, **arm_table.arrays(""), **head_table.arrays("head_"),
+            head_points=np.array(head_points, dtype=np.float64).reshape(-1, 3),
+            **_head_chain_arrays(head_chains), volume_ratios=ratios,
+            _point_chains=tuple(chains),
         )
 
     @property
@@ -114,13 +166,12 @@ class Occluders:
         """Points per frame the shapes need."""
         return len(self._point_chains)
 
-    def points(self, qT_arm: np.ndarray, qT_head: np.ndarray) -> np.ndarray:
-        """The shapes' points for a batch of frames.
+    def points(self, qT_arm: np.ndarray) -> np.ndarray:
+        """The points of the shapes placed before the loop, for a batch of frames.
 
         Parameters
         ----------
         qT_arm : ndarray, shape (n_arm, n), C-contiguous, rad, within the limits
-        qT_head : ndarray, shape (n_head, n), C-contiguous, rad, within the limits
 
         Returns
         -------
@@ -128,10 +179,54 @@ class Occluders:
         """
         n = qT_arm.shape[1]
         out = np.empty((n, self.n_points, 3))
-        for k, (chain, side) in enumerate(self._point_chains):
-            qT = qT_arm if side == "arm" else qT_head
-            out[:, k] = chain.positions_transposed(np.ascontiguousarray(qT[: chain.n_joints]))
+        for k, chain in enumerate(self._point_chains):
+            out[:, k] = chain.positions_transposed(np.ascontiguousarray(qT_arm[: chain.n_joints]))
         return out
+
+    def arrays(self) -> _kernel.OccluderArrays:
+        """The tables as the kernels take them (:class:`~._kernel.OccluderArrays`)."""
+        return _kernel.OccluderArrays(
+            self.kinds, self.firsts, self.sizes, self.owner, self.head_kinds,
+            self.head_firsts, self.head_sizes, self.head_owner, self.head_object,
+            self.head_points.reshape(1, -1, 3), self.head_chain_R, self.head_chain_t,
+            self.head_chain_axes, self.head_chain_n, self.head_end_R, self.head_end_t)
+
+
+class _Table:
+    """A shape table being filled: kind, first point, size, owner and object per shape."""
+
+    def __init__(self) -> None:
+        self.kinds, self.firsts, self.sizes, self.owner, self.objects = [], [], [], [], []
+
+    def add(self, shapes: list, first: int, owner: int, obj: int) -> None:
+        for kind, offset, size in shapes:
+            self.kinds.append(kind)
+            self.firsts.append(first + offset)
+            self.sizes.append(size)
+            self.owner.append(owner)
+            self.objects.append(obj)
+
+    def arrays(self, prefix: str) -> dict:
+        ints = {"kinds": self.kinds, "firsts": self.firsts, "owner": self.owner}
+        if prefix:
+            ints["object"] = self.objects
+        out = {prefix + k: np.array(v, dtype=np.int64) for k, v in ints.items()}
+        out[prefix + "sizes"] = np.array(self.sizes, dtype=np.float64).reshape(-1, 3)
+        return out
+
+
+def _head_chain_arrays(chains: list[SerialChain]) -> dict:
+    """The head objects' chains as padded arrays (identity rotation, zero axis past the end)."""
+    k = len(chains)
+    R = np.broadcast_to(np.eye(3), (k, 2, 3, 3)).copy()
+    t, axes = np.zeros((k, 2, 3)), np.zeros((k, 2, 3))
+    for i, c in enumerate(chains):
+        m = c.n_joints
+        R[i, :m], t[i, :m], axes[i, :m] = c.fixed_R, c.fixed_t, c.axes
+    return {"head_chain_R": R, "head_chain_t": t, "head_chain_axes": axes,
+            "head_chain_n": np.array([c.n_joints for c in chains], dtype=np.int64),
+            "head_end_R": np.array([c.end_R for c in chains], dtype=np.float64).reshape(k, 3, 3),
+            "head_end_t": np.array([c.end_t for c in chains], dtype=np.float64).reshape(k, 3)}
 
 
 def _primitive(obj: pin.GeometryObject) -> tuple[list, list]:
@@ -151,8 +246,39 @@ def _primitive(obj: pin.GeometryObject) -> tuple[list, list]:
         half = np.asarray(g.halfSide, dtype=float)
         return [(_kernel.BOX, 0, tuple(half))], [np.zeros(3), *np.eye(3)]
     raise URDFError(f"collision geometry {obj.name!r} is a {name}; occlusion handles boxes, "
-                    f"cylinders, capsules and spheres only (give the URDF primitive "
+                    f"cylinders, capsules, spheres and meshes only (give the URDF primitive "
                     f"collision shapes)")
+
+
+def _around_marker(body: Body, gm: pin.GeometryModel) -> set[str]:
+    """The objects whose shape contains the marker's centre at the arm's rest posture."""
+    model = body.model
+    data, gdata = model.createData(), gm.createData()
+    q = body.full_configuration(body.rest_posture_rad,
+                                np.zeros(body.n_head) if body.has_head else None)
+    pin.forwardKinematics(model, data, q)
+    pin.updateGeometryPlacements(model, data, gm, gdata, q)
+    marker = pin.updateFramePlacement(model, data, model.getFrameId(body.marker_frame))
+    inside = set()
+    for k, obj in enumerate(gm.geometryObjects):
+        p = gdata.oMg[k].actInv(marker.translation)
+        g = obj.geometry
+        name = type(g).__name__
+        if name == "Box":
+            hit = bool((np.abs(p) <= np.asarray(g.halfSide)).all())
+        elif name == "Sphere":
+            hit = bool(np.linalg.norm(p) <= g.radius)
+        elif name in ("Cylinder", "Capsule"):
+            h = float(g.halfLength)
+            axial = abs(p[2]) if name == "Cylinder" else 0.0
+            radial = np.hypot(p[0], p[1]) if name == "Cylinder" else np.linalg.norm(
+                p - np.array([0.0, 0.0, np.clip(p[2], -h, h)]))
+            hit = bool(axial <= h and radial <= g.radius)
+        else:
+            hit = False
+        if hit:
+            inside.add(obj.name)
+    return inside
 
 
 def _chain_to_joint(body: Body, joint_id: int, what: str) -> tuple[SerialChain, str]:
