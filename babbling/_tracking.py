@@ -31,9 +31,14 @@ import numpy as np
 from babbling._jit import jit, jit_inline
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry, head_pose_chain, look_at_chain
+from nao_kin.occlusion._kernel import blocked
 
 #: Frame status codes, as stored (see :class:`babbling.observation.FrameStatus`).
 DETECTED, DEPTH, OUT_OF_IMAGE, GRAZING, DROPOUT = 0, 1, 2, 3, 4
+OCCLUDED = 7
+#: The loop's state carried from one call to the next (:func:`track` over chunks):
+#: head pan, tilt, target pan, tilt, frames missing, previous u, v.
+STATE_SIZE = 7
 #: What the head does when the marker is lost.
 HOLD, SEARCH = 0, 1
 #: Kinds of head (see the module docstring).
@@ -121,6 +126,8 @@ class TrackingParams(NamedTuple):
     continuous: bool
     tracking: bool
     has_normal: bool
+    occlusion: bool
+    end_margin_m: float
 
 
 @jit_inline
@@ -214,12 +221,22 @@ def gaze_target(kind, px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, center, 
     return yaw, pitch
 
 
+def initial_state(q_head0: np.ndarray) -> np.ndarray:
+    """The loop's state before the first frame, shape (STATE_SIZE,): the head at ``q_head0``."""
+    state = np.zeros(STATE_SIZE)
+    if q_head0.shape[0] >= 2:
+        state[0] = state[2] = q_head0[0]
+        state[1] = state[3] = q_head0[1]
+    state[5] = state[6] = math.nan
+    return state
+
+
 @jit
 def track(
-    p_base, n_base, head_noise, est_noise, u_drop, q_head0, head, prm,
+    p_base, n_base, head_noise, est_noise, u_drop, state, head, prm, occ, pts,
     head_true, head_meas, uv, depth, p_est, status,
 ):  # pragma: no cover - jitted
-    """Run head tracking and the marker detector over all frames.
+    """Run head tracking and the marker detector over a run of frames.
 
     Parameters
     ----------
@@ -231,9 +248,16 @@ def track(
         Standard normal draws: lateral x, lateral y, depth.
     u_drop : ndarray, shape (n,)
         Uniform draws in [0, 1) for the dropout.
-    q_head0 : ndarray, shape (n_head,), rad
+    state : ndarray, shape (STATE_SIZE,)
+        The loop's state before the first of these frames (:func:`initial_state`);
+        written: the state after the last, so that the next run continues it.
     head : HeadGeometry
     prm : TrackingParams
+    occ : nao_kin.occlusion._kernel.OccluderArrays
+        The body's occluders (``prm.occlusion``), or empty tables.
+    pts : ndarray, shape (n, n_points, 3), m
+        Per frame, the points of the occluders placed before the loop (the
+        arm's and the fixed ones, base frame); shape (0, 0, 3) without occlusion.
     head_true, head_meas, uv, depth, p_est, status : outputs, written in place
         shapes (n, n_head), (n, n_head), (n, 2), (n,), (n, 3), (n,); ``p_est``
         is NaN where the marker was not detected, ``uv`` NaN behind the camera.
@@ -249,11 +273,14 @@ def track(
     tm = np.empty(3)
     f = 0.5 * (prm.fx + prm.fy)
     half_diag = prm.marker_side_m * math.sqrt(0.5) * f
-    yaw, pitch = (q_head0[0], q_head0[1]) if moves else (0.0, 0.0)
+    Ro = np.empty((3, 3))
+    to = np.empty(3)
+    (o_kinds, o_firsts, o_sizes, o_owner, o_hk, o_hf, o_hs, o_ho, o_hobj, o_hpts, o_cR, o_ct,
+     o_ca, o_cn, o_eR, o_et) = occ
+    yaw, pitch, target_yaw, target_pitch = state[0], state[1], state[2], state[3]
     yaw_m, pitch_m = yaw, pitch
-    target_yaw, target_pitch = yaw, pitch
-    missing = 0
-    prev_u, prev_v = math.nan, math.nan
+    missing = int(state[4])
+    prev_u, prev_v = state[5], state[6]
     for i in range(n):
         if moves:
             head_true[i, 0], head_true[i, 1] = yaw, pitch
@@ -287,9 +314,15 @@ def track(
                 facing = -(nx * x + ny * y + nz * z) / math.sqrt(x * x + y * y + z * z)
                 if facing < prm.cos_max_view:
                     code = GRAZING
+            if code == DETECTED and prm.occlusion and blocked(
+                    t[0], t[1], t[2], p_base[i, 0], p_base[i, 1], p_base[i, 2], pts, i,
+                    o_kinds, o_firsts, o_sizes, o_owner, o_hk, o_hf, o_hs, o_ho, o_hobj, o_hpts,
+                    o_cR, o_ct, o_ca, o_cn, o_eR, o_et, yaw, pitch, prm.end_margin_m, Ro,
+                    to) >= 0:
+                code = OCCLUDED
             if code == DETECTED:
                 speed = 0.0
-                if prm.continuous and i > 0 and prev_u == prev_u:
+                if prm.continuous and prev_u == prev_u:  # NaN before the first frame
                     du, dv = u - prev_u, v - prev_v
                     speed = math.sqrt(du * du + dv * dv) * prm.frame_rate_hz
                 blur = speed * prm.exposure_s / prm.blur_scale_px
@@ -327,3 +360,6 @@ def track(
             yaw += min(max(target_yaw - yaw, -prm.max_step_pan_rad), prm.max_step_pan_rad)
             pitch += min(max(target_pitch - pitch, -prm.max_step_tilt_rad),
                          prm.max_step_tilt_rad)
+    state[0], state[1], state[2], state[3] = yaw, pitch, target_yaw, target_pitch
+    state[4] = missing
+    state[5], state[6] = prev_u, prev_v

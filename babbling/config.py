@@ -181,12 +181,24 @@ class ObservationConfig(Config):
         distance, 220.4 mm, NAO_FACTS.md, so a wrong detection lands anywhere
         within an arm's reach of the marker; its mean distance from the marker
         is 3/4 of the radius).
+    occlusion : bool
+        Whether a detection also needs a clear line of sight: the segment
+        from the camera's optical centre to the marker's centre must not pass
+        through the body's own collision geometry (arm links, hand, torso, ...;
+        :mod:`nao_kin.occlusion`, meshes by their oriented boxes); a hidden
+        frame has status :attr:`~babbling.observation.FrameStatus.OCCLUDED`
+        and is not a detection (the head does not re-aim at it). Tested after
+        the depth, image and angle gates, before the dropout (whose draws
+        stay the same). Default False for now, so that every dataset made
+        before, and the Nao's Table 1, stay bit-identical; the default is to
+        be decided from the effects study (the real robot's arm does hide
+        its marker).
     """
 
     #: Fields added after the first release: left out of dataset fingerprints at
     #: their defaults, so that every dataset made before keeps its fingerprint.
     LATER_FIELDS: typing.ClassVar[dict[str, object]] = {
-        "outlier_rate": 0.0, "outlier_scale_m": 0.22}
+        "outlier_rate": 0.0, "outlier_scale_m": 0.22, "occlusion": False}
 
     resolution_px: tuple[int, int] = (640, 480)
     marker_side_m: float = 0.030
@@ -202,8 +214,10 @@ class ObservationConfig(Config):
     head_encoder_noise_rad: float = 0.0017
     outlier_rate: float = 0.0
     outlier_scale_m: float = 0.22
+    occlusion: bool = False
 
     def __post_init__(self) -> None:
+        self._set("occlusion", check_bool(self.occlusion, "occlusion"))
         self._set("resolution_px", tuple(check_int(v, "resolution_px", 1)
                                          for v in check_pair(self.resolution_px, "resolution_px")))
         self._set("marker_side_m", check_float(self.marker_side_m, "marker_side_m", 0, 1))

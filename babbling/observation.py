@@ -12,7 +12,11 @@ resolution), the same way for every body, with
 - **gating**: a frame is a detection only if the marker lies in front of the
   camera within the depth range, wholly inside the image (a margin of its
   projected half-diagonal plus ``margin_px``), and faces the camera within
-  ``max_view_angle_rad``; then random dropout with probability
+  ``max_view_angle_rad``; with ``occlusion`` on (off by default), the line
+  of sight from the camera's optical centre to the marker must not pass
+  through the body's own collision geometry (:mod:`nao_kin.occlusion`;
+  status ``OCCLUDED``, not a detection, so the head does not re-aim); then
+  random dropout with probability
   ``base + (1 - base)(1 - exp(-blur/blur_scale))``, ``blur`` being the
   marker's image speed times the exposure;
 - **noise**: corner pixel noise ``sigma`` gives the pose estimate a depth
@@ -50,7 +54,12 @@ from babbling._validate import as_matrix, check_float, check_instance
 from babbling.config import ObservationConfig, TrackingConfig
 from babbling.errors import DataError
 from babbling.frames import OUTLIER_CODE
+from nao_kin import occlusion
 from nao_kin.body import Body
+from nao_kin.occlusion._kernel import no_occluders
+
+_NO_OCCLUDERS = no_occluders()
+_NO_POINTS = np.zeros((0, 0, 3))
 
 
 class FrameStatus(IntEnum):
@@ -65,6 +74,8 @@ class FrameStatus(IntEnum):
     GRAZING = _tracking.GRAZING
     #: Visible, but missed (base rate plus motion blur).
     DROPOUT = _tracking.DROPOUT
+    #: Hidden by the body's own collision geometry (``ObservationConfig.occlusion``).
+    OCCLUDED = _tracking.OCCLUDED
     #: Not detected, reason not recorded (real robot logs).
     UNKNOWN = 5
     #: Detected, but wrongly: a gross outlier far from the marker (still in ``X``).
@@ -186,6 +197,8 @@ class Observer:
         self.tracking = tracking.bind(self.body)
         self.camera = self.config.camera(self.body)
         self.head = _tracking.HeadGeometry.of(self.body)
+        #: The body's occluders when ``config.occlusion`` is on, else None.
+        self.occluders = occlusion.occluders(self.body) if self.config.occlusion else None
 
     @property
     def focal_px(self) -> float:
@@ -267,7 +280,20 @@ class Observer:
             search_pan_rad=search[0],
             search_tilt_rad=search[1],
             continuous=bool(continuous), tracking=tr.enabled, has_normal=bool(has_normal),
+            occlusion=bool(c.occlusion), end_margin_m=occlusion.END_MARGIN_M,
         )
+
+    def _arm_rows(self, q_arm: object | None, n: int) -> np.ndarray | None:
+        """``q_arm`` as rows ``(n_arm, n)`` when occlusion is on; None when it is off."""
+        if self.occluders is None:
+            return None
+        if q_arm is None:
+            raise DataError("occlusion is on (ObservationConfig.occlusion): pass q_arm, the "
+                            "arm posture of each frame, to observe")
+        q = self.body.check_arm(as_matrix(q_arm, "q_arm", self.body.n_arm, finite=True))
+        if q.shape[0] != n:
+            raise DataError(f"q_arm holds {q.shape[0]} frames, p_torso {n}")
+        return np.ascontiguousarray(q.T)
 
     def initial_head(self, p0_base: np.ndarray) -> np.ndarray:
         """Head angles at the first frame, shape (n_head,): configured, or looking at ``p0_base``.
@@ -286,6 +312,7 @@ class Observer:
         noise: ObservationNoise | None = None,
         rng: np.random.Generator | None = None,
         continuous: bool = True,
+        q_arm: object | None = None,
     ) -> Observation:
         """Watch a moving point, one frame per row.
 
@@ -303,6 +330,9 @@ class Observer:
         continuous : bool
             False when consecutive rows are not one continuous motion (no
             motion blur then).
+        q_arm : array-like, shape (n, n_arm), rad, optional
+            The body's real arm posture per frame, which places the arm's
+            collision geometry; needed when ``config.occlusion`` is on.
 
         Returns
         -------
@@ -311,7 +341,8 @@ class Observer:
         Raises
         ------
         DataError
-            On wrong shapes, non-finite positions, or missing randomness.
+            On wrong shapes, non-finite positions, missing randomness, or
+            occlusion on without ``q_arm``.
         """
         p = np.ascontiguousarray(as_matrix(p_torso, "p_torso", 3, finite=True))
         n = p.shape[0]
@@ -338,13 +369,22 @@ class Observer:
         )
         if n == 0:
             return out
-        _tracking.track(
-            p, normals, np.ascontiguousarray(noise.head_rad),
-            np.ascontiguousarray(noise.estimate), np.ascontiguousarray(noise.dropout_u),
-            np.ascontiguousarray(self.initial_head(p[0]), dtype=np.float64), self.head,
-            self.params(continuous, normal_torso is not None),
-            out.head_true_rad, out.head_meas_rad, out.uv_px, out.depth_m,
-            out.p_est_torso_m, out.status,
-        )
+        qT_arm = self._arm_rows(q_arm, n)
+        prm = self.params(continuous, normal_torso is not None)
+        state = _tracking.initial_state(
+            np.ascontiguousarray(self.initial_head(p[0]), dtype=np.float64))
+        head_rad, estimate, dropout_u = (np.ascontiguousarray(a) for a in (
+            noise.head_rad, noise.estimate, noise.dropout_u))
+        step = n if qT_arm is None else occlusion.CHUNK
+        tables = _NO_OCCLUDERS if qT_arm is None else self.occluders.arrays()
+        for a in range(0, n, step):  # one run without occlusion; chunks with it (memory)
+            b = min(a + step, n)
+            pts = _NO_POINTS if qT_arm is None else self.occluders.points(
+                np.ascontiguousarray(qT_arm[:, a:b]))
+            _tracking.track(
+                p[a:b], normals[a:b], head_rad[a:b], estimate[a:b], dropout_u[a:b], state,
+                self.head, prm, tables, pts, out.head_true_rad[a:b], out.head_meas_rad[a:b],
+                out.uv_px[a:b], out.depth_m[a:b], out.p_est_torso_m[a:b], out.status[a:b],
+            )
         self.apply_outliers(p, out.p_est_torso_m, out.status, noise)
         return out

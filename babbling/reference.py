@@ -7,6 +7,9 @@ This is the yardstick for :func:`babbling.babble`: fed the same draws
 hand and camera frames of the body, projects with its
 :class:`nao_kin.PinholeCamera`, and turns the head with ``body.look_at``. It
 is slow (tens of microseconds per frame) and is not used to make datasets.
+With occlusion on, each frame that passes the other gates asks the
+stand-alone :func:`nao_kin.occlusion.first_occluder` at that frame's arm and
+head postures (itself checked against coal in its own tests).
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from babbling.frames import BodyLayout, Frames
 from babbling.observation import FrameStatus, Observer
 from babbling.session import SessionDraws
 from nao_kin.body import Body
+from nao_kin.occlusion import first_occluder
 
 
 def _q_index(model: pin.Model, names: tuple[str, ...]) -> list[int]:
@@ -103,6 +107,8 @@ def babble_frames_per_frame(
         elif body.marker_has_normal and (
                 -float(n_cam @ p_cam) / float(np.linalg.norm(p_cam)) < cos_max):
             status = FrameStatus.GRAZING
+        elif obs_cfg.occlusion and first_occluder(body, q_arm, head) >= 0:
+            status = FrameStatus.OCCLUDED
         else:
             moving = continuous and prev_uv is not None and not np.isnan(prev_uv).any()
             blur_px = (float(np.linalg.norm(uv - prev_uv)) * config.frame_rate_hz

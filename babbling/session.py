@@ -181,7 +181,8 @@ def babble(
     hand = body.hand_position(q_true)
     report("camera")
     obs = observer.observe(marker, normal if body.marker_has_normal else None,
-                           noise=draws.observation, continuous=strategy.continuous)
+                           noise=draws.observation, continuous=strategy.continuous,
+                           q_arm=q_true if config.observation.occlusion else None)
     report("dataset")
     frames = session_frames(config.frame_rate_hz, draws, q_meas, hand, marker, obs)
     return BabblingDataset(frames, layout=BodyLayout.of(body), config=config, strategy=strategy,

@@ -94,19 +94,19 @@ def _quadratic(lo, hi, a, b, c):  # pragma: no cover - jitted
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
-def _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kind, first, size):  # pragma: no cover - jitted
-    """Whether the segment ``p0 + t d`` meets shape ``kind`` at frame ``i``."""
+def _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kind, first, sizes, s):  # pragma: no cover
+    """Whether the segment ``p0 + t d`` meets shape ``kind`` (size ``sizes[s]``) at frame ``i``."""
     lo, hi = 0.0, 1.0
     cx = pts[i, first, 0]
     cy = pts[i, first, 1]
     cz = pts[i, first, 2]
     mx, my, mz = p0x - cx, p0y - cy, p0z - cz
     if kind == SPHERE:
-        r = size[0]
+        r = sizes[s, 0]
         lo, hi = _quadratic(lo, hi, dx * dx + dy * dy + dz * dz, mx * dx + my * dy + mz * dz,
                             mx * mx + my * my + mz * mz - r * r)
     elif kind == CYLINDER:
-        r, length = size[0], size[1]
+        r, length = sizes[s, 0], sizes[s, 1]
         ux = (pts[i, first + 1, 0] - cx) / length
         uy = (pts[i, first + 1, 1] - cy) / length
         uz = (pts[i, first + 1, 2] - cz) / length
@@ -124,7 +124,7 @@ def _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kind, first, size):  # pragma: no c
             ex = pts[i, first + 1 + k, 0] - cx
             ey = pts[i, first + 1 + k, 1] - cy
             ez = pts[i, first + 1 + k, 2] - cz
-            h = size[k]
+            h = sizes[s, k]
             lo, hi = _slab(lo, hi, mx * ex + my * ey + mz * ez, dx * ex + dy * ey + dz * ez,
                            -h, h)
             if lo > hi:
@@ -133,7 +133,8 @@ def _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kind, first, size):  # pragma: no c
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
-def object_pose(occ, k, pan, tilt, R, t):  # pragma: no cover - jitted
+def object_pose(chain_R, chain_t, chain_axes, chain_n, end_R, end_t, k, pan, tilt, R,
+                t):  # pragma: no cover - jitted
     """Head object ``k``'s frame (base frame) at head angles ``(pan, tilt)``, into ``R``, ``t``.
 
     ``F_1 Rot(a_1, pan) [F_2 Rot(a_2, tilt)] E`` (Rodrigues), as
@@ -143,21 +144,20 @@ def object_pose(occ, k, pan, tilt, R, t):  # pragma: no cover - jitted
         for c in range(3):
             R[r, c] = 1.0 if r == c else 0.0
         t[r] = 0.0
-    for j in range(occ.head_chain_n[k]):
+    for j in range(chain_n[k]):
         q = pan if j == 0 else tilt
-        a0, a1, a2 = (occ.head_chain_axes[k, j, 0], occ.head_chain_axes[k, j, 1],
-                      occ.head_chain_axes[k, j, 2])
+        a0, a1, a2 = chain_axes[k, j, 0], chain_axes[k, j, 1], chain_axes[k, j, 2]
         c, s = math.cos(q), math.sin(q)
         v = 1.0 - c
         rot = ((c + v * a0 * a0, v * a0 * a1 - s * a2, v * a0 * a2 + s * a1),
                (v * a1 * a0 + s * a2, c + v * a1 * a1, v * a1 * a2 - s * a0),
                (v * a2 * a0 - s * a1, v * a2 * a1 + s * a0, c + v * a2 * a2))
-        _compose(R, t, occ.head_chain_R[k, j], occ.head_chain_t[k, j])
+        _compose(R, t, chain_R[k, j], chain_t[k, j])
         for r in range(3):  # R <- R rot
             x0, x1, x2 = R[r, 0], R[r, 1], R[r, 2]
             for cc in range(3):
                 R[r, cc] = x0 * rot[0][cc] + x1 * rot[1][cc] + x2 * rot[2][cc]
-    _compose(R, t, occ.head_end_R[k], occ.head_end_t[k])
+    _compose(R, t, end_R[k], end_t[k])
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
@@ -171,14 +171,18 @@ def _compose(R, t, A, b):  # pragma: no cover - jitted
             R[r, c] = x0 * A[0, c] + x1 * A[1, c] + x2 * A[2, c]
 
 
-@numba.njit(inline="always", **EXACT_OPTIONS)
-def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, occ, pan, tilt, end_margin_m, R,
+@numba.njit(**EXACT_OPTIONS)
+def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, kinds, firsts, sizes, owner, head_kinds,
+            head_firsts, head_sizes, head_owner, head_object, head_points, chain_R, chain_t,
+            chain_axes, chain_n, end_R, end_t, pan, tilt, end_margin_m, R,
             t):  # pragma: no cover - jitted
     """The first occluder on the segment from ``p0`` to ``q`` (base frame), or -1.
 
     The segment stops ``end_margin_m`` short of ``q``. ``pts[i]`` holds the
     frame's points of the shapes placed before the loop; the head objects are
-    placed at ``(pan, tilt)``, the segment moved into each one's frame.
+    placed at ``(pan, tilt)``, the segment moved into each one's frame. The
+    tables are the fields of :class:`OccluderArrays`, in order (passed one by
+    one: a named tuple read inside the loop costs a third of the speed).
     ``R`` (3, 3) and ``t`` (3,) are scratch.
     """
     dx, dy, dz = qx - p0x, qy - p0y, qz - p0z
@@ -187,16 +191,17 @@ def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, occ, pan, tilt, end_margin_m, R,
         return -1
     scale = (dist - end_margin_m) / dist
     dx, dy, dz = dx * scale, dy * scale, dz * scale
-    for s in range(occ.kinds.shape[0]):
-        if _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, occ.kinds[s], occ.firsts[s],
-                 occ.sizes[s]):
-            return occ.owner[s]
+    for s in range(kinds.shape[0]):
+        if _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kinds[s], firsts[s], sizes, s):
+            return owner[s]
+    if head_kinds.shape[0] == 0:
+        return -1
     placed = -1
     lx, ly, lz, ex, ey, ez = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    for s in range(occ.head_kinds.shape[0]):
-        k = occ.head_object[s]
+    for s in range(head_kinds.shape[0]):
+        k = head_object[s]
         if k != placed:  # the segment in object k's frame: R^T (p - t), R^T d
-            object_pose(occ, k, pan, tilt, R, t)
+            object_pose(chain_R, chain_t, chain_axes, chain_n, end_R, end_t, k, pan, tilt, R, t)
             mx, my, mz = p0x - t[0], p0y - t[1], p0z - t[2]
             lx = R[0, 0] * mx + R[1, 0] * my + R[2, 0] * mz
             ly = R[0, 1] * mx + R[1, 1] * my + R[2, 1] * mz
@@ -205,9 +210,9 @@ def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, occ, pan, tilt, end_margin_m, R,
             ey = R[0, 1] * dx + R[1, 1] * dy + R[2, 1] * dz
             ez = R[0, 2] * dx + R[1, 2] * dy + R[2, 2] * dz
             placed = k
-        if _hits(lx, ly, lz, ex, ey, ez, occ.head_points, 0, occ.head_kinds[s],
-                 occ.head_firsts[s], occ.head_sizes[s]):
-            return occ.head_owner[s]
+        if _hits(lx, ly, lz, ex, ey, ez, head_points, 0, head_kinds[s], head_firsts[s],
+                 head_sizes, s):
+            return head_owner[s]
     return -1
 
 
@@ -232,9 +237,12 @@ def first_hit(p_cam, p_marker, pts, occ, q_head, end_margin_m, out,
     """
     R = np.empty((3, 3))
     t = np.empty(3)
+    (kinds, firsts, sizes, owner, hk, hf, hs, ho, hobj, hpts, cR, ct, ca, cn, eR,
+     et) = occ
     for i in range(start, stop):
         out[i] = blocked(p_cam[i, 0], p_cam[i, 1], p_cam[i, 2], p_marker[i, 0], p_marker[i, 1],
-                         p_marker[i, 2], pts, i, occ, q_head[i, 0], q_head[i, 1],
+                         p_marker[i, 2], pts, i, kinds, firsts, sizes, owner, hk, hf, hs, ho,
+                         hobj, hpts, cR, ct, ca, cn, eR, et, q_head[i, 0], q_head[i, 1],
                          end_margin_m, R, t)
 
 
