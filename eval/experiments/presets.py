@@ -45,6 +45,7 @@ from som.schedule import SCHEDULES
 
 _TARGETS = RandomTargets()
 _CAMERA = ObservationConfig()
+_BABBLING = BabblingConfig()
 #: The fitted values of ``paper-fit`` with their provenance (``sensitivity --fit`` writes it).
 PAPER_FIT_FILE = Path(__file__).with_name("paper_fit.json")
 #: The format of :data:`PAPER_FIT_FILE`.
@@ -211,10 +212,15 @@ class Preset:
                                 ranges_rad=self.ranges_rad(body))
 
     def babbling_config(self) -> BabblingConfig:
-        """The session's config: the defaults with this preset's marker noise and outliers."""
-        default = BabblingConfig()
-        return default.replace(observation=default.observation.replace(
-            corner_noise_px=self.corner_noise_px, outlier_rate=self.outlier_rate))
+        """The session's config: the defaults with this preset's marker noise, outliers and
+        realism switches (occlusion, self-collision, head pitch table)."""
+        default = _BABBLING
+        return default.replace(
+            observation=default.observation.replace(
+                corner_noise_px=self.corner_noise_px, outlier_rate=self.outlier_rate,
+                occlusion=self.occlusion),
+            tracking=default.tracking.replace(yaw_dependent_pitch=self.head_pitch_table),
+            self_collision=default.self_collision.replace(enabled=self.self_collision))
 
     def training(self, n_iterations: int = PAPER_TRAINING.n_iterations) -> TrainingConfig:
         """The paper's training settings with this preset's SOM fields (end values, rules)."""

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 import eval.experiments.paper as paper
-from babbling import Observer, babble, occupied_voxels
+from babbling import FrameStatus, Observer, babble, occupied_voxels
 from eval.errors import EvalInputError
 from eval.experiments.metrics import IK_LABEL
 from eval.experiments.pointing import pointing_observation, run_pointing
@@ -168,9 +168,9 @@ def condition_seed(preset: Preset, arm_motion: str, seed: int,
     test = babble(protocol.test_minutes, seed=s_test, strategy=strategy, body=body,
                   config=config)
     out = {"detection_rate": train.detection_rate,
-           "occluded_share": float(np.mean(train.frames.status == OCCLUDED)),
+           "occluded_share": float(np.mean(train.frames.status == FrameStatus.OCCLUDED)),
            "coverage_voxels": float(occupied_voxels(train.X)),
-           "collision_targets": float(train.collision_targets)}
+           "collision_targets": float(train.self_collision_skipped)}
     rows, models = run_table1(body, train, test, maps=protocol.maps,
                               fractions=protocol.fractions, seed=s_models,
                               training=preset.training(protocol.n_iterations))
@@ -182,8 +182,10 @@ def condition_seed(preset: Preset, arm_motion: str, seed: int,
                 out[_cell(row.map, row.fraction, m)] = row.metrics[m].mean
     full = max(protocol.fractions)
     large, small = models[(protocol.maps[-1], full)], models[(protocol.maps[0], full)]
-    observer = Observer(pointing_observation(body, config.observation), config.tracking,
-                        body=body)
+    # the object is not occluded by the pointing arm: the arm's posture follows the
+    # detections, so the two would need one loop (docs/realism.md)
+    observer = Observer(pointing_observation(body, config.observation.replace(occlusion=False)),
+                        config.tracking, body=body)
     result = run_pointing(body, large, small, seed=s_pointing, observer=observer,
                           arm_motion=arm_motion)
     means = pointing_means(result, {result.maps[0]: large, result.maps[1]: small})

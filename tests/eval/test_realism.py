@@ -1,4 +1,4 @@
-"""The realism study: its conditions, its statistics and its page (fast, on made-up per-seed values)."""
+"""The realism study: its conditions, statistics and page (fast: made-up per-seed values)."""
 
 from __future__ import annotations
 
