@@ -170,7 +170,7 @@ def condition_seed(preset: Preset, arm_motion: str, seed: int,
     out = {"detection_rate": train.detection_rate,
            "occluded_share": float(np.mean(train.frames.status == FrameStatus.OCCLUDED)),
            "coverage_voxels": float(occupied_voxels(train.X)),
-           "collision_targets": float(train.self_collision_skipped)}
+           "collision_targets": float(train.self_collision_skipped or 0)}
     rows, models = run_table1(body, train, test, maps=protocol.maps,
                               fractions=protocol.fractions, seed=s_models,
                               training=preset.training(protocol.n_iterations))

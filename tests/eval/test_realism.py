@@ -100,3 +100,44 @@ def test_the_page_states_only_significant_changes():
     page = render(rows, [{"name": s.name, "field": s.field, "on": s.on, "what": s.what}
                          for s in SWITCHES], meta, 0.05)
     assert "| measure | paper | none | head_limits |" in page
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--seeds", "3"], "at least 2 seeds"),
+    (["--only", "occlusion,rain"], "unknown condition(s) 'rain'"),
+    (["--jobs", "0"], "--jobs"),
+])
+def test_bad_input_is_one_line_and_exit_2(argv, match, capsys, tmp_path):
+    from eval.cli import main
+
+    out = tmp_path / "r"
+    try:  # the parser exits; a check of the run returns the code
+        code = main(["realism", "--out", str(out), "--quick", "--quiet", *argv])
+    except SystemExit as exit_:
+        code = exit_.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert match in err and err.startswith("nao-pointing: error:") and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_a_quick_run_writes_every_file(tmp_path, capsys):
+    import csv
+    import json
+
+    from eval.cli import main
+
+    out = tmp_path / "r"
+    assert main(["realism", "--out", str(out), "--quick", "--quiet", "--only", "arm_motion",
+                 "--seeds", "0-1", "--jobs", "1"]) == 0
+    assert "README.md" in capsys.readouterr().out
+    rows = list(csv.DictReader((out / "realism.csv").open(encoding="utf-8")))
+    assert {r["condition"] for r in rows} == {"none", "arm_motion"}
+    data = json.loads((out / "realism.json").read_text(encoding="utf-8"))
+    assert data["seeds"] == [0, 1] and data["conditions"] == ["none", "arm_motion"]
+    # the moving arm changes the pointing experiment only: the sessions are the same
+    by = {(r["condition"], r["measure"]): r for r in rows}
+    assert by[("arm_motion", "detection_rate")]["change"] == "0"
+    assert float(by[("arm_motion", "pointing ik reach_mm")]["change"]) > 0
+    page = (out / "README.md").read_text(encoding="utf-8")
+    assert "## Findings" in page and "| measure | paper | none | arm_motion |" in page
