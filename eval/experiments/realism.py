@@ -142,10 +142,11 @@ def _cell(size_label: str, fraction: float, measure: str) -> str:
     return f"table1 {size_label} {fraction:.0%} {measure}"
 
 
-#: The paper's figure for a measure, where it gives one (mm).
+#: The paper's figure for a measure, where it gives one (mm): Table 1's is the
+#: quantization error (docs/sensitivity.md), the pointing experiment's the reach error.
 PAPER_FIGURES: dict[str, float] = {
-    **{_cell(size.label, f, m): mean for (size, f), (mean, _) in paper.TABLE1.items()
-       for m in ("quantization_mm", "reach_mm")},
+    **{_cell(size.label, f, "quantization_mm"): mean for (size, f), (mean, _) in
+       paper.TABLE1.items()},
     **{f"pointing {size.label} reach_mm": mean for size, (mean, _) in paper.POINTING.items()},
 }
 

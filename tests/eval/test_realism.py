@@ -21,7 +21,7 @@ from eval.experiments.realism import (
 from eval.report.realism_page import findings, render
 
 SEEDS = (0, 1, 2, 3, 4)
-PAPER_CELL = "table1 15x15 100% reach_mm"
+PAPER_CELL = "table1 15x15 100% quantization_mm"
 
 
 def test_the_cli_names_the_same_conditions():
