@@ -69,6 +69,9 @@ OPTIONS: dict[str, tuple[str, ...]] = {
 }
 #: The on/off fields.
 SWITCHES = ("standardize", "occlusion", "self_collision", "head_pitch_table")
+#: The on/off fields of the body's geometry and motion: varied by ``nao-pointing realism``
+#: (:mod:`eval.experiments.realism`), not by ``sensitivity``'s axes.
+REALISM_FIELDS = ("occlusion", "self_collision", "head_pitch_table")
 #: Every tunable field of a :class:`Preset`, in order.
 FIELDS = (*BOUNDS, *OPTIONS, *SWITCHES)
 
@@ -303,5 +306,5 @@ def get_preset(name: str) -> Preset:
 
 
 __all__ = ["BOUNDS", "DEFAULT", "DEFAULT_RATIONALE", "FIELDS", "OPTIONS", "PAPER_FIT_FILE",
-           "PAPER_FIT_VERSION", "SWITCHES", "Preset", "fitted_preset", "get_preset",
+           "PAPER_FIT_VERSION", "REALISM_FIELDS", "SWITCHES", "Preset", "fitted_preset", "get_preset",
            "preset_names", "read_fit"]

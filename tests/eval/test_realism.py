@@ -28,6 +28,12 @@ def test_the_cli_names_the_same_conditions():
     assert set(CONDITION_NAMES) == set(CONDITIONS) - {"none"}
 
 
+def test_the_switches_are_the_realism_fields_and_the_arm_motion():
+    from eval.experiments.presets import REALISM_FIELDS
+
+    assert {s.field for s in SWITCHES} == {*REALISM_FIELDS, "arm_motion"}
+
+
 def test_each_condition_turns_on_exactly_its_switches():
     for condition in CONDITIONS:
         preset, arm_motion = condition_settings(DEFAULT, condition)

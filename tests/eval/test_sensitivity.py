@@ -16,7 +16,7 @@ from eval.experiments.paper_fit import (
     relative_errors,
     write_fit,
 )
-from eval.experiments.presets import DEFAULT, FIELDS, fitted_preset
+from eval.experiments.presets import DEFAULT, FIELDS, REALISM_FIELDS, fitted_preset
 from eval.experiments.sensitivity import (
     AXES,
     QUICK,
@@ -48,7 +48,8 @@ def test_every_axis_range_holds_its_default_and_is_ordered():
             assert axis.values[0] == axis.default(), axis.name
         else:
             assert list(axis.values) == sorted(axis.values), axis.name
-    assert {a.field for a in AXES} == set(FIELDS)
+    # every preset field is an axis here, or a switch of the realism study
+    assert {a.field for a in AXES} == set(FIELDS) - set(REALISM_FIELDS)
 
 
 def test_select_axes_and_seeds():
