@@ -14,12 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from nao_kin.body import Body
-from nao_kin.selfcollision import (
-    collision_pairs,
-    lever_arms_m,
-    min_distance_transposed,
-    segment_samples,
-)
+from nao_kin.selfcollision import _guard, collision_pairs, lever_arms_m, segment_samples
 
 
 class PathGuard:
@@ -39,15 +34,20 @@ class PathGuard:
         self.lever_m = lever_arms_m(body, include_head=False)
         self.margin_m = float(margin_m)
         self.tolerance_m = float(tolerance_m)
+        self._tables = self.pairs.guard_tables()
 
     def postures_free(self, q: np.ndarray) -> np.ndarray:
         """Whether each posture of ``q`` (n, n_arm), rad, is clear, shape (n,)."""
-        d, _ = min_distance_transposed(self.pairs, np.ascontiguousarray(q.T), None,
-                                       self.margin_m)
-        return d > self.margin_m
+        out = np.empty(len(q), dtype=np.bool_)
+        _guard.postures_free(np.ascontiguousarray(q, dtype=np.float64), *self._tables,
+                             self.margin_m, out)
+        return out
 
     def segments_free(self, waypoints: np.ndarray) -> np.ndarray:
         """Whether each straight segment between consecutive waypoints is clear.
+
+        Each is checked at :func:`~nao_kin.selfcollision.segment_samples` postures,
+        evenly spaced, ends included (the first blocked one stops it).
 
         Parameters
         ----------
@@ -57,14 +57,11 @@ class PathGuard:
         -------
         ndarray of bool, shape (m,)
         """
-        dq = np.diff(waypoints, axis=0)
-        n_s = segment_samples(self.lever_m, dq, self.tolerance_m)
-        seg = np.repeat(np.arange(len(dq)), n_s)
-        starts = np.concatenate(([0], np.cumsum(n_s)[:-1]))
-        s = (np.arange(seg.size) - np.repeat(starts, n_s)) / np.repeat(n_s - 1, n_s)
-        q = waypoints[seg] + s[:, None] * dq[seg]
-        free = self.postures_free(q)
-        return np.logical_and.reduceat(free, starts)
+        waypoints = np.ascontiguousarray(waypoints, dtype=np.float64)
+        n_s = segment_samples(self.lever_m, np.diff(waypoints, axis=0), self.tolerance_m)
+        out = np.empty(len(n_s), dtype=np.bool_)
+        _guard.segments_free(waypoints, n_s, *self._tables, self.margin_m, out)
+        return out
 
 
 __all__ = ["PathGuard"]

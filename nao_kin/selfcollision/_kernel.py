@@ -46,58 +46,107 @@ GOLDEN_STEPS = 45
 _INV_PHI = 0.6180339887498949
 
 
+# Per-shape working rows (``V[s]``), filled once per posture from the shape's points:
+# the view of a sphere / capsule (start, direction, radius), of a box (centre, axes,
+# half sizes) and the bounding sphere. A cylinder fills both views.
+_SP, _SD, _C, _AX, _H, _R, _BC, _BR = 0, 3, 6, 9, 18, 21, 22, 25
+#: Columns of the working rows.
+WORK = 26
+
+
 @numba.njit(inline="always", **EXACT_OPTIONS)
 def _clamp01(x):  # pragma: no cover - jitted
     return 0.0 if x < 0.0 else (1.0 if x > 1.0 else x)
 
 
 @numba.njit(**EXACT_OPTIONS)
-def _segment_segment(p, d1, q, d2):  # pragma: no cover - jitted
-    """Distance between segments ``p + s d1`` and ``q + t d2``, ``s, t`` in [0, 1]."""
-    r = p - q
-    a = d1 @ d1
-    e = d2 @ d2
-    f = d2 @ r
-    if a <= 1e-300 and e <= 1e-300:
-        return math.sqrt(r @ r)
-    if a <= 1e-300:
-        s, t = 0.0, _clamp01(f / e)
-    else:
-        c = d1 @ r
-        if e <= 1e-300:
-            s, t = _clamp01(-c / a), 0.0
-        else:
-            b = d1 @ d2
-            den = a * e - b * b
-            s = _clamp01((b * f - c * e) / den) if den > 1e-300 else 0.0
-            t = (b * s + f) / e
-            if t < 0.0:
-                t, s = 0.0, _clamp01(-c / a)
-            elif t > 1.0:
-                t, s = 1.0, _clamp01((b - c) / a)
-    w = r + s * d1 - t * d2
-    return math.sqrt(w @ w)
+def fill_shape(P, kind, first, size, V, s):  # pragma: no cover - jitted
+    """Write shape ``s``'s working row ``V[s]`` from its points ``P[first:]`` (no allocation)."""
+    if kind == SPHERE or kind == CAPSULE:
+        for k in range(3):
+            V[s, _SP + k] = P[first, k]
+            V[s, _SD + k] = 0.0
+        V[s, _R] = size[0]
+        if kind == SPHERE:
+            for k in range(3):
+                V[s, _BC + k] = P[first, k]
+            V[s, _BR] = size[0]
+            return
+        dd = 0.0
+        for k in range(3):
+            d = P[first + 1, k] - P[first, k]
+            V[s, _SD + k] = d
+            V[s, _BC + k] = 0.5 * (P[first, k] + P[first + 1, k])
+            dd += d * d
+        V[s, _BR] = 0.5 * math.sqrt(dd) + size[0]
+        return
+    for k in range(3):
+        V[s, _C + k] = P[first, k]
+        V[s, _BC + k] = P[first, k]
+        for j in range(3):
+            V[s, _AX + 3 * j + k] = P[first + 1 + j, k] - P[first, k]
+    if kind == BOX:
+        for k in range(3):
+            V[s, _H + k] = size[k]
+        V[s, _R] = 0.0
+        V[s, _BR] = math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
+        return
+    r, h = size[0], size[1]  # cylinder: the capsule around it, and its box
+    for k in range(3):
+        a2 = V[s, _AX + 6 + k]
+        V[s, _SP + k] = P[first, k] - h * a2
+        V[s, _SD + k] = 2.0 * h * a2
+    V[s, _H], V[s, _H + 1], V[s, _H + 2] = r, r, h
+    V[s, _R] = r
+    V[s, _BR] = math.sqrt(r ** 2 + h ** 2)
 
 
 @numba.njit(**EXACT_OPTIONS)
-def _point_box(x, c, axes, half):  # pragma: no cover - jitted
-    """Distance from point ``x`` to the solid box (0 inside)."""
+def _segment_segment(V, a, b):  # pragma: no cover - jitted
+    """Distance between the segments ``SP + s SD`` of rows ``a`` and ``b``, s, t in [0, 1]."""
+    r0 = V[a, _SP] - V[b, _SP]
+    r1 = V[a, _SP + 1] - V[b, _SP + 1]
+    r2 = V[a, _SP + 2] - V[b, _SP + 2]
+    p0, p1, p2 = V[a, _SD], V[a, _SD + 1], V[a, _SD + 2]
+    q0, q1, q2 = V[b, _SD], V[b, _SD + 1], V[b, _SD + 2]
+    A = p0 * p0 + p1 * p1 + p2 * p2
+    E = q0 * q0 + q1 * q1 + q2 * q2
+    F = q0 * r0 + q1 * r1 + q2 * r2
+    if A <= 1e-300 and E <= 1e-300:
+        return math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+    if A <= 1e-300:
+        s, t = 0.0, _clamp01(F / E)
+    else:
+        c = p0 * r0 + p1 * r1 + p2 * r2
+        if E <= 1e-300:
+            s, t = _clamp01(-c / A), 0.0
+        else:
+            bb = p0 * q0 + p1 * q1 + p2 * q2
+            den = A * E - bb * bb
+            s = _clamp01((bb * F - c * E) / den) if den > 1e-300 else 0.0
+            t = (bb * s + F) / E
+            if t < 0.0:
+                t, s = 0.0, _clamp01(-c / A)
+            elif t > 1.0:
+                t, s = 1.0, _clamp01((bb - c) / A)
+    w0 = r0 + s * p0 - t * q0
+    w1 = r1 + s * p1 - t * q1
+    w2 = r2 + s * p2 - t * q2
+    return math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+
+
+@numba.njit(**EXACT_OPTIONS)
+def _point_box(V, a, b):  # pragma: no cover - jitted
+    """Distance from row ``a``'s point ``SP`` to row ``b``'s solid box (0 inside)."""
     out = 0.0
     for k in range(3):
-        u = (x - c) @ axes[k]
-        g = abs(u) - half[k]
+        u = 0.0
+        for j in range(3):
+            u += (V[a, _SP + j] - V[b, _C + j]) * V[b, _AX + 3 * k + j]
+        g = abs(u) - V[b, _H + k]
         if g > 0.0:
             out += g * g
     return math.sqrt(out)
-
-
-@numba.njit(**EXACT_OPTIONS)
-def _box_axes(pts, i, first):  # pragma: no cover - jitted
-    c = pts[i, first].copy()
-    axes = np.empty((3, 3))
-    for k in range(3):
-        axes[k] = pts[i, first + 1 + k] - c
-    return c, axes
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
@@ -117,15 +166,20 @@ def _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t):  # pragma: no cover - ji
 
 
 @numba.njit(**EXACT_OPTIONS)
-def _segment_box(p, d, c, axes, half):  # pragma: no cover - jitted
-    """Distance from the segment ``p + t d`` to the solid box (golden section, convex)."""
-    P = np.empty(3)
-    D = np.empty(3)
-    for k in range(3):
-        P[k] = (p[0] - c[0]) * axes[k, 0] + (p[1] - c[1]) * axes[k, 1] + (p[2] - c[2]) * axes[k, 2]
-        D[k] = d[0] * axes[k, 0] + d[1] * axes[k, 1] + d[2] * axes[k, 2]
-    P0, P1, P2, D0, D1, D2 = P[0], P[1], P[2], D[0], D[1], D[2]
-    h0, h1, h2 = half[0], half[1], half[2]
+def _segment_box(V, a, b):  # pragma: no cover - jitted
+    """Distance from row ``a``'s segment to row ``b``'s solid box (golden section, convex)."""
+    e0 = V[a, _SP] - V[b, _C]
+    e1 = V[a, _SP + 1] - V[b, _C + 1]
+    e2 = V[a, _SP + 2] - V[b, _C + 2]
+    d0, d1, d2 = V[a, _SD], V[a, _SD + 1], V[a, _SD + 2]
+    x = _AX
+    P0 = e0 * V[b, x] + e1 * V[b, x + 1] + e2 * V[b, x + 2]
+    D0 = d0 * V[b, x] + d1 * V[b, x + 1] + d2 * V[b, x + 2]
+    P1 = e0 * V[b, x + 3] + e1 * V[b, x + 4] + e2 * V[b, x + 5]
+    D1 = d0 * V[b, x + 3] + d1 * V[b, x + 4] + d2 * V[b, x + 5]
+    P2 = e0 * V[b, x + 6] + e1 * V[b, x + 7] + e2 * V[b, x + 8]
+    D2 = d0 * V[b, x + 6] + d1 * V[b, x + 7] + d2 * V[b, x + 8]
+    h0, h1, h2 = V[b, _H], V[b, _H + 1], V[b, _H + 2]
     lo, hi = 0.0, 1.0
     t1 = hi - _INV_PHI * (hi - lo)
     t2 = lo + _INV_PHI * (hi - lo)
@@ -146,110 +200,106 @@ def _segment_box(p, d, c, axes, half):  # pragma: no cover - jitted
                _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, 1.0))
 
 
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def _project(V, s, x0, x1, x2):  # pragma: no cover - jitted
+    """Half extent of row ``s``'s box along the unit axis ``x``."""
+    out = 0.0
+    for k in range(3):
+        o = _AX + 3 * k
+        out += V[s, _H + k] * abs(V[s, o] * x0 + V[s, o + 1] * x1 + V[s, o + 2] * x2)
+    return out
+
+
 @numba.njit(**EXACT_OPTIONS)
-def _box_box(c1, a1, h1, c2, a2, h2):  # pragma: no cover - jitted
-    """The largest projection gap over the 15 separating axes (<= the true distance)."""
-    t = c2 - c1
+def _box_box(V, a, b, stop=np.inf):  # pragma: no cover - jitted
+    """The largest projection gap over the 15 separating axes (<= the true distance).
+
+    The search ends at the first gap above ``stop`` (returned; the answer to
+    "is it ``<= stop``" is that of the full search).
+    """
+    t0 = V[b, _C] - V[a, _C]
+    t1 = V[b, _C + 1] - V[a, _C + 1]
+    t2 = V[b, _C + 2] - V[a, _C + 2]
     best = -1e300
     for n in range(15):
-        if n < 3:
-            ax = a1[n]
-        elif n < 6:
-            ax = a2[n - 3]
+        if n < 6:
+            o = _AX + 3 * (n if n < 3 else n - 3)
+            s = a if n < 3 else b
+            x0, x1, x2 = V[s, o], V[s, o + 1], V[s, o + 2]
         else:
-            ax = np.cross(a1[(n - 6) // 3], a2[(n - 6) % 3])
-            norm = math.sqrt(ax @ ax)
+            i = _AX + 3 * ((n - 6) // 3)
+            j = _AX + 3 * ((n - 6) % 3)
+            u0, u1, u2 = V[a, i], V[a, i + 1], V[a, i + 2]
+            w0, w1, w2 = V[b, j], V[b, j + 1], V[b, j + 2]
+            x0 = u1 * w2 - u2 * w1
+            x1 = u2 * w0 - u0 * w2
+            x2 = u0 * w1 - u1 * w0
+            norm = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
             if norm < 1e-9:
                 continue
-            ax = ax / norm
-        r1 = 0.0
-        r2 = 0.0
-        for k in range(3):
-            r1 += h1[k] * abs(a1[k] @ ax)
-            r2 += h2[k] * abs(a2[k] @ ax)
-        gap = abs(t @ ax) - r1 - r2
+            x0, x1, x2 = x0 / norm, x1 / norm, x2 / norm
+        gap = abs(t0 * x0 + t1 * x1 + t2 * x2) - _project(V, a, x0, x1, x2) \
+            - _project(V, b, x0, x1, x2)
         if gap > best:
             best = gap
+            if gap > stop:
+                return best
     return best
 
 
 @numba.njit(**EXACT_OPTIONS)
-def _bounding(pts, i, kind, first, size):  # pragma: no cover - jitted
-    """Centre and radius of a sphere around the shape."""
-    if kind == SPHERE:
-        return pts[i, first], size[0]
-    if kind == CAPSULE:
-        a = pts[i, first]
-        b = pts[i, first + 1]
-        d = b - a
-        return 0.5 * (a + b), 0.5 * math.sqrt(d @ d) + size[0]
-    if kind == CYLINDER:
-        return pts[i, first], math.sqrt(size[0] ** 2 + size[1] ** 2)
-    return pts[i, first], math.sqrt(size[0] ** 2 + size[1] ** 2 + size[2] ** 2)
+def _basic(V, a, ka, b, kb):  # pragma: no cover - jitted
+    """Lower bound between the views ``ka`` of row ``a`` and ``kb`` of row ``b`` (SPHERE,
+    CAPSULE or BOX)."""
+    if ka > kb:
+        a, ka, b, kb = b, kb, a, ka
+    if kb == SPHERE:
+        g0 = V[a, _SP] - V[b, _SP]
+        g1 = V[a, _SP + 1] - V[b, _SP + 1]
+        g2 = V[a, _SP + 2] - V[b, _SP + 2]
+        return math.sqrt(g0 * g0 + g1 * g1 + g2 * g2) - V[a, _R] - V[b, _R]
+    if kb == CAPSULE:
+        return _segment_segment(V, a, b) - V[a, _R] - V[b, _R]
+    if ka == SPHERE:
+        return _point_box(V, a, b) - V[a, _R]
+    if ka == CAPSULE:
+        return _segment_box(V, a, b) - V[a, _R]
+    return _box_box(V, a, b)
 
 
 @numba.njit(**EXACT_OPTIONS)
-def _basic(k1, p1, d1, c1, a1, h1, r1, k2, p2, d2, c2, a2, h2, r2):  # pragma: no cover
-    """Lower bound between two basic shapes (SPHERE: p, r; CAPSULE: p, d, r; BOX: c, a, h)."""
-    if k1 > k2:
-        return _basic(k2, p2, d2, c2, a2, h2, r2, k1, p1, d1, c1, a1, h1, r1)
-    if k2 == SPHERE:
-        w = p1 - p2
-        return math.sqrt(w @ w) - r1 - r2
-    if k2 == CAPSULE:
-        return _segment_segment(p1, d1, p2, d2) - r1 - r2
-    if k1 == SPHERE:
-        return _point_box(p1, c2, a2, h2) - r1
-    if k1 == CAPSULE:
-        return _segment_box(p1, d1, c2, a2, h2) - r1
-    return _box_box(c1, a1, h1, c2, a2, h2)
+def row_distance(V, a, ka, b, kb):  # pragma: no cover - jitted
+    """The distance lower bound (module docstring) between the shapes of rows ``a``, ``b``.
 
-
-@numba.njit(**EXACT_OPTIONS)
-def _views(pts, i, kind, first, size):  # pragma: no cover - jitted
-    """The basic shapes containing the shape: (kind, p, d, c, axes, half, r) of two views.
-
-    A cylinder has two: the capsule around it and its bounding box; the others one
-    (returned twice).
+    The largest of the bounds between the shapes' views (each view contains its shape).
     """
-    c = pts[i, first].copy()
-    zero = np.zeros(3)
-    if kind == SPHERE:
-        v = (SPHERE, c, zero, c, np.eye(3), zero, size[0])
-        return v, v
-    if kind == CAPSULE:
-        v = (CAPSULE, c, pts[i, first + 1] - c, c, np.eye(3), zero, size[0])
-        return v, v
-    axes = np.empty((3, 3))
-    for k in range(3):
-        axes[k] = pts[i, first + 1 + k] - c
-    if kind == BOX:
-        v = (BOX, c, zero, c, axes, size.copy(), 0.0)
-        return v, v
-    r, h = size[0], size[1]
-    capsule = (CAPSULE, c - h * axes[2], 2.0 * h * axes[2], c, axes, zero, r)
-    box = (BOX, c, zero, c, axes, np.array([r, r, h]), 0.0)
-    return capsule, box
+    best = -np.inf
+    for x in range(2 if ka == CYLINDER else 1):
+        va = CAPSULE if (ka == CYLINDER and x == 0) else (BOX if ka == CYLINDER else ka)
+        for y in range(2 if kb == CYLINDER else 1):
+            vb = CAPSULE if (kb == CYLINDER and y == 0) else (BOX if kb == CYLINDER else kb)
+            d = _basic(V, a, va, b, vb)
+            if d > best:
+                best = d
+    return best
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def _apart(V, a, b, margin_m):  # pragma: no cover - jitted
+    """Whether the bounding spheres of rows ``a`` and ``b`` are more than ``margin_m`` apart."""
+    g0 = V[a, _BC] - V[b, _BC]
+    g1 = V[a, _BC + 1] - V[b, _BC + 1]
+    g2 = V[a, _BC + 2] - V[b, _BC + 2]
+    return math.sqrt(g0 * g0 + g1 * g1 + g2 * g2) - V[a, _BR] - V[b, _BR] > margin_m
 
 
 @numba.njit(**EXACT_OPTIONS)
 def pair_distance(pts, i, k1, f1, s1, k2, f2, s2):  # pragma: no cover - jitted
-    """The distance lower bound (module docstring) between two shapes at frame ``i``.
-
-    The largest of the bounds between the shapes' views (each view contains its shape).
-    """
-    va = _views(pts, i, k1, f1, s1)
-    vb = _views(pts, i, k2, f2, s2)
-    best = -np.inf
-    for x in range(2 if k1 == CYLINDER else 1):
-        for y in range(2 if k2 == CYLINDER else 1):
-            a = va[x]
-            b = vb[y]
-            d = _basic(a[0], a[1], a[2], a[3], a[4], a[5], a[6],
-                       b[0], b[1], b[2], b[3], b[4], b[5], b[6])
-            if d > best:
-                best = d
-    return best
+    """The distance lower bound between two shapes at frame ``i`` of ``pts`` (n, n_points, 3)."""
+    V = np.empty((2, WORK))
+    fill_shape(pts[i], k1, f1, s1, V, 0)
+    fill_shape(pts[i], k2, f2, s2, V, 1)
+    return row_distance(V, 0, k1, 1, k2)
 
 
 @numba.njit(nogil=True, **EXACT_OPTIONS)
@@ -273,25 +323,19 @@ def min_distances(pts, kinds, firsts, sizes, pair_a, pair_b, margin_m, out_d, ou
     out_pair : ndarray of int64, shape (n,)
         Written: the pair index of that distance, -1 when every pair was skipped.
     """
+    V = np.empty((kinds.shape[0], WORK))
     for i in range(start, stop):
+        for s in range(kinds.shape[0]):
+            fill_shape(pts[i], kinds[s], firsts[s], sizes[s], V, s)
         best = np.inf
         which = -1
         for p in range(pair_a.shape[0]):
             a, b = pair_a[p], pair_b[p]
-            ca, ra = _bounding(pts, i, kinds[a], firsts[a], sizes[a])
-            cb, rb = _bounding(pts, i, kinds[b], firsts[b], sizes[b])
-            g0 = ca[0] - cb[0]
-            g1 = ca[1] - cb[1]
-            g2 = ca[2] - cb[2]
-            if math.sqrt(g0 * g0 + g1 * g1 + g2 * g2) - ra - rb > margin_m:
+            if _apart(V, a, b, margin_m):
                 continue
-            d = pair_distance(pts, i, kinds[a], firsts[a], sizes[a],
-                              kinds[b], firsts[b], sizes[b])
+            d = row_distance(V, a, kinds[a], b, kinds[b])
             if d < best:
                 best = d
                 which = p
         out_d[i] = best
         out_pair[i] = which
-
-
-__all__ = ["BOX", "CAPSULE", "CYLINDER", "GOLDEN_STEPS", "SPHERE", "min_distances", "pair_distance"]

@@ -150,6 +150,38 @@ class CollisionPairs:
                 out[:, k] = chain.positions_transposed(np.ascontiguousarray(qT[: chain.n_joints]))
         return out
 
+    def guard_tables(self) -> tuple:
+        """The arm tables of :mod:`nao_kin.selfcollision._guard` (its docstring), in order.
+
+        ``(fixed_R, fixed_t, axes, point_joints, point_t, kinds, firsts, sizes, moving,
+        pair_a, pair_b)``; ``moving[s]``: whether shape ``s`` moves with the arm.
+
+        Raises
+        ------
+        URDFError
+            If a checked object moves with the head (build with ``include_head=False``)
+            or the arm objects' chains are not prefixes of one chain.
+        """
+        if self.moved_by_head:
+            raise URDFError("the guard's tables take no head objects; use include_head=False")
+        chains = [c for c, _ in self._point_chains]
+        longest = max(chains, key=lambda c: c.n_joints)
+        n = longest.n_joints
+        for c in chains:
+            m = c.n_joints
+            if m and not (np.array_equal(c.fixed_R, longest.fixed_R[:m])
+                          and np.array_equal(c.fixed_t, longest.fixed_t[:m])
+                          and np.array_equal(c.axes, longest.axes[:m])):
+                raise URDFError(f"the arm shapes' chain to {c.end_frame!r} is not a prefix "
+                                f"of the chain to {longest.end_frame!r}")
+        point_joints = np.array([c.n_joints for c in chains], dtype=np.int64)
+        point_t = np.array([c.end_t for c in chains], dtype=np.float64).reshape(-1, 3)
+        moving = np.array([point_joints[f] > 0 for f in self.firsts], dtype=np.bool_)
+        return (np.ascontiguousarray(longest.fixed_R.reshape(n, 3, 3)),
+                np.ascontiguousarray(longest.fixed_t.reshape(n, 3)),
+                np.ascontiguousarray(longest.axes.reshape(n, 3)), point_joints, point_t,
+                self.kinds, self.firsts, self.sizes, moving, self.pair_a, self.pair_b)
+
 
 def _side(body: Body, joint_id: int) -> str:
     """``"arm"``, ``"head"`` or ``"fixed"``: which joints move an object on ``joint_id``."""

@@ -4,7 +4,13 @@ import numpy as np
 import pytest
 
 from nao_kin.bodies import get_body
-from nao_kin.selfcollision import MARGIN_M, collision_pairs, in_collision, min_distance
+from nao_kin.selfcollision import (
+    MARGIN_M,
+    collision_pairs,
+    in_collision,
+    min_distance,
+    segment_samples,
+)
 from nao_kin.selfcollision import reference as ref
 
 
@@ -42,3 +48,24 @@ def test_kernel_is_a_lower_bound_and_agrees_with_coal(nao):
     extra = flag_ours & ~flag_coal
     # the extra flags lie within 3 mm beyond the margin (cylinder rims, box edges)
     assert (coal[extra] < MARGIN_M + 0.003).all() and extra.mean() < 0.01
+
+
+def test_guard_kernel_decides_as_the_distance_kernel(nao):
+    """The fused guard (FK inside, early exits) flags exactly the postures min_distance does."""
+    from babbling._selfcollision import PathGuard
+
+    guard = PathGuard(nao, MARGIN_M, 0.005)
+    rng = np.random.default_rng(7)
+    q = rng.uniform(nao.arm_lower, nao.arm_upper, (20000, nao.n_arm))
+    d, _ = min_distance(nao, q, margin_m=MARGIN_M, include_head=False)
+    free = guard.postures_free(q)
+    assert 0.02 < free.mean() < 0.98
+    np.testing.assert_array_equal(free, d > MARGIN_M)
+    w = q[:201]
+    seg = guard.segments_free(w)
+    n_s = segment_samples(guard.lever_m, np.diff(w, axis=0))
+    for k in range(0, 200, 20):
+        s = np.arange(n_s[k]) / (n_s[k] - 1)
+        dk, _ = min_distance(nao, w[k] + s[:, None] * (w[k + 1] - w[k]), margin_m=MARGIN_M,
+                             include_head=False)
+        assert seg[k] == bool((dk > MARGIN_M).all())
