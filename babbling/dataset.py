@@ -291,7 +291,9 @@ class BabblingDataset:
         DatasetFileError
             If the folder does not exist or cannot be written.
         """
-        return schema.write(path, self.columns(), self.layout, self.metadata())
+        return schema.write(path, self.columns(), self.layout,
+                            {**self.metadata(),
+                             "self_collision_skipped": self.self_collision_skipped})
 
     @classmethod
     def load(cls, path: str | Path) -> BabblingDataset:
@@ -319,7 +321,8 @@ class BabblingDataset:
             strategy = (None if meta["strategy"] is None
                         else strategy_from_dict(meta["strategy"]))
             return cls(frames, config=config, strategy=strategy, seed=meta["seed"],
-                       minutes=meta["minutes"], source=meta["source"], layout=meta["layout"])
+                       minutes=meta["minutes"], source=meta["source"], layout=meta["layout"],
+                       self_collision_skipped=meta["self_collision_skipped"])
         except BabblingError as exc:
             raise CorruptFileError(f"{str(path)!r} holds invalid data: {exc}") from None
 

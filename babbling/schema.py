@@ -16,6 +16,10 @@ key-value metadata holds (all values UTF-8 strings, JSON where noted):
     JSON: the body's registry name and joint names (schema 2).
 ``nao_pointing.source``, ``.seed``, ``.minutes``, ``.config``, ``.strategy``
     JSON: where the data came from and how to make it again.
+``nao_pointing.self_collision_skipped`` (optional)
+    JSON int: the targets the arm-collision protection skipped; written only
+    when it is not None, read as None from files without it (older files,
+    sessions with the protection off).
 
 Schema 1 (the first release) stored the Nao only and had no body keys: its
 files read as the Nao's (:func:`_from_v1`). Writes are atomic
@@ -52,7 +56,11 @@ PREFIX = "nao_pointing."
 PROVENANCE_KEYS = ("source", "seed", "minutes", "config", "strategy")
 #: The body keys (JSON values) of schema 2.
 BODY_KEYS = ("body", "arm_joints", "head_joints")
-#: Every metadata key of the current schema.
+#: Optional keys (JSON values), absent from files written before them or when None:
+#: ``self_collision_skipped``, the targets the arm-collision protection skipped
+#: (:attr:`BabblingDataset.self_collision_skipped`); read as None when absent.
+OPTIONAL_KEYS = ("self_collision_skipped",)
+#: Every required metadata key of the current schema.
 META_KEYS = ("kind", "schema_version", "package_version") + BODY_KEYS + PROVENANCE_KEYS
 
 
@@ -96,6 +104,7 @@ def write(path: str | Path, columns: dict[str, np.ndarray], layout: BodyLayout,
     if not folder.is_dir():
         raise DatasetFileError(f"folder {str(folder)!r} does not exist; create it first")
     values = {**layout_metadata(layout), **{k: provenance[k] for k in PROVENANCE_KEYS}}
+    values.update({k: provenance[k] for k in OPTIONAL_KEYS if provenance.get(k) is not None})
     meta = {k: json.dumps(v) for k, v in values.items()}
     meta.update(kind=KIND, schema_version=str(SCHEMA_VERSION), package_version=package_version())
     schema = arrow_schema(layout).with_metadata({PREFIX + k: v for k, v in meta.items()})
@@ -171,6 +180,12 @@ def _read_schema(path: Path) -> tuple[pa.Schema, dict]:
     try:
         for key in BODY_KEYS + PROVENANCE_KEYS:
             meta[key] = json.loads(raw[PREFIX + key])
+        for key in OPTIONAL_KEYS:
+            meta[key] = json.loads(raw[PREFIX + key]) if PREFIX + key in raw else None
+        skipped = meta["self_collision_skipped"]
+        if skipped is not None and (type(skipped) is not int or skipped < 0):
+            raise CorruptFileError(f"{str(path)!r} has self_collision_skipped {skipped!r}; "
+                                   "expected a count >= 0")
         meta["layout"] = BodyLayout(meta["body"], meta["arm_joints"], meta["head_joints"])
     except json.JSONDecodeError as exc:
         raise CorruptFileError(f"{str(path)!r} has unreadable metadata: {exc}") from None

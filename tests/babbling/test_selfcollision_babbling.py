@@ -57,3 +57,16 @@ def test_default_off_keeps_the_fingerprint():
 def test_unsupported_strategy_is_refused():
     with pytest.raises(ConfigError, match="self_collision"):
         babble(0.1, 0, "random_walk", config=ON)
+
+
+def test_skipped_count_round_trips_through_the_file(sessions, tmp_path):
+    """The count is saved as optional metadata; a file without it reads as None."""
+    from babbling import BabblingDataset
+
+    d = sessions["random_targets"]
+    back = BabblingDataset.load(d.save(tmp_path / "on.parquet"))
+    assert back.self_collision_skipped == d.self_collision_skipped is not None
+    assert back.fingerprint() == d.fingerprint()
+    off = babble(0.2, 5, "random_targets")
+    assert off.self_collision_skipped is None
+    assert BabblingDataset.load(off.save(tmp_path / "off.parquet")).self_collision_skipped is None
