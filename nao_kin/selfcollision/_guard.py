@@ -25,13 +25,10 @@ import numpy as np
 
 from nao_kin._jit import EXACT_OPTIONS
 from nao_kin.selfcollision._kernel import (
-    _AX,
-    _C,
     _H,
     _INV_PHI,
     _R,
     _SD,
-    _SP,
     BOX,
     CAPSULE,
     CYLINDER,
@@ -41,6 +38,7 @@ from nao_kin.selfcollision._kernel import (
     _basic,
     _box_box,
     _box_dist_t,
+    box_coords,
     fill_shape,
 )
 
@@ -54,18 +52,9 @@ def _segment_box_within(V, a, b, thr):  # pragma: no cover - jitted
     minimum is at least ``min(f1, f2) - L (hi - lo)``: above ``thr`` decides "no".
     The answer is the one of the full search.
     """
-    e0 = V[a, _SP] - V[b, _C]
-    e1 = V[a, _SP + 1] - V[b, _C + 1]
-    e2 = V[a, _SP + 2] - V[b, _C + 2]
     d0, d1, d2 = V[a, _SD], V[a, _SD + 1], V[a, _SD + 2]
     length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-    x = _AX
-    P0 = e0 * V[b, x] + e1 * V[b, x + 1] + e2 * V[b, x + 2]
-    D0 = d0 * V[b, x] + d1 * V[b, x + 1] + d2 * V[b, x + 2]
-    P1 = e0 * V[b, x + 3] + e1 * V[b, x + 4] + e2 * V[b, x + 5]
-    D1 = d0 * V[b, x + 3] + d1 * V[b, x + 4] + d2 * V[b, x + 5]
-    P2 = e0 * V[b, x + 6] + e1 * V[b, x + 7] + e2 * V[b, x + 8]
-    D2 = d0 * V[b, x + 6] + d1 * V[b, x + 7] + d2 * V[b, x + 8]
+    P0, P1, P2, D0, D1, D2 = box_coords(V, a, b)
     h0, h1, h2 = V[b, _H], V[b, _H + 1], V[b, _H + 2]
     if _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, 0.5) - 0.5 * length > thr:
         return False  # the whole segment is farther than thr

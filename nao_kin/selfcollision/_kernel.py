@@ -165,20 +165,26 @@ def _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t):  # pragma: no cover - ji
     return math.sqrt(out)
 
 
-@numba.njit(**EXACT_OPTIONS)
-def _segment_box(V, a, b):  # pragma: no cover - jitted
-    """Distance from row ``a``'s segment to row ``b``'s solid box (golden section, convex)."""
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def box_coords(V, a, b):  # pragma: no cover - jitted
+    """Row ``a``'s segment start ``P`` and direction ``D`` in row ``b``'s box frame."""
     e0 = V[a, _SP] - V[b, _C]
     e1 = V[a, _SP + 1] - V[b, _C + 1]
     e2 = V[a, _SP + 2] - V[b, _C + 2]
     d0, d1, d2 = V[a, _SD], V[a, _SD + 1], V[a, _SD + 2]
     x = _AX
-    P0 = e0 * V[b, x] + e1 * V[b, x + 1] + e2 * V[b, x + 2]
-    D0 = d0 * V[b, x] + d1 * V[b, x + 1] + d2 * V[b, x + 2]
-    P1 = e0 * V[b, x + 3] + e1 * V[b, x + 4] + e2 * V[b, x + 5]
-    D1 = d0 * V[b, x + 3] + d1 * V[b, x + 4] + d2 * V[b, x + 5]
-    P2 = e0 * V[b, x + 6] + e1 * V[b, x + 7] + e2 * V[b, x + 8]
-    D2 = d0 * V[b, x + 6] + d1 * V[b, x + 7] + d2 * V[b, x + 8]
+    return (e0 * V[b, x] + e1 * V[b, x + 1] + e2 * V[b, x + 2],
+            e0 * V[b, x + 3] + e1 * V[b, x + 4] + e2 * V[b, x + 5],
+            e0 * V[b, x + 6] + e1 * V[b, x + 7] + e2 * V[b, x + 8],
+            d0 * V[b, x] + d1 * V[b, x + 1] + d2 * V[b, x + 2],
+            d0 * V[b, x + 3] + d1 * V[b, x + 4] + d2 * V[b, x + 5],
+            d0 * V[b, x + 6] + d1 * V[b, x + 7] + d2 * V[b, x + 8])
+
+
+@numba.njit(**EXACT_OPTIONS)
+def _segment_box(V, a, b):  # pragma: no cover - jitted
+    """Distance from row ``a``'s segment to row ``b``'s solid box (golden section, convex)."""
+    P0, P1, P2, D0, D1, D2 = box_coords(V, a, b)
     h0, h1, h2 = V[b, _H], V[b, _H + 1], V[b, _H + 2]
     lo, hi = 0.0, 1.0
     t1 = hi - _INV_PHI * (hi - lo)
