@@ -31,6 +31,7 @@ import numpy as np
 from babbling._jit import jit, jit_inline
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry, head_pose_chain, look_at_chain
+from nao_kin.gaze.pitch_limits import pitch_bounds
 from nao_kin.occlusion._kernel import blocked
 
 #: Frame status codes, as stored (see :class:`babbling.observation.FrameStatus`).
@@ -63,6 +64,10 @@ class HeadGeometry(NamedTuple):
         (zeros for other kinds).
     lower, upper : ndarray, shape (n_head,)
         Head limits.
+    pitch_yaw, pitch_lo, pitch_hi : ndarray, shape (k,)
+        The body's yaw-dependent pitch table (:attr:`nao_kin.body.Body.head_pitch_limits`,
+        rad), applied when ``TrackingParams.yaw_dependent_pitch``; empty
+        (k = 0) for a body without one.
     """
 
     kind: int
@@ -75,6 +80,9 @@ class HeadGeometry(NamedTuple):
     axis: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    pitch_yaw: np.ndarray
+    pitch_lo: np.ndarray
+    pitch_hi: np.ndarray
 
     @classmethod
     def of(cls, body) -> HeadGeometry:
@@ -92,9 +100,11 @@ class HeadGeometry(NamedTuple):
                 kind = CHAIN
             else:
                 kind, center, axis = CLOSED_FORM, gaze.center_head, gaze.axis_head
+        table = body.head_pitch_limits if body.has_head else None
+        rows = (np.zeros(0),) * 3 if table is None else table.arrays()
         return cls(kind, *(np.ascontiguousarray(a, dtype=np.float64) for a in (
             chain.fixed_R, chain.fixed_t, chain.axes, chain.end_R, chain.end_t, center, axis)),
-            lower, upper)
+            lower, upper, *(np.ascontiguousarray(a, dtype=np.float64) for a in rows))
 
 
 class TrackingParams(NamedTuple):
@@ -128,6 +138,7 @@ class TrackingParams(NamedTuple):
     has_normal: bool
     occlusion: bool
     end_margin_m: float
+    yaw_dependent_pitch: bool
 
 
 @jit_inline
@@ -221,6 +232,13 @@ def gaze_target(kind, px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, center, 
     return yaw, pitch
 
 
+@jit_inline
+def clip_pitch(yaw, pitch, knots_yaw, knots_lo, knots_hi):  # pragma: no cover - jitted
+    """``pitch`` clipped to the yaw-dependent table's range at ``yaw`` (rad)."""
+    lo, hi = pitch_bounds(yaw, knots_yaw, knots_lo, knots_hi)
+    return min(max(pitch, lo), hi)
+
+
 def initial_state(q_head0: np.ndarray) -> np.ndarray:
     """The loop's state before the first frame, shape (STATE_SIZE,): the head at ``q_head0``."""
     state = np.zeros(STATE_SIZE)
@@ -266,6 +284,8 @@ def track(
         head.end_t
     lower, upper = head.lower, head.upper
     moves = kind != FIXED
+    table = prm.yaw_dependent_pitch and moves
+    ky, klo, khi = head.pitch_yaw, head.pitch_lo, head.pitch_hi
     n = p_base.shape[0]
     R = np.empty((3, 3))
     t = np.empty(3)
@@ -347,6 +367,8 @@ def track(
                 target_yaw, target_pitch = gaze_target(
                     kind, p_est[i, 0], p_est[i, 1], p_est[i, 2], fR, ft, ax, eR, et,
                     head.center, head.axis, lower, upper, yaw, pitch)
+                if table:
+                    target_pitch = clip_pitch(target_yaw, target_pitch, ky, klo, khi)
             missing = 0
         else:
             for r in range(3):
@@ -360,6 +382,8 @@ def track(
             yaw += min(max(target_yaw - yaw, -prm.max_step_pan_rad), prm.max_step_pan_rad)
             pitch += min(max(target_pitch - pitch, -prm.max_step_tilt_rad),
                          prm.max_step_tilt_rad)
+            if table:  # a step between two postures within the table may leave it
+                pitch = clip_pitch(yaw, pitch, ky, klo, khi)
     state[0], state[1], state[2], state[3] = yaw, pitch, target_yaw, target_pitch
     state[4] = missing
     state[5], state[6] = prev_u, prev_v

@@ -9,6 +9,9 @@ resolution), the same way for every body, with
   head turns towards the posture that centres its *estimated* position
   (``look_at``), speed-limited and within the head limits; when it is lost
   the head holds still, or returns to a search posture (``TrackingConfig``);
+  with ``yaw_dependent_pitch`` on, the gaze target's pitch and the head's
+  after each step stay within the body's yaw-dependent pitch table (the
+  Nao's anti-collision table, :mod:`nao_kin.gaze.pitch_limits`);
 - **gating**: a frame is a detection only if the marker lies in front of the
   camera within the depth range, wholly inside the image (a margin of its
   projected half-diagonal plus ``margin_px``), and faces the camera within
@@ -197,6 +200,11 @@ class Observer:
         self.tracking = tracking.bind(self.body)
         self.camera = self.config.camera(self.body)
         self.head = _tracking.HeadGeometry.of(self.body)
+        #: The yaw-dependent pitch table applied to the head (``tracking.yaw_dependent_pitch``
+        #: on and the body has one, :attr:`nao_kin.body.Body.head_pitch_limits`), else None.
+        self.pitch_limits = (self.body.head_pitch_limits
+                             if self.tracking.yaw_dependent_pitch and self.body.has_head
+                             else None)
         #: The body's occluders when ``config.occlusion`` is on, else None.
         self.occluders = occlusion.occluders(self.body) if self.config.occlusion else None
 
@@ -262,7 +270,7 @@ class Observer:
         """The loop's scalars for this configuration."""
         c, tr, cam = self.config, self.tracking, self.camera
         dt = 1.0 / self.frame_rate_hz
-        search = (0.0, 0.0) if tr.search_posture_rad is None else tr.search_posture_rad
+        search = self.search_posture()
         return _tracking.TrackingParams(
             fx=cam.fx, fy=cam.fy, cx=cam.cx, cy=cam.cy,
             width=float(cam.width), height=float(cam.height),
@@ -277,11 +285,28 @@ class Observer:
             max_step_tilt_rad=tr.max_speed_rad_s[1] * dt,
             on_lost=_tracking.SEARCH if tr.on_lost == "search" else _tracking.HOLD,
             search_delay_frames=int(round(tr.search_delay_s * self.frame_rate_hz)),
-            search_pan_rad=search[0],
-            search_tilt_rad=search[1],
+            search_pan_rad=float(search[0]),
+            search_tilt_rad=float(search[1]),
             continuous=bool(continuous), tracking=tr.enabled, has_normal=bool(has_normal),
             occlusion=bool(c.occlusion), end_margin_m=occlusion.END_MARGIN_M,
+            yaw_dependent_pitch=self.pitch_limits is not None,
         )
+
+    def _within_table(self, q_head: np.ndarray) -> np.ndarray:
+        """``q_head`` (n_head,) with its pitch clipped to :attr:`pitch_limits` (if any)."""
+        q = np.array(q_head, dtype=np.float64)
+        if self.pitch_limits is not None:
+            q = self.pitch_limits.clip(q)
+        return q
+
+    def search_posture(self) -> np.ndarray:
+        """Where the head turns when the marker is lost long, shape (2,), rad.
+
+        ``tracking.search_posture_rad`` (zeros for a fixed camera), its pitch
+        clipped to :attr:`pitch_limits` when they apply.
+        """
+        posture = self.tracking.search_posture_rad
+        return self._within_table(np.zeros(2) if posture is None else posture)
 
     def _arm_rows(self, q_arm: object | None, n: int) -> np.ndarray | None:
         """``q_arm`` as rows ``(n_arm, n)`` when occlusion is on; None when it is off."""
@@ -297,12 +322,15 @@ class Observer:
 
     def initial_head(self, p0_base: np.ndarray) -> np.ndarray:
         """Head angles at the first frame, shape (n_head,): configured, or looking at ``p0_base``.
+
+        Within :attr:`pitch_limits` when they apply (the configured posture's
+        pitch is clipped to the table).
         """
         if not self.body.has_head:
             return np.empty(0)
         if self.tracking.initial_posture_rad is not None:
-            return np.array(self.tracking.initial_posture_rad)
-        return self.body.look_at(p0_base)[0]
+            return self._within_table(self.tracking.initial_posture_rad)
+        return self.body.look_at(p0_base, yaw_dependent_pitch=self.pitch_limits is not None)[0]
 
     def observe(
         self,

@@ -9,7 +9,9 @@ hand and camera frames of the body, projects with its
 is slow (tens of microseconds per frame) and is not used to make datasets.
 With occlusion on, each frame that passes the other gates asks the
 stand-alone :func:`nao_kin.occlusion.first_occluder` at that frame's arm and
-head postures (itself checked against coal in its own tests).
+head postures (itself checked against coal in its own tests). With
+``TrackingConfig.yaw_dependent_pitch`` on, ``look_at`` and every head step
+keep the pitch within the body's table (:attr:`Observer.pitch_limits`).
 """
 
 from __future__ import annotations
@@ -77,6 +79,7 @@ def babble_frames_per_frame(
     dt = 1.0 / config.frame_rate_hz
     step = np.array(trk.max_speed_rad_s) * dt
     delay = int(round(trk.search_delay_s * config.frame_rate_hz))
+    table = observer.pitch_limits
     cos_max = math.cos(obs_cfg.max_view_angle_rad)
     noise = draws.observation
     cols = Frames.empty(n, BodyLayout.of(body))
@@ -139,14 +142,17 @@ def babble_frames_per_frame(
             q[head_idx] = head_meas
             p_est = placements(q)[2].act(p_est_cam)
             cols["marker_est_m"][k] = p_est
-            target = body.look_at(p_est)[0] if body.has_head else head
+            target = body.look_at(p_est, yaw_dependent_pitch=table is not None)[0] \
+                if body.has_head else head
             missing = 0
         else:
             missing += 1
             lost_long = trk.on_lost == "search" and missing > delay
-            target = np.array(trk.search_posture_rad) if lost_long and body.has_head \
+            target = observer.search_posture() if lost_long and body.has_head \
                 else head.copy()
         if trk.enabled:
             head = head + np.clip(target - head, -step, step)
+            if table is not None:  # the new pitch within the table at the new yaw
+                head = table.clip(head)
     observer.apply_outliers(cols["marker_true_m"], cols["marker_est_m"], cols["status"], noise)
     return Frames(**cols)
