@@ -8,7 +8,11 @@ so are the object's tag and the detector's farthest depth
 (:func:`pointing_observation`: the scene is the Nao's, scaled). The robot's
 head tracks the object at the camera's 30 Hz through the same camera, noise
 and dropout model as the babbling marker (``babbling.Observer``; the
-object's tag faces the camera, so no viewing-angle gate).
+object's tag faces the camera, so no viewing-angle gate). The object is
+never occluded: the experiment switches ``ObservationConfig.occlusion`` off
+(:func:`without_occlusion`), because the pointing arm's posture depends on
+the detections, so the arm hiding the object would need the camera and the
+arm in one joint loop, which this experiment does not model.
 
 Frames are logged at ``PersonConfig.rate_hz`` until ``n_detected`` of them
 are detected (1,401 by default: the paper's t(1400) needs 1,401 pairs), at
@@ -136,8 +140,24 @@ def _observe(body: Body, cfg: PersonConfig, observer: Observer, seqs: tuple,
     return LoggedFrames(traj, obs.p_est_torso_m[idx], obs.status[idx], camera)
 
 
+def without_occlusion(observer: Observer) -> Observer:
+    """``observer`` with ``ObservationConfig.occlusion`` off (itself when it is off already).
+
+    The pointing arm's posture depends on the detections, so the arm hiding
+    the object would need one joint loop of camera and arm: the object is
+    watched without the occlusion gate (a babbling configuration with
+    occlusion on can be passed all the same).
+    """
+    if not observer.config.occlusion:
+        return observer
+    return Observer(observer.config.replace(occlusion=False), observer.tracking,
+                    observer.frame_rate_hz, observer.body)
+
+
 def log_frames(body: Body, cfg: PersonConfig, observer: Observer, seed: int) -> LoggedFrames:
     """Log frames until ``cfg.n_detected`` are detected (or exactly ``cfg.n_frames``).
+
+    ``observer`` watches without occlusion (:func:`without_occlusion`).
 
     The run ends on its ``n_detected``-th detection. The camera is simulated
     over a guess of the frames needed, doubled until enough are detected;
@@ -153,6 +173,7 @@ def log_frames(body: Body, cfg: PersonConfig, observer: Observer, seed: int) -> 
     if cfg.rate_hz > observer.frame_rate_hz:
         raise EvalInputError(f"the logging rate ({cfg.rate_hz:g} Hz) exceeds the camera's "
                              f"({observer.frame_rate_hz:g} Hz): lower it")
+    observer = without_occlusion(observer)
     seqs = tuple(np.random.SeedSequence(seed).spawn(2))
     if cfg.fixed_length:
         return _observe(body, cfg, observer, seqs, cfg.n_frames)
@@ -273,9 +294,12 @@ def pointing_observation(body: Body, config: ObservationConfig | None = None
     ``config`` (default the babbling's) with the tag's side
     (``marker_side_m``) and the detector's farthest depth (``depth_max_m``)
     scaled by :func:`person_scale`, so that the object, moved at the scaled
-    distances, looks to the camera as on the Nao. On the Nao: ``config`` itself.
+    distances, looks to the camera as on the Nao, and ``occlusion`` off (the
+    module docstring says why). On the Nao, occlusion off: ``config`` itself.
     """
     cfg = ObservationConfig() if config is None else config
+    if cfg.occlusion:
+        cfg = cfg.replace(occlusion=False)
     scale = person_scale(body)
     if scale == 1.0:
         return cfg
@@ -310,7 +334,9 @@ def run_pointing(
         Seeds the trajectory and the camera noise (two child streams).
     observer : babbling.Observer, optional
         Camera and head; by default the babbling defaults on ``body``
-        (:func:`pointing_observation`) at the camera's frame rate.
+        (:func:`pointing_observation`) at the camera's frame rate. Its
+        occlusion gate is switched off (:func:`without_occlusion`): the
+        arm's posture depends on the detections.
     arm_motion : {"instant", "follow"} or ArmMotion
         How the arm reaches each chosen posture
         (:class:`~eval.experiments.arm_motion.ArmMotion`). ``"instant"`` (the

@@ -7,11 +7,18 @@ import math
 import numpy as np
 import pytest
 
-from babbling import babble
+from babbling import ObservationConfig, Observer, babble
+from babbling.errors import DataError
 from babbling.observation import FrameStatus
 from babbling.person import PAPER_DETECTED, PersonConfig
 from eval.errors import EvalInputError
-from eval.experiments.pointing import arm_reach_m, run_pointing
+from eval.experiments.pointing import (
+    CAMERA_RATE_HZ,
+    arm_reach_m,
+    pointing_observation,
+    run_pointing,
+    without_occlusion,
+)
 from eval.experiments.pointing_result import LOST_STATUSES, READINGS, TTEST_READING
 from eval.experiments.training import train_pair
 from nao_kin import get_body
@@ -202,3 +209,20 @@ def test_paper_figures_come_with_the_paper_sizes_only(default_run):
     assert set(one["models"]) == {"5x5"} and "t" not in one
     assert paper_figures("romeo", ("15x15", "5x5")) is None
     assert math.isfinite(both["t"])
+
+
+def test_an_observer_with_occlusion_on_watches_the_object_without_it(models):
+    """The pointing arm depends on the detections: the object's occlusion is switched off."""
+    body, large, small = models
+    on = ObservationConfig(occlusion=True)
+    assert pointing_observation(body, on).occlusion is False
+    observer_on = Observer(on, frame_rate_hz=CAMERA_RATE_HZ, body=body)
+    assert observer_on.occluders is not None
+    with pytest.raises(DataError, match="q_arm"):  # what the experiment no longer meets
+        observer_on.observe(np.full((2, 3), 0.2), rng=np.random.default_rng(0))
+    assert without_occlusion(observer_on).occluders is None
+    person = PersonConfig(n_detected=101)
+    got = run_pointing(body, large, small, seed=4, person=person, observer=observer_on)
+    off = Observer(ObservationConfig(), frame_rate_hz=CAMERA_RATE_HZ, body=body)
+    want = run_pointing(body, large, small, seed=4, person=person, observer=off)
+    assert got.to_csv() == want.to_csv()
