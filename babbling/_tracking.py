@@ -32,7 +32,7 @@ from babbling._jit import jit, jit_inline
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry, head_pose_chain, look_at_chain
 from nao_kin.gaze.pitch_limits import pitch_bounds
-from nao_kin.occlusion._kernel import blocked
+from nao_kin.occlusion._kernel import blocked, scratch
 
 #: Frame status codes, as stored (see :class:`babbling.observation.FrameStatus`).
 DETECTED, DEPTH, OUT_OF_IMAGE, GRAZING, DROPOUT = 0, 1, 2, 3, 4
@@ -251,7 +251,7 @@ def initial_state(q_head0: np.ndarray) -> np.ndarray:
 
 @jit
 def track(
-    p_base, n_base, head_noise, est_noise, u_drop, state, head, prm, occ, pts,
+    p_base, n_base, head_noise, est_noise, u_drop, state, head, prm, occ, q_arm,
     head_true, head_meas, uv, depth, p_est, status,
 ):  # pragma: no cover - jitted
     """Run head tracking and the marker detector over a run of frames.
@@ -273,9 +273,9 @@ def track(
     prm : TrackingParams
     occ : nao_kin.occlusion._kernel.OccluderArrays
         The body's occluders (``prm.occlusion``), or empty tables.
-    pts : ndarray, shape (n, n_points, 3), m
-        Per frame, the points of the occluders placed before the loop (the
-        arm's and the fixed ones, base frame); shape (0, 0, 3) without occlusion.
+    q_arm : ndarray, shape (n, n_arm), rad
+        The arm's real posture per frame, which places its occluders (only in
+        the frames that pass the other gates); shape (0, 0) without occlusion.
     head_true, head_meas, uv, depth, p_est, status : outputs, written in place
         shapes (n, n_head), (n, n_head), (n, 2), (n,), (n, 3), (n,); ``p_est``
         is NaN where the marker was not detected, ``uv`` NaN behind the camera.
@@ -296,7 +296,8 @@ def track(
     Ro = np.empty((3, 3))
     to = np.empty(3)
     (o_kinds, o_firsts, o_sizes, o_owner, o_hk, o_hf, o_hs, o_ho, o_hobj, o_hpts, o_cR, o_ct,
-     o_ca, o_cn, o_eR, o_et) = occ
+     o_ca, o_cn, o_eR, o_et, o_aR, o_at, o_aa, o_depth, o_local, o_moving, o_bound) = occ
+    o_pts, o_Rs, o_ts = scratch(o_depth, o_local, o_aR.shape[0])
     yaw, pitch, target_yaw, target_pitch = state[0], state[1], state[2], state[3]
     yaw_m, pitch_m = yaw, pitch
     missing = int(state[4])
@@ -335,10 +336,11 @@ def track(
                 if facing < prm.cos_max_view:
                     code = GRAZING
             if code == DETECTED and prm.occlusion and blocked(
-                    t[0], t[1], t[2], p_base[i, 0], p_base[i, 1], p_base[i, 2], pts, i,
+                    t[0], t[1], t[2], p_base[i, 0], p_base[i, 1], p_base[i, 2], q_arm, i,
                     o_kinds, o_firsts, o_sizes, o_owner, o_hk, o_hf, o_hs, o_ho, o_hobj, o_hpts,
-                    o_cR, o_ct, o_ca, o_cn, o_eR, o_et, yaw, pitch, prm.end_margin_m, Ro,
-                    to) >= 0:
+                    o_cR, o_ct, o_ca, o_cn, o_eR, o_et, o_aR, o_at, o_aa, o_depth, o_local,
+                    o_moving, o_bound, yaw, pitch, prm.end_margin_m, Ro, to, o_pts, o_Rs,
+                    o_ts) >= 0:
                 code = OCCLUDED
             if code == DETECTED:
                 speed = 0.0

@@ -62,7 +62,7 @@ from nao_kin.body import Body
 from nao_kin.occlusion._kernel import no_occluders
 
 _NO_OCCLUDERS = no_occluders()
-_NO_POINTS = np.zeros((0, 0, 3))
+_NO_ARM = np.zeros((0, 0))
 
 
 class FrameStatus(IntEnum):
@@ -309,7 +309,7 @@ class Observer:
         return self._within_table(np.zeros(2) if posture is None else posture)
 
     def _arm_rows(self, q_arm: object | None, n: int) -> np.ndarray | None:
-        """``q_arm`` as rows ``(n_arm, n)`` when occlusion is on; None when it is off."""
+        """``q_arm`` as C-contiguous rows ``(n, n_arm)`` when occlusion is on; None when off."""
         if self.occluders is None:
             return None
         if q_arm is None:
@@ -318,7 +318,7 @@ class Observer:
         q = self.body.check_arm(as_matrix(q_arm, "q_arm", self.body.n_arm, finite=True))
         if q.shape[0] != n:
             raise DataError(f"q_arm holds {q.shape[0]} frames, p_torso {n}")
-        return np.ascontiguousarray(q.T)
+        return np.ascontiguousarray(q, dtype=np.float64)
 
     def initial_head(self, p0_base: np.ndarray) -> np.ndarray:
         """Head angles at the first frame, shape (n_head,): configured, or looking at ``p0_base``.
@@ -397,21 +397,20 @@ class Observer:
         )
         if n == 0:
             return out
-        qT_arm = self._arm_rows(q_arm, n)
+        rows_arm = self._arm_rows(q_arm, n)
         prm = self.params(continuous, normal_torso is not None)
         state = _tracking.initial_state(
             np.ascontiguousarray(self.initial_head(p[0]), dtype=np.float64))
         head_rad, estimate, dropout_u = (np.ascontiguousarray(a) for a in (
             noise.head_rad, noise.estimate, noise.dropout_u))
-        step = n if qT_arm is None else occlusion.CHUNK
-        tables = _NO_OCCLUDERS if qT_arm is None else self.occluders.arrays()
-        for a in range(0, n, step):  # one run without occlusion; chunks with it (memory)
+        step = n if rows_arm is None else occlusion.CHUNK
+        tables = _NO_OCCLUDERS if rows_arm is None else self.occluders.arrays()
+        for a in range(0, n, step):  # one run without occlusion; runs of CHUNK with it
             b = min(a + step, n)
-            pts = _NO_POINTS if qT_arm is None else self.occluders.points(
-                np.ascontiguousarray(qT_arm[:, a:b]))
+            arm = _NO_ARM if rows_arm is None else rows_arm[a:b]
             _tracking.track(
                 p[a:b], normals[a:b], head_rad[a:b], estimate[a:b], dropout_u[a:b], state,
-                self.head, prm, tables, pts, out.head_true_rad[a:b], out.head_meas_rad[a:b],
+                self.head, prm, tables, arm, out.head_true_rad[a:b], out.head_meas_rad[a:b],
                 out.uv_px[a:b], out.depth_m[a:b], out.p_est_torso_m[a:b], out.status[a:b],
             )
         self.apply_outliers(p, out.p_est_torso_m, out.status, noise)

@@ -37,7 +37,8 @@ from nao_kin.occlusion.shapes import Occluders
 #: marker standoff above its hand box (1 mm), so it changes no Nao frame but a
 #: grazing one; it keeps a marker lying on its link's surface from hiding itself.
 END_MARGIN_M = 0.5e-3
-#: Frames per chunk: bounds the shapes' points in memory (n_points x 24 bytes a frame).
+#: Frames per run of the babbling loop with occlusion on (:meth:`babbling.Observer.observe`);
+#: the loop's state carries over, so the frames do not depend on it.
 CHUNK = 1 << 16
 
 _CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -78,14 +79,11 @@ def line_of_sight_blocked(occ: Occluders, p_cam: np.ndarray, p_marker: np.ndarra
     tables = occ.arrays()
     p_cam = np.ascontiguousarray(p_cam, dtype=np.float64)
     p_marker = np.ascontiguousarray(p_marker, dtype=np.float64)
-    for a in range(0, n, CHUNK):
-        b = min(a + CHUNK, n)
-        pts = occ.points(np.ascontiguousarray(qT_arm[:, a:b]))
-        cam, mark, part = p_cam[a:b], p_marker[a:b], out[a:b]
-        head = _head_rows(qT_head[:, a:b])
-        run_split(lambda s, e, pts=pts, cam=cam, mark=mark, part=part, head=head:
-                  _kernel.first_hit(cam, mark, pts, tables, head, float(end_margin_m), part, s,
-                                    e), b - a, default_threads(b - a), _kernel.BLOCK)
+    q_arm = np.ascontiguousarray(np.asarray(qT_arm, dtype=np.float64).T)
+    head = _head_rows(qT_head)
+    run_split(lambda s, e: _kernel.first_hit(p_cam, p_marker, q_arm, tables, head,
+                                             float(end_margin_m), out, s, e),
+              n, default_threads(n), _kernel.BLOCK)
     return out
 
 

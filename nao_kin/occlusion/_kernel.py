@@ -1,7 +1,10 @@
 """numba kernel: does the segment camera -> marker pass through a primitive shape?
 
-Every shape is given per frame by a few points in the base frame (computed by
-the batched chain kernels, :mod:`nao_kin.chain`) and static sizes:
+Every shape is given per frame by a few points in the base frame and static
+sizes. The points are placed per frame, inside the kernel and only for the
+frames tested (:func:`place_points`): the arm's link frames by one pass down
+the arm's chain (the joints moving the deepest point), then each point from
+its link frame; the points moved by no joint are constant. The shapes are:
 
 - :data:`SPHERE`: point 0 the centre; ``size[0]`` the radius;
 - :data:`CYLINDER`: points 0 and 1 the centres of the two caps; ``size[0]``
@@ -12,8 +15,9 @@ the batched chain kernels, :mod:`nao_kin.chain`) and static sizes:
 The tests are exact intersections of a segment with the solid shapes (slab
 clipping and the quadratic of a sphere or an infinite cylinder): the segment
 ``p0 + t d``, ``t`` in ``[0, 1]``, meets the shape iff the interval of ``t``
-left after clipping is not empty. Exact options (no fast-math): the answer
-is the same in every process.
+left after clipping is not empty. A shape whose bounding sphere
+(``bound_r`` around its centre) the segment misses is not tested further.
+Exact options (no fast-math): the answer is the same in every process.
 """
 
 from __future__ import annotations
@@ -34,11 +38,13 @@ BLOCK = 256
 class OccluderArrays(NamedTuple):
     """:class:`~nao_kin.occlusion.shapes.Occluders`' tables as the kernels take them.
 
-    The first four describe the shapes whose points (``pts``, per frame, base
-    frame) are computed before the loop; the ``head_*`` ones the shapes moved
-    by head joints, whose points ``head_points`` (shape (1, n, 3)) are fixed in
-    their object's frame, placed per frame by :func:`object_pose`. See the
-    attributes of :class:`~nao_kin.occlusion.shapes.Occluders`.
+    The first four describe the shapes placed by the arm (or by no joint),
+    whose points :func:`place_points` computes per frame from ``arm_*``,
+    ``point_depth``, ``point_local`` and ``moving_points``; ``bound_r`` their
+    bounding radii; the ``head_*`` ones the shapes moved by head joints, whose
+    points ``head_points`` (shape (1, n, 3)) are fixed in their object's
+    frame, placed per frame by :func:`object_pose`. See the attributes of
+    :class:`~nao_kin.occlusion.shapes.Occluders`.
     """
 
     kinds: np.ndarray
@@ -57,6 +63,13 @@ class OccluderArrays(NamedTuple):
     head_chain_n: np.ndarray
     head_end_R: np.ndarray
     head_end_t: np.ndarray
+    arm_R: np.ndarray
+    arm_t: np.ndarray
+    arm_axes: np.ndarray
+    point_depth: np.ndarray
+    point_local: np.ndarray
+    moving_points: np.ndarray
+    bound_r: np.ndarray
 
 
 def no_occluders() -> OccluderArrays:
@@ -64,7 +77,82 @@ def no_occluders() -> OccluderArrays:
     i = np.zeros(0, dtype=np.int64)
     return OccluderArrays(i, i, np.zeros((0, 3)), i, i, i, np.zeros((0, 3)), i, i,
                           np.zeros((1, 0, 3)), np.zeros((0, 2, 3, 3)), np.zeros((0, 2, 3)),
-                          np.zeros((0, 2, 3)), i, np.zeros((0, 3, 3)), np.zeros((0, 3)))
+                          np.zeros((0, 2, 3)), i, np.zeros((0, 3, 3)), np.zeros((0, 3)),
+                          np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3)), i,
+                          np.zeros((0, 3)), i, np.zeros(0))
+
+
+def bound_radii(kinds: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """Each shape's bounding radius around its centre (m), a little widened for round-off."""
+    r = np.where(kinds == SPHERE, sizes[:, 0],
+                 np.where(kinds == CYLINDER, np.hypot(sizes[:, 0], 0.5 * sizes[:, 1]),
+                          np.linalg.norm(sizes, axis=1)))
+    return np.ascontiguousarray(r * (1.0 + 1e-9) + 1e-12, dtype=np.float64)
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def scratch(depth, local, n_arm):  # pragma: no cover - jitted
+    """Work arrays of :func:`place_points`: points (1, n_points, 3), link frames R, t.
+
+    The points moved by no joint (``depth`` 0) are written once here.
+    """
+    pts = np.zeros((1, local.shape[0], 3))
+    for k in range(local.shape[0]):
+        if depth[k] == 0:
+            for r in range(3):
+                pts[0, k, r] = local[k, r]
+    return pts, np.empty((n_arm + 1, 3, 3)), np.empty((n_arm + 1, 3))
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def place_points(q, i, arm_R, arm_t, arm_axes, depth, local, moving, pts, Rs,
+                 ts):  # pragma: no cover - jitted
+    """The moving points of frame ``i`` (arm angles ``q[i]``) into ``pts[0]``, base frame.
+
+    ``Rs[j], ts[j]`` become the arm's frame after ``j`` joints,
+    ``F_1 Rot(a_1, q_1) ... F_j Rot(a_j, q_j)`` (as :class:`~nao_kin.chain.SerialChain`);
+    a point of depth ``j`` is ``ts[j] + Rs[j] local``.
+    """
+    for r in range(3):
+        for c in range(3):
+            Rs[0, r, c] = 1.0 if r == c else 0.0
+        ts[0, r] = 0.0
+    for j in range(arm_R.shape[0]):
+        a0, a1, a2 = arm_axes[j, 0], arm_axes[j, 1], arm_axes[j, 2]
+        c, s = math.cos(q[i, j]), math.sin(q[i, j])
+        v = 1.0 - c
+        r00, r01, r02 = c + v * a0 * a0, v * a0 * a1 - s * a2, v * a0 * a2 + s * a1
+        r10, r11, r12 = v * a1 * a0 + s * a2, c + v * a1 * a1, v * a1 * a2 - s * a0
+        r20, r21, r22 = v * a2 * a0 - s * a1, v * a2 * a1 + s * a0, c + v * a2 * a2
+        for r in range(3):
+            x0, x1, x2 = Rs[j, r, 0], Rs[j, r, 1], Rs[j, r, 2]
+            ts[j + 1, r] = ts[j, r] + x0 * arm_t[j, 0] + x1 * arm_t[j, 1] + x2 * arm_t[j, 2]
+            m0 = x0 * arm_R[j, 0, 0] + x1 * arm_R[j, 1, 0] + x2 * arm_R[j, 2, 0]
+            m1 = x0 * arm_R[j, 0, 1] + x1 * arm_R[j, 1, 1] + x2 * arm_R[j, 2, 1]
+            m2 = x0 * arm_R[j, 0, 2] + x1 * arm_R[j, 1, 2] + x2 * arm_R[j, 2, 2]
+            Rs[j + 1, r, 0] = m0 * r00 + m1 * r10 + m2 * r20
+            Rs[j + 1, r, 1] = m0 * r01 + m1 * r11 + m2 * r21
+            Rs[j + 1, r, 2] = m0 * r02 + m1 * r12 + m2 * r22
+    for m in range(moving.shape[0]):
+        k = moving[m]
+        d = depth[k]
+        lx, ly, lz = local[k, 0], local[k, 1], local[k, 2]
+        for r in range(3):
+            pts[0, k, r] = ts[d, r] + Rs[d, r, 0] * lx + Rs[d, r, 1] * ly + Rs[d, r, 2] * lz
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def _misses_bound(p0x, p0y, p0z, dx, dy, dz, inv_dd, pts, kind, first, r):  # pragma: no cover
+    """Whether the segment passes farther than ``r`` from the shape's centre."""
+    cx, cy, cz = pts[0, first, 0], pts[0, first, 1], pts[0, first, 2]
+    if kind == CYLINDER:  # the middle of the axis
+        cx = 0.5 * (cx + pts[0, first + 1, 0])
+        cy = 0.5 * (cy + pts[0, first + 1, 1])
+        cz = 0.5 * (cz + pts[0, first + 1, 2])
+    wx, wy, wz = cx - p0x, cy - p0y, cz - p0z
+    t = min(max((wx * dx + wy * dy + wz * dz) * inv_dd, 0.0), 1.0)
+    ex, ey, ez = wx - t * dx, wy - t * dy, wz - t * dz
+    return ex * ex + ey * ey + ez * ez > r * r
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
@@ -172,18 +260,19 @@ def _compose(R, t, A, b):  # pragma: no cover - jitted
 
 
 @numba.njit(**EXACT_OPTIONS)
-def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, kinds, firsts, sizes, owner, head_kinds,
+def blocked(p0x, p0y, p0z, qx, qy, qz, q_arm, i, kinds, firsts, sizes, owner, head_kinds,
             head_firsts, head_sizes, head_owner, head_object, head_points, chain_R, chain_t,
-            chain_axes, chain_n, end_R, end_t, pan, tilt, end_margin_m, R,
-            t):  # pragma: no cover - jitted
+            chain_axes, chain_n, end_R, end_t, arm_R, arm_t, arm_axes, depth, local, moving,
+            bound_r, pan, tilt, end_margin_m, R, t, pts, Rs, ts):  # pragma: no cover - jitted
     """The first occluder on the segment from ``p0`` to ``q`` (base frame), or -1.
 
-    The segment stops ``end_margin_m`` short of ``q``. ``pts[i]`` holds the
-    frame's points of the shapes placed before the loop; the head objects are
-    placed at ``(pan, tilt)``, the segment moved into each one's frame. The
-    tables are the fields of :class:`OccluderArrays`, in order (passed one by
-    one: a named tuple read inside the loop costs a third of the speed).
-    ``R`` (3, 3) and ``t`` (3,) are scratch.
+    The segment stops ``end_margin_m`` short of ``q``. The arm's shapes are
+    placed at ``q_arm[i]`` (:func:`place_points`, into the scratch ``pts``,
+    ``Rs``, ``ts`` of :func:`scratch`); the head objects at ``(pan, tilt)``,
+    the segment moved into each one's frame. The tables are the fields of
+    :class:`OccluderArrays`, in order (passed one by one: a named tuple read
+    inside the loop costs a third of the speed). ``R`` (3, 3) and ``t`` (3,)
+    are scratch.
     """
     dx, dy, dz = qx - p0x, qy - p0y, qz - p0z
     dist = math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -191,8 +280,15 @@ def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, kinds, firsts, sizes, owner, head
         return -1
     scale = (dist - end_margin_m) / dist
     dx, dy, dz = dx * scale, dy * scale, dz * scale
+    inv_dd = 0.0
+    if kinds.shape[0] > 0:
+        place_points(q_arm, i, arm_R, arm_t, arm_axes, depth, local, moving, pts, Rs, ts)
+        inv_dd = 1.0 / (dx * dx + dy * dy + dz * dz)
     for s in range(kinds.shape[0]):
-        if _hits(p0x, p0y, p0z, dx, dy, dz, pts, i, kinds[s], firsts[s], sizes, s):
+        if _misses_bound(p0x, p0y, p0z, dx, dy, dz, inv_dd, pts, kinds[s], firsts[s],
+                         bound_r[s]):
+            continue
+        if _hits(p0x, p0y, p0z, dx, dy, dz, pts, 0, kinds[s], firsts[s], sizes, s):
             return owner[s]
     if head_kinds.shape[0] == 0:
         return -1
@@ -217,7 +313,7 @@ def blocked(p0x, p0y, p0z, qx, qy, qz, pts, i, kinds, firsts, sizes, owner, head
 
 
 @numba.njit(nogil=True, **EXACT_OPTIONS)
-def first_hit(p_cam, p_marker, pts, occ, q_head, end_margin_m, out,
+def first_hit(p_cam, p_marker, q_arm, occ, q_head, end_margin_m, out,
               start, stop):  # pragma: no cover - jitted
     """For the frames ``start:stop``, the first occluder the line of sight passes through.
 
@@ -225,8 +321,8 @@ def first_hit(p_cam, p_marker, pts, occ, q_head, end_margin_m, out,
     ----------
     p_cam, p_marker : ndarray, shape (n, 3), m
         The camera's optical centre and the marker, base frame.
-    pts : ndarray, shape (n, n_points, 3), m
-        The shapes' points (module docstring), base frame.
+    q_arm : ndarray, shape (n, n_arm), rad
+        The arm's angles, which place the shapes (module docstring).
     occ : OccluderArrays
     q_head : ndarray, shape (n, 2), rad
         Head angles, pan then tilt (any values when ``occ`` has no head objects).
@@ -238,13 +334,14 @@ def first_hit(p_cam, p_marker, pts, occ, q_head, end_margin_m, out,
     R = np.empty((3, 3))
     t = np.empty(3)
     (kinds, firsts, sizes, owner, hk, hf, hs, ho, hobj, hpts, cR, ct, ca, cn, eR,
-     et) = occ
+     et, aR, at, aa, depth, local, moving, bound_r) = occ
+    pts, Rs, ts = scratch(depth, local, aR.shape[0])
     for i in range(start, stop):
         out[i] = blocked(p_cam[i, 0], p_cam[i, 1], p_cam[i, 2], p_marker[i, 0], p_marker[i, 1],
-                         p_marker[i, 2], pts, i, kinds, firsts, sizes, owner, hk, hf, hs, ho,
-                         hobj, hpts, cR, ct, ca, cn, eR, et, q_head[i, 0], q_head[i, 1],
-                         end_margin_m, R, t)
+                         p_marker[i, 2], q_arm, i, kinds, firsts, sizes, owner, hk, hf, hs, ho,
+                         hobj, hpts, cR, ct, ca, cn, eR, et, aR, at, aa, depth, local, moving,
+                         bound_r, q_head[i, 0], q_head[i, 1], end_margin_m, R, t, pts, Rs, ts)
 
 
 __all__ = ["BLOCK", "BOX", "CYLINDER", "SPHERE", "OccluderArrays", "blocked", "first_hit",
-           "no_occluders", "object_pose"]
+           "no_occluders", "object_pose", "place_points", "scratch", "bound_radii"]

@@ -4,9 +4,10 @@
 (``pin.buildGeomFromUrdf(..., pin.COLLISION)``), so that the sizes and
 placements are the GeometryModel's, never retyped. Each geometry object is
 a box, cylinder, capsule or sphere fixed to a joint; its few defining points
-(:mod:`nao_kin.occlusion._kernel`) become :class:`~nao_kin.chain.SerialChain`\\ s
-from the base frame with the arm joints (or the head joints) on its path
-active, evaluated by the batched FK kernels.
+(:mod:`nao_kin.occlusion._kernel`) are kept in the frame of the last arm joint
+moving them (or in the base frame, when no joint moves them), and the kernel
+places them per frame from one pass down the arm's chain
+(:func:`~nao_kin.occlusion._kernel.place_points`).
 
 Objects moved by head joints (other than those fixed to the camera's link)
 cannot be placed before the head's posture is known: they are kept apart
@@ -80,6 +81,17 @@ class Occluders:
         Its number of head joints (1: the pan joint; 2: pan and tilt).
     head_end_R, head_end_t : ndarray, shapes (n_head_objects, 3, 3), (n_head_objects, 3)
         The object's frame in its last head joint's frame.
+    arm_R, arm_t, arm_axes : ndarray, shapes (n_arm_used, 3, 3), (n_arm_used, 3), (n_arm_used, 3)
+        The arm's chain from the base frame through the joints that move a
+        shape (as :class:`~nao_kin.chain.SerialChain` stores it).
+    point_depth : ndarray of int64, shape (n_points,)
+        How many of those joints move each point (0: a fixed point).
+    point_local : ndarray, shape (n_points, 3), m
+        Each point in its last joint's frame (in the base frame at depth 0).
+    moving_points : ndarray of int64, shape (n_moving,)
+        The points of depth > 0.
+    bound_r : ndarray, shape (n_shapes,), m
+        Each shape's bounding radius around its centre (the cheap rejection).
     volume_ratios : dict of str to float
         For each mesh replaced by its box: box volume over mesh hull volume.
     """
@@ -104,8 +116,14 @@ class Occluders:
     head_chain_n: np.ndarray = field(repr=False)
     head_end_R: np.ndarray = field(repr=False)
     head_end_t: np.ndarray = field(repr=False)
+    arm_R: np.ndarray = field(repr=False)
+    arm_t: np.ndarray = field(repr=False)
+    arm_axes: np.ndarray = field(repr=False)
+    point_depth: np.ndarray = field(repr=False)
+    point_local: np.ndarray = field(repr=False)
+    moving_points: np.ndarray = field(repr=False)
+    bound_r: np.ndarray = field(repr=False)
     volume_ratios: dict = field(repr=False)
-    _point_chains: tuple = field(repr=False)  # (SerialChain, "arm" | "head") per point
 
     @classmethod
     def from_body(cls, body: Body) -> Occluders:
@@ -153,35 +171,19 @@ class Occluders:
                 for p in local_points:  # placement of the object in its joint, then the point
                     chains.append(_moved(chain, obj.placement.act(p)))
             names.append(obj.name)
+        table = arm_table.arrays("")
         return cls(
             names=tuple(names), excluded=tuple(excluded), geometry_model=gm,
-            T_base_root=T_base_root, **arm_table.arrays(""), **head_table.arrays("head_"),
+            T_base_root=T_base_root, **table, **head_table.arrays("head_"),
             head_points=np.array(head_points, dtype=np.float64).reshape(-1, 3),
-            **_head_chain_arrays(head_chains), volume_ratios=ratios,
-            _point_chains=tuple(chains),
+            **_head_chain_arrays(head_chains), **_arm_point_arrays(chains),
+            bound_r=_kernel.bound_radii(table["kinds"], table["sizes"]), volume_ratios=ratios,
         )
 
     @property
     def n_points(self) -> int:
-        """Points per frame the shapes need."""
-        return len(self._point_chains)
-
-    def points(self, qT_arm: np.ndarray) -> np.ndarray:
-        """The points of the shapes placed before the loop, for a batch of frames.
-
-        Parameters
-        ----------
-        qT_arm : ndarray, shape (n_arm, n), C-contiguous, rad, within the limits
-
-        Returns
-        -------
-        ndarray, shape (n, n_points, 3), m, base frame
-        """
-        n = qT_arm.shape[1]
-        out = np.empty((n, self.n_points, 3))
-        for k, chain in enumerate(self._point_chains):
-            out[:, k] = chain.positions_transposed(np.ascontiguousarray(qT_arm[: chain.n_joints]))
-        return out
+        """Points per frame the arm's (and the fixed) shapes need."""
+        return int(self.point_depth.shape[0])
 
     def arrays(self) -> _kernel.OccluderArrays:
         """The tables as the kernels take them (:class:`~._kernel.OccluderArrays`)."""
@@ -189,7 +191,9 @@ class Occluders:
             self.kinds, self.firsts, self.sizes, self.owner, self.head_kinds,
             self.head_firsts, self.head_sizes, self.head_owner, self.head_object,
             self.head_points.reshape(1, -1, 3), self.head_chain_R, self.head_chain_t,
-            self.head_chain_axes, self.head_chain_n, self.head_end_R, self.head_end_t)
+            self.head_chain_axes, self.head_chain_n, self.head_end_R, self.head_end_t,
+            self.arm_R, self.arm_t, self.arm_axes, self.point_depth, self.point_local,
+            self.moving_points, self.bound_r)
 
 
 class _Table:
@@ -227,6 +231,33 @@ def _head_chain_arrays(chains: list[SerialChain]) -> dict:
             "head_chain_n": np.array([c.n_joints for c in chains], dtype=np.int64),
             "head_end_R": np.array([c.end_R for c in chains], dtype=np.float64).reshape(k, 3, 3),
             "head_end_t": np.array([c.end_t for c in chains], dtype=np.float64).reshape(k, 3)}
+
+
+def _arm_point_arrays(chains: list[SerialChain]) -> dict:
+    """The points' chains as one arm chain (the deepest), a depth and a local point each.
+
+    Every point's chain runs through the first arm joints in order
+    (:func:`_chain_to_joint`), so it is a prefix of the deepest one.
+    """
+    deepest = max(chains, key=lambda c: c.n_joints, default=None)
+    m = 0 if deepest is None else deepest.n_joints
+    for c in chains:
+        k = c.n_joints
+        if not (np.array_equal(c.fixed_R, deepest.fixed_R[:k])
+                and np.array_equal(c.fixed_t, deepest.fixed_t[:k])
+                and np.array_equal(c.axes, deepest.axes[:k])):
+            raise URDFError(f"the chain to collision point of {c.end_frame!r} is not a "
+                            f"prefix of the arm's chain")
+    depth = np.array([c.n_joints for c in chains], dtype=np.int64)
+    local = np.array([c.end_t for c in chains], dtype=np.float64).reshape(-1, 3)
+    fixed_R = deepest.fixed_R if m else np.zeros((0, 3, 3))
+    fixed_t = deepest.fixed_t if m else np.zeros((0, 3))
+    axes = deepest.axes if m else np.zeros((0, 3))
+    return {"arm_R": np.ascontiguousarray(fixed_R, dtype=np.float64),
+            "arm_t": np.ascontiguousarray(fixed_t, dtype=np.float64),
+            "arm_axes": np.ascontiguousarray(axes, dtype=np.float64),
+            "point_depth": depth, "point_local": local,
+            "moving_points": np.flatnonzero(depth > 0).astype(np.int64)}
 
 
 def _primitive(obj: pin.GeometryObject) -> tuple[list, list]:
