@@ -295,9 +295,7 @@ def track(
     half_diag = prm.marker_side_m * math.sqrt(0.5) * f
     Ro = np.empty((3, 3))
     to = np.empty(3)
-    (o_kinds, o_firsts, o_sizes, o_owner, o_hk, o_hf, o_hs, o_ho, o_hobj, o_hpts, o_cR, o_ct,
-     o_ca, o_cn, o_eR, o_et, o_aR, o_at, o_aa, o_depth, o_local, o_moving, o_bound) = occ
-    o_pts, o_Rs, o_ts = scratch(o_depth, o_local, o_aR.shape[0])
+    o_pts, o_Rs, o_ts = scratch(occ.point_depth, occ.point_local, occ.arm_R.shape[0])
     yaw, pitch, target_yaw, target_pitch = state[0], state[1], state[2], state[3]
     yaw_m, pitch_m = yaw, pitch
     missing = int(state[4])
@@ -336,11 +334,8 @@ def track(
                 if facing < prm.cos_max_view:
                     code = GRAZING
             if code == DETECTED and prm.occlusion and blocked(
-                    t[0], t[1], t[2], p_base[i, 0], p_base[i, 1], p_base[i, 2], q_arm, i,
-                    o_kinds, o_firsts, o_sizes, o_owner, o_hk, o_hf, o_hs, o_ho, o_hobj, o_hpts,
-                    o_cR, o_ct, o_ca, o_cn, o_eR, o_et, o_aR, o_at, o_aa, o_depth, o_local,
-                    o_moving, o_bound, yaw, pitch, prm.end_margin_m, Ro, to, o_pts, o_Rs,
-                    o_ts) >= 0:
+                    t[0], t[1], t[2], p_base[i, 0], p_base[i, 1], p_base[i, 2], q_arm, i, occ,
+                    yaw, pitch, prm.end_margin_m, Ro, to, o_pts, o_Rs, o_ts) >= 0:
                 code = OCCLUDED
             if code == DETECTED:
                 speed = 0.0

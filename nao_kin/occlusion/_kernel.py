@@ -259,21 +259,23 @@ def _compose(R, t, A, b):  # pragma: no cover - jitted
             R[r, c] = x0 * A[0, c] + x1 * A[1, c] + x2 * A[2, c]
 
 
-@numba.njit(**EXACT_OPTIONS)
-def blocked(p0x, p0y, p0z, qx, qy, qz, q_arm, i, kinds, firsts, sizes, owner, head_kinds,
-            head_firsts, head_sizes, head_owner, head_object, head_points, chain_R, chain_t,
-            chain_axes, chain_n, end_R, end_t, arm_R, arm_t, arm_axes, depth, local, moving,
-            bound_r, pan, tilt, end_margin_m, R, t, pts, Rs, ts):  # pragma: no cover - jitted
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def blocked(p0x, p0y, p0z, qx, qy, qz, q_arm, i, occ, pan, tilt, end_margin_m, R, t, pts, Rs,
+            ts):  # pragma: no cover - jitted
     """The first occluder on the segment from ``p0`` to ``q`` (base frame), or -1.
 
     The segment stops ``end_margin_m`` short of ``q``. The arm's shapes are
     placed at ``q_arm[i]`` (:func:`place_points`, into the scratch ``pts``,
     ``Rs``, ``ts`` of :func:`scratch`); the head objects at ``(pan, tilt)``,
-    the segment moved into each one's frame. The tables are the fields of
-    :class:`OccluderArrays`, in order (passed one by one: a named tuple read
-    inside the loop costs a third of the speed). ``R`` (3, 3) and ``t`` (3,)
-    are scratch.
+    the segment moved into each one's frame. ``occ`` is an
+    :class:`OccluderArrays`; ``R`` (3, 3) and ``t`` (3,) are scratch.
+    Inlined into its callers' loops (numba's IR inliner takes at most about
+    30 arguments, hence the tables as one tuple): a call per frame with the
+    tables as separate arguments cost more than the test itself.
     """
+    (kinds, firsts, sizes, owner, head_kinds, head_firsts, head_sizes, head_owner, head_object,
+     head_points, chain_R, chain_t, chain_axes, chain_n, end_R, end_t, arm_R, arm_t, arm_axes,
+     depth, local, moving, bound_r) = occ
     dx, dy, dz = qx - p0x, qy - p0y, qz - p0z
     dist = math.sqrt(dx * dx + dy * dy + dz * dz)
     if dist <= end_margin_m:
@@ -333,14 +335,11 @@ def first_hit(p_cam, p_marker, q_arm, occ, q_head, end_margin_m, out,
     """
     R = np.empty((3, 3))
     t = np.empty(3)
-    (kinds, firsts, sizes, owner, hk, hf, hs, ho, hobj, hpts, cR, ct, ca, cn, eR,
-     et, aR, at, aa, depth, local, moving, bound_r) = occ
-    pts, Rs, ts = scratch(depth, local, aR.shape[0])
+    pts, Rs, ts = scratch(occ.point_depth, occ.point_local, occ.arm_R.shape[0])
     for i in range(start, stop):
         out[i] = blocked(p_cam[i, 0], p_cam[i, 1], p_cam[i, 2], p_marker[i, 0], p_marker[i, 1],
-                         p_marker[i, 2], q_arm, i, kinds, firsts, sizes, owner, hk, hf, hs, ho,
-                         hobj, hpts, cR, ct, ca, cn, eR, et, aR, at, aa, depth, local, moving,
-                         bound_r, q_head[i, 0], q_head[i, 1], end_margin_m, R, t, pts, Rs, ts)
+                         p_marker[i, 2], q_arm, i, occ, q_head[i, 0], q_head[i, 1],
+                         end_margin_m, R, t, pts, Rs, ts)
 
 
 __all__ = ["BLOCK", "BOX", "CYLINDER", "SPHERE", "OccluderArrays", "blocked", "first_hit",
