@@ -9,6 +9,9 @@ resolution), the same way for every body, with
   head turns towards the posture that centres its *estimated* position
   (``look_at``), speed-limited and within the head limits; when it is lost
   the head holds still, or returns to a search posture (``TrackingConfig``);
+  with ``yaw_dependent_pitch`` on, the gaze target's pitch and the head's
+  after each step stay within the body's yaw-dependent pitch table (the
+  Nao's anti-collision table, :mod:`nao_kin.gaze.pitch_limits`);
 - **gating**: a frame is a detection only if the marker lies in front of the
   camera within the depth range, wholly inside the image (a margin of its
   projected half-diagonal plus ``margin_px``), and faces the camera within
@@ -59,7 +62,7 @@ from nao_kin.body import Body
 from nao_kin.occlusion._kernel import no_occluders
 
 _NO_OCCLUDERS = no_occluders()
-_NO_POINTS = np.zeros((0, 0, 3))
+_NO_ARM = np.zeros((0, 0))
 
 
 class FrameStatus(IntEnum):
@@ -197,6 +200,11 @@ class Observer:
         self.tracking = tracking.bind(self.body)
         self.camera = self.config.camera(self.body)
         self.head = _tracking.HeadGeometry.of(self.body)
+        #: The yaw-dependent pitch table applied to the head (``tracking.yaw_dependent_pitch``
+        #: on and the body has one, :attr:`nao_kin.body.Body.head_pitch_limits`), else None.
+        self.pitch_limits = (self.body.head_pitch_limits
+                             if self.tracking.yaw_dependent_pitch and self.body.has_head
+                             else None)
         #: The body's occluders when ``config.occlusion`` is on, else None.
         self.occluders = occlusion.occluders(self.body) if self.config.occlusion else None
 
@@ -262,7 +270,7 @@ class Observer:
         """The loop's scalars for this configuration."""
         c, tr, cam = self.config, self.tracking, self.camera
         dt = 1.0 / self.frame_rate_hz
-        search = (0.0, 0.0) if tr.search_posture_rad is None else tr.search_posture_rad
+        search = self.search_posture()
         return _tracking.TrackingParams(
             fx=cam.fx, fy=cam.fy, cx=cam.cx, cy=cam.cy,
             width=float(cam.width), height=float(cam.height),
@@ -277,14 +285,31 @@ class Observer:
             max_step_tilt_rad=tr.max_speed_rad_s[1] * dt,
             on_lost=_tracking.SEARCH if tr.on_lost == "search" else _tracking.HOLD,
             search_delay_frames=int(round(tr.search_delay_s * self.frame_rate_hz)),
-            search_pan_rad=search[0],
-            search_tilt_rad=search[1],
+            search_pan_rad=float(search[0]),
+            search_tilt_rad=float(search[1]),
             continuous=bool(continuous), tracking=tr.enabled, has_normal=bool(has_normal),
             occlusion=bool(c.occlusion), end_margin_m=occlusion.END_MARGIN_M,
+            yaw_dependent_pitch=self.pitch_limits is not None,
         )
 
+    def _within_table(self, q_head: np.ndarray) -> np.ndarray:
+        """``q_head`` (n_head,) with its pitch clipped to :attr:`pitch_limits` (if any)."""
+        q = np.array(q_head, dtype=np.float64)
+        if self.pitch_limits is not None:
+            q = self.pitch_limits.clip(q)
+        return q
+
+    def search_posture(self) -> np.ndarray:
+        """Where the head turns when the marker is lost long, shape (2,), rad.
+
+        ``tracking.search_posture_rad`` (zeros for a fixed camera), its pitch
+        clipped to :attr:`pitch_limits` when they apply.
+        """
+        posture = self.tracking.search_posture_rad
+        return self._within_table(np.zeros(2) if posture is None else posture)
+
     def _arm_rows(self, q_arm: object | None, n: int) -> np.ndarray | None:
-        """``q_arm`` as rows ``(n_arm, n)`` when occlusion is on; None when it is off."""
+        """``q_arm`` as C-contiguous rows ``(n, n_arm)`` when occlusion is on; None when off."""
         if self.occluders is None:
             return None
         if q_arm is None:
@@ -293,16 +318,19 @@ class Observer:
         q = self.body.check_arm(as_matrix(q_arm, "q_arm", self.body.n_arm, finite=True))
         if q.shape[0] != n:
             raise DataError(f"q_arm holds {q.shape[0]} frames, p_torso {n}")
-        return np.ascontiguousarray(q.T)
+        return np.ascontiguousarray(q, dtype=np.float64)
 
     def initial_head(self, p0_base: np.ndarray) -> np.ndarray:
         """Head angles at the first frame, shape (n_head,): configured, or looking at ``p0_base``.
+
+        Within :attr:`pitch_limits` when they apply (the configured posture's
+        pitch is clipped to the table).
         """
         if not self.body.has_head:
             return np.empty(0)
         if self.tracking.initial_posture_rad is not None:
-            return np.array(self.tracking.initial_posture_rad)
-        return self.body.look_at(p0_base)[0]
+            return self._within_table(self.tracking.initial_posture_rad)
+        return self.body.look_at(p0_base, yaw_dependent_pitch=self.pitch_limits is not None)[0]
 
     def observe(
         self,
@@ -369,21 +397,20 @@ class Observer:
         )
         if n == 0:
             return out
-        qT_arm = self._arm_rows(q_arm, n)
+        rows_arm = self._arm_rows(q_arm, n)
         prm = self.params(continuous, normal_torso is not None)
         state = _tracking.initial_state(
             np.ascontiguousarray(self.initial_head(p[0]), dtype=np.float64))
         head_rad, estimate, dropout_u = (np.ascontiguousarray(a) for a in (
             noise.head_rad, noise.estimate, noise.dropout_u))
-        step = n if qT_arm is None else occlusion.CHUNK
-        tables = _NO_OCCLUDERS if qT_arm is None else self.occluders.arrays()
-        for a in range(0, n, step):  # one run without occlusion; chunks with it (memory)
+        step = n if rows_arm is None else occlusion.CHUNK
+        tables = _NO_OCCLUDERS if rows_arm is None else self.occluders.arrays()
+        for a in range(0, n, step):  # one run without occlusion; runs of CHUNK with it
             b = min(a + step, n)
-            pts = _NO_POINTS if qT_arm is None else self.occluders.points(
-                np.ascontiguousarray(qT_arm[:, a:b]))
+            arm = _NO_ARM if rows_arm is None else rows_arm[a:b]
             _tracking.track(
                 p[a:b], normals[a:b], head_rad[a:b], estimate[a:b], dropout_u[a:b], state,
-                self.head, prm, tables, pts, out.head_true_rad[a:b], out.head_meas_rad[a:b],
+                self.head, prm, tables, arm, out.head_true_rad[a:b], out.head_meas_rad[a:b],
                 out.uv_px[a:b], out.depth_m[a:b], out.p_est_torso_m[a:b], out.status[a:b],
             )
         self.apply_outliers(p, out.p_est_torso_m, out.status, noise)
