@@ -15,7 +15,7 @@ kernel moves the line of sight into the object's frame at the frame's head
 posture instead (:func:`nao_kin.occlusion._kernel.object_pose`).
 
 Mesh objects (the example-robot-data bodies) are replaced by the oriented box
-around their vertices (:mod:`nao_kin.occlusion.standin`); the stored
+around their vertices (:mod:`nao_kin.collision_geometry.standin`); the stored
 ``geometry_model`` holds those boxes, so coal's reference sees the same
 geometry.
 
@@ -31,7 +31,6 @@ outside its hand box, which is kept.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,9 +39,14 @@ import pinocchio as pin
 from nao_kin.bodies.urdf_body import express_in
 from nao_kin.body import Body
 from nao_kin.chain import SerialChain
+from nao_kin.collision_geometry import (
+    base_from_root,
+    chain_to_joint,
+    moved,
+    read_collision_geometry,
+)
 from nao_kin.errors import URDFError
 from nao_kin.occlusion import _kernel
-from nao_kin.occlusion.standin import with_stand_ins
 
 
 @dataclass(frozen=True, eq=False)
@@ -119,17 +123,8 @@ class Occluders:
             by both arm and head joints.
         """
         model = body.model
-        try:
-            raw = pin.buildGeomFromUrdf(model, str(body.urdf_path), pin.COLLISION,
-                                        package_dirs=[str(d) for d in body.package_dirs])
-        except (RuntimeError, ValueError) as exc:
-            raise URDFError(f"cannot read the collision geometry of {str(body.urdf_path)!r}: "
-                            f"{exc}") from None
-        gm, ratios = with_stand_ins(raw)
-        root_base = SerialChain.from_model(model, (), body.base_frame)
-        T_base_root = np.eye(4)
-        T_base_root[:3, :3] = root_base.end_R.T
-        T_base_root[:3, 3] = -root_base.end_R.T @ root_base.end_t
+        gm, ratios = read_collision_geometry(body)
+        T_base_root = base_from_root(body)
         camera_joint = model.frames[model.getFrameId(body.camera_frame)].parentJoint
         around_marker = _around_marker(body, gm)
         names, excluded, chains = [], [], []
@@ -137,7 +132,7 @@ class Occluders:
         head_points, head_chains = [], []
         for obj in gm.geometryObjects:
             shapes, local_points = _primitive(obj)
-            chain, side = _chain_to_joint(body, obj.parentJoint, obj.name)
+            chain, side = chain_to_joint(body, obj.parentJoint, obj.name)
             if obj.parentJoint == camera_joint or (
                     obj.name in around_marker and chain.joint_names == tuple(body.arm_joints)):
                 excluded.append(obj.name)
@@ -146,12 +141,12 @@ class Occluders:
             if side == "head":  # placed in the loop: the object's frame, points in it
                 head_table.add(shapes, len(head_points), len(names), len(head_chains))
                 head_points.extend(local_points)
-                head_chains.append(_moved(chain, obj.placement.translation,
+                head_chains.append(moved(chain, obj.placement.translation,
                                           obj.placement.rotation))
             else:
                 arm_table.add(shapes, len(chains), len(names), 0)
                 for p in local_points:  # placement of the object in its joint, then the point
-                    chains.append(_moved(chain, obj.placement.act(p)))
+                    chains.append(moved(chain, obj.placement.act(p)))
             names.append(obj.name)
         return cls(
             names=tuple(names), excluded=tuple(excluded), geometry_model=gm,
@@ -279,45 +274,6 @@ def _around_marker(body: Body, gm: pin.GeometryModel) -> set[str]:
         if hit:
             inside.add(obj.name)
     return inside
-
-
-def _chain_to_joint(body: Body, joint_id: int, what: str) -> tuple[SerialChain, str]:
-    """The chain from the base frame to joint ``joint_id``'s frame, and the joints it takes."""
-    model = body.model
-    path = []
-    j = joint_id
-    while j > 0:
-        path.append(model.names[j])
-        j = model.parents[j]
-    arm = [n for n in body.arm_joints if n in path]
-    head = [n for n in body.head_joints if n in path]
-    if arm and head:
-        raise URDFError(f"collision geometry {what!r} is moved by both arm and head joints")
-    side, names = ("head", head) if head else ("arm", arm)
-    joints = body.arm_joints if side == "arm" else body.head_joints
-    if tuple(names) != tuple(joints[: len(names)]):
-        raise URDFError(f"collision geometry {what!r} is moved by {names}, not by the first "
-                        f"{side} joints in order")
-    frame = _joint_frame(model, joint_id)
-    chain = SerialChain.from_model(model, tuple(names), model.frames[frame].name)
-    inv = model.frames[frame].placement.inverse()  # joint frame in the link frame
-    return _moved(chain, inv.translation, inv.rotation), side
-
-
-def _joint_frame(model: pin.Model, joint_id: int) -> int:
-    """A frame of the model attached to joint ``joint_id`` (its JOINT frame, or the universe)."""
-    for k, f in enumerate(model.frames):
-        if f.parentJoint == joint_id and (f.type == pin.FrameType.JOINT or joint_id == 0):
-            return k
-    raise URDFError(f"the model has no frame on joint {model.names[joint_id]!r}")
-
-
-def _moved(chain: SerialChain, p: np.ndarray, R: np.ndarray | None = None) -> SerialChain:
-    """``chain`` ending at point ``p`` of its end frame (and, with ``R``, rotated by it)."""
-    end_t = chain.end_t + chain.end_R @ np.asarray(p, dtype=float)
-    end_R = chain.end_R if R is None else chain.end_R @ R
-    return dataclasses.replace(chain, end_t=np.ascontiguousarray(end_t),
-                               end_R=np.ascontiguousarray(end_R))
 
 
 __all__ = ["Occluders"]

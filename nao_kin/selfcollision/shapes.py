@@ -19,16 +19,26 @@ exactly the same pairs (:mod:`nao_kin.selfcollision.reference`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
 from nao_kin.bodies.urdf_body import express_in
 from nao_kin.body import Body
-from nao_kin.chain import SerialChain
+from nao_kin.collision_geometry import (
+    base_from_root,
+    chain_to_joint,
+    moved,
+    read_collision_geometry,
+)
 from nao_kin.errors import URDFError
-from nao_kin.occlusion.shapes import _chain_to_joint, _moved
 from nao_kin.selfcollision import _kernel
+
+#: Pairs whose kernel distance bound is within this at the middle babbling
+#: posture are left out (m): the self-collision margin's default
+#: (:data:`nao_kin.selfcollision.MARGIN_M`), so that the babbling start is clear.
+REST_CLEARANCE_M = 0.010
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,6 +61,15 @@ class CollisionPairs:
         Shape indices of each pair.
     moved_by_head : bool
         Whether a checked object moves with the head joints.
+    srdf_path : pathlib.Path or None
+        The robot's SRDF whose disabled pairs were left out (None: no SRDF).
+    n_srdf_disabled : int
+        How many candidate pairs the SRDF disables.
+    disabled_at_rest : tuple of (str, str)
+        Pairs left out because they are within :data:`REST_CLEARANCE_M` (kernel
+        bound) at the middle babbling posture, head at 0: the loose stand-in
+        boxes of meshes touch there, as SRDF generators' "always in contact"
+        pairs do; checking them would block every posture.
     """
 
     names: tuple[str, ...]
@@ -62,11 +81,14 @@ class CollisionPairs:
     pair_a: np.ndarray = field(repr=False)
     pair_b: np.ndarray = field(repr=False)
     moved_by_head: bool = False
+    srdf_path: Path | None = None
+    n_srdf_disabled: int = 0
+    disabled_at_rest: tuple[tuple[str, str], ...] = ()
     _point_chains: tuple = field(repr=False, default=())  # (SerialChain, "arm" | "head")
 
     @classmethod
     def from_body(cls, body: Body, include_head: bool = True) -> CollisionPairs:
-        """Read ``body``'s collision geometry and choose its pairs.
+        """Read ``body``'s collision geometry (meshes as box stand-ins) and choose its pairs.
 
         ``include_head=False`` leaves out the objects moved by the head joints
         (babbling checks the arm's path before the head's tracking is known).
@@ -75,19 +97,11 @@ class CollisionPairs:
         ------
         URDFError
             If the geometry cannot be read or holds a shape other than a box,
-            cylinder, capsule or sphere.
+            cylinder, capsule, sphere or mesh.
         """
         model = body.model
-        try:
-            gm = pin.buildGeomFromUrdf(model, str(body.urdf_path), pin.COLLISION,
-                                       package_dirs=[str(d) for d in body.package_dirs])
-        except (RuntimeError, ValueError) as exc:
-            raise URDFError(f"cannot read the collision geometry of {str(body.urdf_path)!r}: "
-                            f"{exc}") from None
-        root_base = SerialChain.from_model(model, (), body.base_frame)
-        T_base_root = np.eye(4)
-        T_base_root[:3, :3] = root_base.end_R.T
-        T_base_root[:3, 3] = -root_base.end_R.T @ root_base.end_t
+        gm, _ = read_collision_geometry(body)
+        T_base_root = base_from_root(body)
         objects = list(gm.geometryObjects)
         sides = [_side(body, o.parentJoint) for o in objects]
         has_geometry = {o.parentFrame for o in objects}
@@ -95,31 +109,24 @@ class CollisionPairs:
                  for b, ob in enumerate(objects)
                  if (sides[b] == "fixed" or (sides[b] == "head" and include_head))
                  and ob.parentFrame != _neighbour(model, oa.parentFrame, has_geometry)]
-        used = sorted({k for p in pairs for k in p})
-        names, chains, kinds, firsts, sizes = [], [], [], [], []
-        for k in used:
-            obj = objects[k]
-            kind, local_points, size = _primitive(obj)
-            chain, side = _chain_to_joint(body, obj.parentJoint, obj.name)
-            chain = express_in(T_base_root, chain)
-            kinds.append(kind)
-            firsts.append(len(chains))
-            sizes.append(size)
-            chains += [(_moved(chain, obj.placement.act(p)), side) for p in local_points]
-            names.append(obj.name)
-        index = {k: used.index(k) for k in used}
+        srdf = srdf_path(body)
+        n_candidates = len(pairs)
+        if srdf is not None:
+            pairs = _srdf_kept(model, gm, pairs, srdf)
+        n_srdf = n_candidates - len(pairs)
+        table = _table(body, objects, sides, pairs, T_base_root)
+        rest = _rest_distances(body, table, len(pairs))
+        at_rest = tuple((objects[a].name, objects[b].name)
+                        for (a, b), d in zip(pairs, rest, strict=True) if d <= REST_CLEARANCE_M)
+        if at_rest:
+            pairs = [p for p, d in zip(pairs, rest, strict=True) if d > REST_CLEARANCE_M]
+            table = _table(body, objects, sides, pairs, T_base_root)
         for a, b in pairs:
             gm.addCollisionPair(pin.CollisionPair(a, b))
         return cls(
-            names=tuple(names),
             pairs=tuple((objects[a].name, objects[b].name) for a, b in pairs),
-            geometry_model=gm,
-            kinds=np.array(kinds, dtype=np.int64), firsts=np.array(firsts, dtype=np.int64),
-            sizes=np.array(sizes, dtype=np.float64).reshape(-1, 3),
-            pair_a=np.array([index[a] for a, _ in pairs], dtype=np.int64),
-            pair_b=np.array([index[b] for _, b in pairs], dtype=np.int64),
-            moved_by_head=any(sides[k] == "head" for k in used),
-            _point_chains=tuple(chains),
+            geometry_model=gm, srdf_path=srdf, n_srdf_disabled=n_srdf,
+            disabled_at_rest=at_rest, **table,
         )
 
     @property
@@ -225,4 +232,77 @@ def _primitive(obj: pin.GeometryObject) -> tuple[int, list, tuple]:
                     f"collision shapes)")
 
 
-__all__ = ["CollisionPairs"]
+def _table(body: Body, objects: list, sides: list, pairs: list, T_base_root: np.ndarray
+           ) -> dict:
+    """The kernel's shape table of the objects in ``pairs`` (:class:`CollisionPairs` fields)."""
+    used = sorted({k for p in pairs for k in p})
+    names, chains, kinds, firsts, sizes = [], [], [], [], []
+    for k in used:
+        obj = objects[k]
+        kind, local_points, size = _primitive(obj)
+        chain, side = chain_to_joint(body, obj.parentJoint, obj.name)
+        chain = express_in(T_base_root, chain)
+        kinds.append(kind)
+        firsts.append(len(chains))
+        sizes.append(size)
+        chains += [(moved(chain, obj.placement.act(p)), side) for p in local_points]
+        names.append(obj.name)
+    index = {k: used.index(k) for k in used}
+    return dict(
+        names=tuple(names),
+        kinds=np.array(kinds, dtype=np.int64), firsts=np.array(firsts, dtype=np.int64),
+        sizes=np.array(sizes, dtype=np.float64).reshape(-1, 3),
+        pair_a=np.array([index[a] for a, _ in pairs], dtype=np.int64),
+        pair_b=np.array([index[b] for _, b in pairs], dtype=np.int64),
+        moved_by_head=any(sides[k] == "head" for k in used),
+        _point_chains=tuple(chains),
+    )
+
+
+def _rest_distances(body: Body, table: dict, n_pairs: int) -> np.ndarray:
+    """Each pair's kernel distance bound (m) at the middle babbling posture, head at 0."""
+    if n_pairs == 0:
+        return np.zeros(0)
+    shapes = CollisionPairs(pairs=(), geometry_model=None, **table)
+    middle = np.array([0.5 * (lo + hi) for lo, hi in body.babbling_ranges_rad])
+    pts = shapes.points(np.ascontiguousarray(middle[:, None]),
+                        np.zeros((body.n_head, 1)) if shapes.moved_by_head else None)
+    k, f, z = shapes.kinds, shapes.firsts, shapes.sizes
+    return np.array([_kernel.pair_distance(pts, 0, k[a], f[a], z[a], k[b], f[b], z[b])
+                     for a, b in zip(shapes.pair_a, shapes.pair_b, strict=True)])
+
+
+def _srdf_kept(model: pin.Model, gm: pin.GeometryModel, pairs: list, srdf: Path) -> list:
+    """``pairs`` without those the SRDF's ``disable_collisions`` entries name."""
+    probe = pin.GeometryModel()
+    for obj in gm.geometryObjects:
+        probe.addGeometryObject(obj)
+    for a, b in pairs:
+        probe.addCollisionPair(pin.CollisionPair(a, b))
+    try:
+        pin.removeCollisionPairs(model, probe, str(srdf))
+    except (RuntimeError, ValueError) as exc:
+        raise URDFError(f"cannot read the SRDF {str(srdf)!r}: {exc}") from None
+    kept = {tuple(sorted((cp.first, cp.second))) for cp in probe.collisionPairs}
+    return [p for p in pairs if tuple(sorted(p)) in kept]
+
+
+def srdf_path(body: Body) -> Path | None:
+    """The robot's SRDF beside its URDF, or None.
+
+    example-robot-data keeps them in ``<package>/srdf/``; the one whose name
+    (without ``.srdf``) is the longest prefix of the URDF's name is taken
+    (``talos_reduced.urdf``: ``talos.srdf``). The Nao's URDF has none: its
+    primitive shapes need no SRDF.
+    """
+    stem = Path(body.urdf_path).stem
+    for parent in Path(body.urdf_path).resolve().parents[:3]:
+        folder = parent / "srdf"
+        if folder.is_dir():
+            found = [p for p in folder.glob("*.srdf") if stem.startswith(p.stem)]
+            if found:
+                return max(found, key=lambda p: len(p.stem))
+    return None
+
+
+__all__ = ["REST_CLEARANCE_M", "CollisionPairs", "srdf_path"]

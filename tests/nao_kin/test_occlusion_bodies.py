@@ -5,9 +5,9 @@ import pinocchio as pin
 import pytest
 
 from nao_kin.bodies import get_body
+from nao_kin.collision_geometry.standin import is_mesh, mesh_vertices, oriented_box
 from nao_kin.occlusion import first_occluder, occluders
 from nao_kin.occlusion import reference as ref
-from nao_kin.occlusion.standin import is_mesh, mesh_vertices, oriented_box
 
 BODIES = ("nao", "pr2", "romeo", "talos", "tiago")
 #: coal's GJK reports grazing segments (closer than this to a surface, m) as touching.

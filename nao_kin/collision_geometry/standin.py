@@ -1,8 +1,8 @@
 """Primitive stand-ins for mesh collision objects: an oriented box from the mesh's own vertices.
 
 The example-robot-data bodies (PR2, Romeo, Talos, TIAGo) describe most links'
-collision geometry as triangle meshes. The occlusion kernel tests segments
-against primitives only, so each mesh is replaced by the box around its
+collision geometry as triangle meshes. The occlusion and self-collision kernels
+test primitives only, so each mesh is replaced by the box around its
 vertices, as Pinocchio and coal loaded them (mesh scale applied), along the
 vertices' principal axes (the eigenvectors of their covariance): the box's
 centre and half sizes are the middle and half range of the vertices'
@@ -11,8 +11,8 @@ least what the mesh hides; its looseness is measured by
 :attr:`StandIn.volume_ratio`, the box's volume over the mesh's convex hull's.
 
 The stand-in replaces the mesh in the GeometryModel that coal's reference
-(:mod:`nao_kin.occlusion.reference`) queries, so the fast kernel and coal are
-compared on the same geometry.
+(:mod:`nao_kin.occlusion.reference`, :mod:`nao_kin.selfcollision.reference`)
+queries, so the fast kernels and coal are compared on the same geometry.
 """
 
 from __future__ import annotations
