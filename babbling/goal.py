@@ -42,7 +42,7 @@ import numpy as np
 from babbling._motion import ar1_filter
 from babbling._validate import check_float, check_vector
 from babbling.errors import ConfigError
-from babbling.strategies import StrategyConfig, register_strategy
+from babbling.strategies import StrategyConfig, check_start_free, register_strategy
 from nao_kin.body import Body
 
 #: Goal boxes chosen by hand for a body, ``(low, high)`` in its base frame (m), used
@@ -65,11 +65,14 @@ class GoalRollout:
         The goal of each frame (base frame).
     outcomes_m : ndarray, shape (n, 3)
         Where the marker went (forward kinematics of the command).
+    n_held : int or None
+        Frames the arm-collision protection held the arm (None: it was off).
     """
 
     q_rad: np.ndarray
     goals_m: np.ndarray
     outcomes_m: np.ndarray
+    n_held: int | None = None
 
     @property
     def goal_error_m(self) -> np.ndarray:
@@ -146,6 +149,19 @@ class GoalBabbling(StrategyConfig):
     def trajectory(self, n_frames, frame_rate_hz, rng, body):
         return self.rollout(n_frames, frame_rate_hz, rng, body).q_rad
 
+    def trajectory_free(self, n_frames, frame_rate_hz, rng, body, guard):
+        """The closed loop with the arm-collision protection: the arm stops short.
+
+        Each frame's step (a straight joint-space segment, at most the speed
+        limit over one frame) is checked with ``guard``; a blocked step is not
+        taken, the arm holds its posture that frame (as the real robot's
+        protection stops the motion), and the goals move on. No draw changes,
+        so the session stays deterministic by ``rng``. The count returned is
+        of the frames held.
+        """
+        rollout = self.rollout(n_frames, frame_rate_hz, rng, body, guard)
+        return rollout.q_rad, rollout.n_held
+
     # ------------------------------------------------------------------ pieces
     def goal_path(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator
                   ) -> np.ndarray:
@@ -176,11 +192,18 @@ class GoalBabbling(StrategyConfig):
         return ar1_filter(white, a) * sd
 
     def rollout(self, n_frames: int, frame_rate_hz: float, rng: np.random.Generator,
-                body: Body) -> GoalRollout:
+                body: Body, guard: object | None = None) -> GoalRollout:
         """Run the closed loop on ``body``: goals, inverse estimate, noisy commands, outcomes.
 
         Takes the arguments of :meth:`trajectory` and returns a :class:`GoalRollout`;
-        the outcomes are the positions of ``body.marker_frame``.
+        the outcomes are the positions of ``body.marker_frame``. With a
+        :class:`~babbling._selfcollision.PathGuard`, a step whose segment is
+        blocked is not taken (:meth:`trajectory_free`).
+
+        Raises
+        ------
+        ConfigError
+            With ``guard``, if the start posture is within its margin.
         """
         s = self.bind(body)
         chain = body.chain(body.marker_frame)
@@ -195,6 +218,9 @@ class GoalBabbling(StrategyConfig):
 
         outcomes = np.empty((n_frames + 1, 3))
         q[0] = s._start(s.start_rad)
+        if guard is not None:
+            check_start_free(guard, q[0])
+        n_held = 0
         outcomes[0] = chain.positions(q[:1])[0]
         memory = dict(zip(_voxel_keys(outcomes[:1], s.memory_voxel_m).tolist(), [0],
                           strict=True))
@@ -206,13 +232,18 @@ class GoalBabbling(StrategyConfig):
             current = q[lo - 1]
             for t in range(lo, hi):
                 step = np.minimum(np.maximum(wanted[t - lo] - current, -max_step), max_step)
-                current = current + step
+                if guard is not None and not guard.segments_free(
+                        np.vstack([current, current + step]))[0]:
+                    n_held += 1
+                else:
+                    current = current + step
                 q[t] = current
             outcomes[lo:hi] = chain.positions(q[lo:hi])
             memory.update(zip(_voxel_keys(outcomes[lo:hi], s.memory_voxel_m).tolist(),
                               range(lo, hi), strict=True))
         q, outcomes = q[1:], outcomes[1:]
-        return GoalRollout(q_rad=q, goals_m=goals, outcomes_m=outcomes)
+        return GoalRollout(q_rad=q, goals_m=goals, outcomes_m=outcomes,
+                           n_held=n_held if guard is not None else None)
 
 
 def goal_box(body: Body) -> tuple[tuple[float, ...], tuple[float, ...]]:

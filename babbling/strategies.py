@@ -98,7 +98,7 @@ class StrategyConfig(Config):
         keep their motion clear raise :class:`ConfigError` (the default).
         """
         raise ConfigError(f"strategy {self.name!r} does not support self_collision yet; "
-                          f"use random_targets (synchronized) or uniform, or switch "
+                          f"use random_targets (synchronized), uniform or goal, or switch "
                           f"self_collision off")
 
     def bind(self, body: Body) -> StrategyConfig:
@@ -162,6 +162,13 @@ class StrategyConfig(Config):
 
     def _start(self, start: tuple[float, ...] | None) -> np.ndarray:
         return 0.5 * (self.low + self.high) if start is None else np.array(start)
+
+
+def check_start_free(guard: object, start: np.ndarray) -> None:
+    """Raise :class:`ConfigError` if ``start`` (n_arm,), rad, is within ``guard``'s margin."""
+    if not guard.postures_free(np.asarray(start, dtype=np.float64)[None])[0]:
+        raise ConfigError(f"the start posture {tuple(float(v) for v in start)} is within the "
+                          f"self-collision margin; give start_rad clear of the body")
 
 
 def register_strategy(cls: type[StrategyConfig]) -> type[StrategyConfig]:
@@ -307,15 +314,15 @@ class RandomTargets(StrategyConfig):
         """
         s = self.bind(body)
         if not s.synchronized:
-            raise ConfigError("self_collision needs random_targets with synchronized=True "
-                              "(straight paths between targets)")
+            raise ConfigError("self_collision needs random_targets with synchronized=True: "
+                              "with synchronized=False each joint runs to its own targets, "
+                              "so a path between posture targets is not one straight segment "
+                              "that could be checked and skipped (not supported yet)")
         t_s = np.arange(n_frames) / frame_rate_hz
         v = np.array(s.max_speed_rad_s)
         a = None if s.max_accel_rad_s2 is None else np.array(s.max_accel_rad_s2)
         start = s._start(s.start_rad)
-        if not guard.postures_free(start[None])[0]:
-            raise ConfigError(f"the start posture {tuple(start)} is within the self-collision "
-                              f"margin; give start_rad clear of the body")
+        check_start_free(guard, start)
         accepted, skipped_at = [start], []
         while True:
             block = rng.uniform(s.low, s.high, (s._BLOCK, body.n_arm))
@@ -422,12 +429,21 @@ class RandomWalk(StrategyConfig):
         )
         return _motion.fold(q, s.low, s.high)
 
+    def trajectory_free(self, n_frames, frame_rate_hz, rng, body, guard):
+        """Refused: a walk has no target to skip, and stopping it would bias its statistics."""
+        raise ConfigError("random_walk does not support self_collision: it has no targets "
+                          "to skip, and holding or reflecting the walk at the body would "
+                          "change its velocity statistics (speed_sd_rad_s, "
+                          "correlation_time_s); use random_targets, uniform or goal, or "
+                          "switch self_collision off")
+
 
 __all__ = [
     "RandomTargets",
     "RandomWalk",
     "StrategyConfig",
     "Uniform",
+    "check_start_free",
     "get_strategy",
     "register_strategy",
     "strategy_from_dict",
