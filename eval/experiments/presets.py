@@ -306,5 +306,5 @@ def get_preset(name: str) -> Preset:
 
 
 __all__ = ["BOUNDS", "DEFAULT", "DEFAULT_RATIONALE", "FIELDS", "OPTIONS", "PAPER_FIT_FILE",
-           "PAPER_FIT_VERSION", "REALISM_FIELDS", "SWITCHES", "Preset", "fitted_preset", "get_preset",
-           "preset_names", "read_fit"]
+           "PAPER_FIT_VERSION", "REALISM_FIELDS", "SWITCHES", "Preset", "fitted_preset",
+           "get_preset", "preset_names", "read_fit"]

@@ -232,7 +232,7 @@ def _arm_point_arrays(chains: list[SerialChain]) -> dict:
     """The points' chains as one arm chain (the deepest), a depth and a local point each.
 
     Every point's chain runs through the first arm joints in order
-    (:func:`_chain_to_joint`), so it is a prefix of the deepest one.
+    (:func:`nao_kin.collision_geometry.chain_to_joint`), so it is a prefix of the deepest one.
     """
     deepest = max(chains, key=lambda c: c.n_joints, default=None)
     m = 0 if deepest is None else deepest.n_joints
