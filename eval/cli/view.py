@@ -8,7 +8,9 @@ the signal number. With ``--static`` it starts no server and opens no port:
 the scene is recorded in memory and written as one self-contained HTML file
 (atomically, with the umask's mode), whose path is printed; a file that is
 not a page of this viewer is refused unless ``--force``. What each input
-draws: :mod:`eval.report.scene`.
+draws: :mod:`eval.report.scene`; ``--frame K`` and ``--occluded [N]`` (a
+dataset's frames with the camera's line of sight, the occluded ones first):
+:mod:`eval.report.sight_scene`.
 """
 
 from __future__ import annotations
@@ -18,9 +20,13 @@ import signal
 import time
 from pathlib import Path
 
+from eval.cli import _types
 from eval.cli._options import DEFAULT_ROBOT, add_robot_option, resolve_robot
+from eval.errors import EvalInputError
 from eval.progress import status
 
+#: How many occluded frames ``--occluded`` shows without N.
+DEFAULT_OCCLUDED = 10
 _STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP")
                       if hasattr(signal, name))
 
@@ -43,6 +49,17 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="a trained model (HebbianAssociation .npz) whose maps to draw")
     p.add_argument("--trajectories", action="store_true",
                    help="join the dataset's samples by lines in time order")
+    frames = p.add_mutually_exclusive_group()
+    frames.add_argument("--frame", type=_types.count(0, what="a frame index"), default=None,
+                        metavar="K",
+                        help="with --dataset: frame K (from 0) at its true posture, with the "
+                        "marker, the camera's line of sight (red when the frame is occluded, "
+                        "green otherwise) and the collision object that hides the marker")
+    frames.add_argument("--occluded", type=_types.count(1, what="a number of frames"),
+                        nargs="?", const=DEFAULT_OCCLUDED, default=None, metavar="N",
+                        help=f"with --dataset: the first N occluded frames ({DEFAULT_OCCLUDED} without N) the "
+                        "same way, one per second as an animation (the page's Animations "
+                        "panel steps through them)")
     p.add_argument("--pointing", type=Path, default=None, metavar="DIR",
                    help="a folder with the pointing.csv of `nao-pointing reproduce`")
     p.add_argument("--static", type=Path, default=None, metavar="OUT.html",
@@ -98,26 +115,64 @@ def load_inputs(args: argparse.Namespace):
     return body, dataset, model
 
 
+def check_frame_options(args: argparse.Namespace) -> None:
+    """``--frame`` and ``--occluded`` need ``--dataset`` and leave the animation to it.
+
+    Raises
+    ------
+    EvalInputError
+    """
+    flag = "--frame" if args.frame is not None else "--occluded" if args.occluded else None
+    if flag is None:
+        return
+    if args.dataset is None:
+        raise EvalInputError(f"{flag} shows frames of a dataset; give it with --dataset F")
+    if args.pointing is not None:
+        raise EvalInputError(f"{flag} and --pointing both animate the arm; give one of them")
+
+
+def pick(args: argparse.Namespace, dataset):
+    """The dataset's frames ``--frame`` or ``--occluded`` asks for (None when neither)."""
+    if args.frame is None and args.occluded is None:
+        return None
+    from eval.report.sight_scene import pick_frames
+
+    return pick_frames(dataset, args.frame, args.occluded, f"dataset {str(args.dataset)!r}")
+
+
+def draw(viewer, args: argparse.Namespace, dataset, model, picked) -> None:
+    """The scene of the command line: the inputs, and the picked frames' lines of sight."""
+    from eval.report.scene import build_scene
+    from eval.report.sight_scene import draw_frames
+
+    if picked is None:
+        build_scene(viewer, dataset, model, args.pointing, trajectories=args.trajectories)
+        return
+    build_scene(viewer, None, model, None)
+    draw_frames(viewer, dataset, picked)
+
+
 def run(args: argparse.Namespace) -> int:
     """Build the scene; write it (``--static``) or serve it until a signal comes."""
     previous = {s: signal.signal(s, _on_signal) for s in _STOP_SIGNALS}
     viewer = None
     try:
-        from eval.report.scene import build_scene
         from nao_kin.viewer import ArmViewer
         from nao_kin.viewer.static_html import check_target
 
+        check_frame_options(args)
         if args.static is not None:
             check_target(args.static, args.force, "--force")
         body, dataset, model = load_inputs(args)
+        picked = pick(args, dataset)
         if args.static is not None:
             viewer = ArmViewer(body, serve=False)
-            build_scene(viewer, dataset, model, args.pointing, trajectories=args.trajectories)
+            draw(viewer, args, dataset, model, picked)
             print(viewer.save_static(args.static), flush=True)
             return 0
         status(f"nao-pointing view: starting the meshcat server for {body.name} ...")
         viewer = ArmViewer(body, open=args.open)
-        build_scene(viewer, dataset, model, args.pointing, trajectories=args.trajectories)
+        draw(viewer, args, dataset, model, picked)
         print(viewer.url, flush=True)
         status("nao-pointing view: serving; press Ctrl-C to stop")
         while True:
