@@ -57,9 +57,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "green otherwise) and the collision object that hides the marker")
     frames.add_argument("--occluded", type=_types.count(1, what="a number of frames"),
                         nargs="?", const=DEFAULT_OCCLUDED, default=None, metavar="N",
-                        help=f"with --dataset: the first N occluded frames ({DEFAULT_OCCLUDED} without N) the "
-                        "same way, one per second as an animation (the page's Animations "
-                        "panel steps through them)")
+                        help=f"with --dataset: the first N occluded frames "
+                        f"({DEFAULT_OCCLUDED} without N) the same way, one per second as an "
+                        "animation (the page's Animations panel steps through them)")
     p.add_argument("--pointing", type=Path, default=None, metavar="DIR",
                    help="a folder with the pointing.csv of `nao-pointing reproduce`")
     p.add_argument("--static", type=Path, default=None, metavar="OUT.html",

@@ -216,7 +216,7 @@ class ArmViewer(Canvas):
     def sight(self, q_arm: object, q_head: object | None = None, *, blocked: object | None = None,
               fps: float = 1.0, caption: str | None = None,
               clip: bool = False) -> sg.SightFrames:
-        """The camera's line of sight to the marker and what hides it (:mod:`~nao_kin.viewer.sight`).
+        """The camera's line of sight to the marker, and what hides it (:mod:`.sight`).
 
         Poses the body, draws the marker, the line from the camera's optical
         centre to it (red where hidden, green where in sight) and each
