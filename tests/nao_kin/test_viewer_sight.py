@@ -14,7 +14,7 @@ from nao_kin.occlusion import first_occluder, occluders  # noqa: E402
 from nao_kin.viewer import scene as vs  # noqa: E402
 from nao_kin.viewer import scene_commands  # noqa: E402
 from nao_kin.viewer import sight as sg  # noqa: E402
-from nao_kin.viewer.arm_viewer import SIGHT_KEYFRAMES  # noqa: E402
+from nao_kin.viewer.sight_view import SIGHT_KEYFRAMES  # noqa: E402
 from nao_kin.viewer.legend import LEGEND_PATH  # noqa: E402
 
 LINE = "/meshcat/overlays/{}/line"
