@@ -217,17 +217,18 @@ def _project(V, s, x0, x1, x2):  # pragma: no cover - jitted
 
 
 @numba.njit(**EXACT_OPTIONS)
-def _box_box(V, a, b, stop=np.inf):  # pragma: no cover - jitted
+def _box_box(V, a, b, stop=np.inf, n_axes=15):  # pragma: no cover - jitted
     """The largest projection gap over the 15 separating axes (<= the true distance).
 
     The search ends at the first gap above ``stop`` (returned; the answer to
-    "is it ``<= stop``" is that of the full search).
+    "is it ``<= stop``" is that of the full search). ``n_axes=6``: the face
+    axes only (cheaper, still a lower bound, at most the full answer).
     """
     t0 = V[b, _C] - V[a, _C]
     t1 = V[b, _C + 1] - V[a, _C + 1]
     t2 = V[b, _C + 2] - V[a, _C + 2]
     best = -1e300
-    for n in range(15):
+    for n in range(n_axes):
         if n < 6:
             o = _AX + 3 * (n if n < 3 else n - 3)
             s = a if n < 3 else b

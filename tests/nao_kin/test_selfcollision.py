@@ -8,6 +8,7 @@ from nao_kin.selfcollision import (
     MARGIN_M,
     collision_pairs,
     in_collision,
+    lever_arms_m,
     min_distance,
     segment_samples,
 )
@@ -62,10 +63,37 @@ def test_guard_kernel_decides_as_the_distance_kernel(nao):
     assert 0.02 < free.mean() < 0.98
     np.testing.assert_array_equal(free, d > MARGIN_M)
     w = q[:201]
-    seg = guard.segments_free(w)
-    n_s = segment_samples(guard.lever_m, np.diff(w, axis=0))
-    for k in range(0, 200, 20):
-        s = np.arange(n_s[k]) / (n_s[k] - 1)
-        dk, _ = min_distance(nao, w[k] + s[:, None] * (w[k + 1] - w[k]), margin_m=MARGIN_M,
-                             include_head=False)
-        assert seg[k] == bool((dk > MARGIN_M).all())
+    seg, n_checked, at = guard.check_segments(w)
+    dq = np.diff(w, axis=0)
+    # never more samples than the fixed sampling that guarantees the same tolerance
+    assert (n_checked <= segment_samples(lever_arms_m(nao, include_head=False), dq)).all()
+    assert 0.1 < seg.mean() < 0.9
+    for k in np.flatnonzero(~seg)[:20]:  # refused only at a sample within the margin
+        dk, _ = min_distance(nao, w[k] + at[k] * dq[k], margin_m=MARGIN_M, include_head=False)
+        assert dk <= MARGIN_M
+
+
+def test_clear_segments_stay_clear_between_samples(nao):
+    """Conservative advancement: a clear segment keeps coal's distance above margin - tolerance
+    at every posture along it (checked every ~1 mm of the hand's travel), even where the
+    segment grazes the body, with far fewer samples than the fixed sampling."""
+    from babbling._selfcollision import PathGuard
+
+    tol = 0.005
+    guard = PathGuard(nao, MARGIN_M, tol)
+    rng = np.random.default_rng(11)
+    q = rng.uniform(nao.arm_lower, nao.arm_upper, (4000, nao.n_arm))
+    w = q[guard.postures_free(q)][:601]
+    seg, n_checked, at = guard.check_segments(w)
+    assert (at[seg] == 1.0).all() and (at[~seg] < 1.0).all()
+    dq = np.diff(w, axis=0)
+    d_end = min_distance(nao, w[1:], margin_m=1.0, include_head=False)[0]
+    # the clear segments that come closest to the body (their ends near it)
+    closest = np.flatnonzero(seg)[np.argsort(d_end[seg])[:10]]
+    sweep = np.abs(dq) @ lever_arms_m(nao, include_head=False)
+    for k in closest:
+        f = np.linspace(0.0, 1.0, int(sweep[k] / 0.001) + 2)
+        coal = ref.min_distance(nao, w[k] + f[:, None] * dq[k], include_head=False)
+        assert coal.min() > MARGIN_M - tol
+    fixed = segment_samples(lever_arms_m(nao, include_head=False), dq, tol)
+    assert n_checked.sum() < fixed.sum() / 4
