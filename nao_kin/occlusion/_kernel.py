@@ -66,6 +66,7 @@ class OccluderArrays(NamedTuple):
     arm_R: np.ndarray
     arm_t: np.ndarray
     arm_axes: np.ndarray
+    arm_spec: np.ndarray
     point_depth: np.ndarray
     point_local: np.ndarray
     moving_points: np.ndarray
@@ -78,8 +79,9 @@ def no_occluders() -> OccluderArrays:
     return OccluderArrays(i, i, np.zeros((0, 3)), i, i, i, np.zeros((0, 3)), i, i,
                           np.zeros((1, 0, 3)), np.zeros((0, 2, 3, 3)), np.zeros((0, 2, 3)),
                           np.zeros((0, 2, 3)), i, np.zeros((0, 3, 3)), np.zeros((0, 3)),
-                          np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3)), i,
-                          np.zeros((0, 3)), i, np.zeros(0))
+                          np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3)),
+                          np.zeros((0, 3), dtype=np.int64), i, np.zeros((0, 3)), i,
+                          np.zeros(0))
 
 
 def bound_radii(kinds: np.ndarray, sizes: np.ndarray) -> np.ndarray:
@@ -105,40 +107,72 @@ def scratch(depth, local, n_arm):  # pragma: no cover - jitted
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
-def place_points(q, i, arm_R, arm_t, arm_axes, depth, local, moving, pts, Rs,
+def place_points(q, i, arm_R, arm_t, arm_axes, arm_spec, depth, local, moving, pts, Rs,
                  ts):  # pragma: no cover - jitted
     """The moving points of frame ``i`` (arm angles ``q[i]``) into ``pts[0]``, base frame.
 
     ``Rs[j], ts[j]`` become the arm's frame after ``j`` joints,
     ``F_1 Rot(a_1, q_1) ... F_j Rot(a_j, q_j)`` (as :class:`~nao_kin.chain.SerialChain`);
-    a point of depth ``j`` is ``ts[j] + Rs[j] local``.
+    a point of depth ``j`` is ``ts[j] + Rs[j] local``. ``arm_spec`` (:func:`joint_specs`)
+    marks the identity placements ``F_j`` (skipped) and the axes along a base
+    vector (the rotation turns two columns: a quarter of the general product).
     """
     for r in range(3):
         for c in range(3):
             Rs[0, r, c] = 1.0 if r == c else 0.0
         ts[0, r] = 0.0
     for j in range(arm_R.shape[0]):
-        a0, a1, a2 = arm_axes[j, 0], arm_axes[j, 1], arm_axes[j, 2]
-        c, s = math.cos(q[i, j]), math.sin(q[i, j])
-        v = 1.0 - c
-        r00, r01, r02 = c + v * a0 * a0, v * a0 * a1 - s * a2, v * a0 * a2 + s * a1
-        r10, r11, r12 = v * a1 * a0 + s * a2, c + v * a1 * a1, v * a1 * a2 - s * a0
-        r20, r21, r22 = v * a2 * a0 - s * a1, v * a2 * a1 + s * a0, c + v * a2 * a2
         for r in range(3):
             x0, x1, x2 = Rs[j, r, 0], Rs[j, r, 1], Rs[j, r, 2]
             ts[j + 1, r] = ts[j, r] + x0 * arm_t[j, 0] + x1 * arm_t[j, 1] + x2 * arm_t[j, 2]
-            m0 = x0 * arm_R[j, 0, 0] + x1 * arm_R[j, 1, 0] + x2 * arm_R[j, 2, 0]
-            m1 = x0 * arm_R[j, 0, 1] + x1 * arm_R[j, 1, 1] + x2 * arm_R[j, 2, 1]
-            m2 = x0 * arm_R[j, 0, 2] + x1 * arm_R[j, 1, 2] + x2 * arm_R[j, 2, 2]
-            Rs[j + 1, r, 0] = m0 * r00 + m1 * r10 + m2 * r20
-            Rs[j + 1, r, 1] = m0 * r01 + m1 * r11 + m2 * r21
-            Rs[j + 1, r, 2] = m0 * r02 + m1 * r12 + m2 * r22
+            if arm_spec[j, 2] == 1:  # F_j = I
+                Rs[j + 1, r, 0], Rs[j + 1, r, 1], Rs[j + 1, r, 2] = x0, x1, x2
+            else:
+                for c in range(3):
+                    Rs[j + 1, r, c] = (x0 * arm_R[j, 0, c] + x1 * arm_R[j, 1, c]
+                                       + x2 * arm_R[j, 2, c])
+        c, s = math.cos(q[i, j]), math.sin(q[i, j])
+        a, b = arm_spec[j, 0], arm_spec[j, 1]
+        if a >= 0:  # about +-e_k: columns a, b turn, s signed by the axis
+            s *= arm_axes[j, 3 - a - b]
+            for r in range(3):
+                ca, cb = Rs[j + 1, r, a], Rs[j + 1, r, b]
+                Rs[j + 1, r, a] = c * ca + s * cb
+                Rs[j + 1, r, b] = c * cb - s * ca
+        else:
+            a0, a1, a2 = arm_axes[j, 0], arm_axes[j, 1], arm_axes[j, 2]
+            v = 1.0 - c
+            r00, r01, r02 = c + v * a0 * a0, v * a0 * a1 - s * a2, v * a0 * a2 + s * a1
+            r10, r11, r12 = v * a1 * a0 + s * a2, c + v * a1 * a1, v * a1 * a2 - s * a0
+            r20, r21, r22 = v * a2 * a0 - s * a1, v * a2 * a1 + s * a0, c + v * a2 * a2
+            for r in range(3):
+                m0, m1, m2 = Rs[j + 1, r, 0], Rs[j + 1, r, 1], Rs[j + 1, r, 2]
+                Rs[j + 1, r, 0] = m0 * r00 + m1 * r10 + m2 * r20
+                Rs[j + 1, r, 1] = m0 * r01 + m1 * r11 + m2 * r21
+                Rs[j + 1, r, 2] = m0 * r02 + m1 * r12 + m2 * r22
     for m in range(moving.shape[0]):
         k = moving[m]
         d = depth[k]
         lx, ly, lz = local[k, 0], local[k, 1], local[k, 2]
         for r in range(3):
             pts[0, k, r] = ts[d, r] + Rs[d, r, 0] * lx + Rs[d, r, 1] * ly + Rs[d, r, 2] * lz
+
+
+def joint_specs(arm_R: np.ndarray, arm_axes: np.ndarray) -> np.ndarray:
+    """Per arm joint ``(a, b, identity)`` for :func:`place_points`, int64 (n_arm, 3).
+
+    About ``+-e_k`` (exactly) the rotation turns columns ``(a, b)`` =
+    ``(1, 2)``, ``(2, 0)``, ``(0, 1)`` for ``k`` = 0, 1, 2; ``a = b = -1`` for
+    any other axis; ``identity`` 1 where the joint's placement rotation is exactly I.
+    """
+    pairs = ((1, 2), (2, 0), (0, 1))
+    spec = np.full((arm_axes.shape[0], 3), -1, dtype=np.int64)
+    for j, axis in enumerate(arm_axes):
+        nonzero = np.flatnonzero(axis != 0.0)
+        if nonzero.size == 1 and abs(axis[nonzero[0]]) == 1.0:
+            spec[j, :2] = pairs[nonzero[0]]
+        spec[j, 2] = int(np.array_equal(arm_R[j], np.eye(3)))
+    return spec
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
@@ -275,30 +309,31 @@ def blocked(p0x, p0y, p0z, qx, qy, qz, q_arm, i, occ, pan, tilt, end_margin_m, R
     """
     (kinds, firsts, sizes, owner, head_kinds, head_firsts, head_sizes, head_owner, head_object,
      head_points, chain_R, chain_t, chain_axes, chain_n, end_R, end_t, arm_R, arm_t, arm_axes,
-     depth, local, moving, bound_r) = occ
+     arm_spec, depth, local, moving, bound_r) = occ
     dx, dy, dz = qx - p0x, qy - p0y, qz - p0z
     dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if dist <= end_margin_m:
-        return -1
-    scale = (dist - end_margin_m) / dist
-    dx, dy, dz = dx * scale, dy * scale, dz * scale
-    inv_dd = 0.0
-    if kinds.shape[0] > 0:
-        place_points(q_arm, i, arm_R, arm_t, arm_axes, depth, local, moving, pts, Rs, ts)
+    found = -1
+    if dist > end_margin_m:
+        scale = (dist - end_margin_m) / dist
+        dx, dy, dz = dx * scale, dy * scale, dz * scale
+    if dist > end_margin_m and kinds.shape[0] > 0:
+        place_points(q_arm, i, arm_R, arm_t, arm_axes, arm_spec, depth, local, moving, pts, Rs,
+                     ts)
         inv_dd = 1.0 / (dx * dx + dy * dy + dz * dz)
-    for s in range(kinds.shape[0]):
-        if _misses_bound(p0x, p0y, p0z, dx, dy, dz, inv_dd, pts, kinds[s], firsts[s],
-                         bound_r[s]):
-            continue
-        if _hits(p0x, p0y, p0z, dx, dy, dz, pts, 0, kinds[s], firsts[s], sizes, s):
-            return owner[s]
-    if head_kinds.shape[0] == 0:
-        return -1
+        # every shape, no early exit: the loop compiles much faster than with a
+        # return inside it (measured: about half the time per frame); hits are rare
+        for s in range(kinds.shape[0]):
+            if found < 0 and not _misses_bound(p0x, p0y, p0z, dx, dy, dz, inv_dd, pts, kinds[s],
+                                               firsts[s], bound_r[s]):
+                if _hits(p0x, p0y, p0z, dx, dy, dz, pts, 0, kinds[s], firsts[s], sizes, s):
+                    found = owner[s]
+    if found >= 0 or head_kinds.shape[0] == 0 or dist <= end_margin_m:
+        return found
     placed = -1
     lx, ly, lz, ex, ey, ez = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     for s in range(head_kinds.shape[0]):
         k = head_object[s]
-        if k != placed:  # the segment in object k's frame: R^T (p - t), R^T d
+        if found < 0 and k != placed:  # the segment in object k's frame: R^T (p - t), R^T d
             object_pose(chain_R, chain_t, chain_axes, chain_n, end_R, end_t, k, pan, tilt, R, t)
             mx, my, mz = p0x - t[0], p0y - t[1], p0z - t[2]
             lx = R[0, 0] * mx + R[1, 0] * my + R[2, 0] * mz
@@ -308,10 +343,10 @@ def blocked(p0x, p0y, p0z, qx, qy, qz, q_arm, i, occ, pan, tilt, end_margin_m, R
             ey = R[0, 1] * dx + R[1, 1] * dy + R[2, 1] * dz
             ez = R[0, 2] * dx + R[1, 2] * dy + R[2, 2] * dz
             placed = k
-        if _hits(lx, ly, lz, ex, ey, ez, head_points, 0, head_kinds[s], head_firsts[s],
-                 head_sizes, s):
-            return head_owner[s]
-    return -1
+        if found < 0 and _hits(lx, ly, lz, ex, ey, ez, head_points, 0, head_kinds[s],
+                               head_firsts[s], head_sizes, s):
+            found = head_owner[s]
+    return found
 
 
 @numba.njit(nogil=True, **EXACT_OPTIONS)
@@ -343,4 +378,4 @@ def first_hit(p_cam, p_marker, q_arm, occ, q_head, end_margin_m, out,
 
 
 __all__ = ["BLOCK", "BOX", "CYLINDER", "SPHERE", "OccluderArrays", "blocked", "first_hit",
-           "no_occluders", "object_pose", "place_points", "scratch", "bound_radii"]
+           "joint_specs", "no_occluders", "object_pose", "place_points", "scratch", "bound_radii"]

@@ -187,7 +187,8 @@ class Occluders:
             self.head_firsts, self.head_sizes, self.head_owner, self.head_object,
             self.head_points.reshape(1, -1, 3), self.head_chain_R, self.head_chain_t,
             self.head_chain_axes, self.head_chain_n, self.head_end_R, self.head_end_t,
-            self.arm_R, self.arm_t, self.arm_axes, self.point_depth, self.point_local,
+            self.arm_R, self.arm_t, self.arm_axes,
+            _kernel.joint_specs(self.arm_R, self.arm_axes), self.point_depth, self.point_local,
             self.moving_points, self.bound_r)
 
 
