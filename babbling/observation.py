@@ -367,15 +367,11 @@ class Observer:
             np.ascontiguousarray(self.initial_head(p[0]), dtype=np.float64))
         head_rad, estimate, dropout_u = (np.ascontiguousarray(a) for a in (
             noise.head_rad, noise.estimate, noise.dropout_u))
-        step = n if rows_arm is None else occlusion.CHUNK
         tables = _NO_OCCLUDERS if rows_arm is None else self.occluders.arrays()
-        for a in range(0, n, step):  # one run without occlusion; runs of CHUNK with it
-            b = min(a + step, n)
-            arm = _NO_ARM if rows_arm is None else rows_arm[a:b]
-            _tracking.track(
-                p[a:b], normals[a:b], head_rad[a:b], estimate[a:b], dropout_u[a:b], state,
-                self.head, prm, tables, arm, out.head_true_rad[a:b], out.head_meas_rad[a:b],
-                out.uv_px[a:b], out.depth_m[a:b], out.p_est_torso_m[a:b], out.status[a:b],
-            )
+        _tracking.track(  # one run: the gate places the shapes per frame, no per-frame memory
+            p, normals, head_rad, estimate, dropout_u, state, self.head, prm, tables,
+            _NO_ARM if rows_arm is None else rows_arm, out.head_true_rad, out.head_meas_rad,
+            out.uv_px, out.depth_m, out.p_est_torso_m, out.status,
+        )
         self.apply_outliers(p, out.p_est_torso_m, out.status, noise)
         return out

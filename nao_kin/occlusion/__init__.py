@@ -37,9 +37,6 @@ from nao_kin.occlusion.shapes import Occluders
 #: marker standoff above its hand box (1 mm), so it changes no Nao frame but a
 #: grazing one; it keeps a marker lying on its link's surface from hiding itself.
 END_MARGIN_M = 0.5e-3
-#: Frames per run of the babbling loop with occlusion on (:meth:`babbling.Observer.observe`);
-#: the loop's state carries over, so the frames do not depend on it.
-CHUNK = 1 << 16
 
 _CACHE: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
@@ -145,5 +142,5 @@ def marker_occluded(body: Body, q_arm: object, q_head: object) -> np.ndarray:
     return first_occluder(body, q_arm, q_head) >= 0
 
 
-__all__ = ["CHUNK", "END_MARGIN_M", "Occluders", "first_occluder", "line_of_sight_blocked",
+__all__ = ["END_MARGIN_M", "Occluders", "first_occluder", "line_of_sight_blocked",
            "marker_occluded", "occluders"]

@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-import nao_kin.occlusion as occlusion
 from babbling import BabblingConfig
 from babbling.config import ObservationConfig
 from babbling.errors import DataError
@@ -62,13 +61,10 @@ def test_off_is_the_default_and_on_differs_only_by_occluded_frames(nao, session_
                           off.frames.head_true_rad[:first + 1])
 
 
-def test_same_seed_same_bytes_and_chunks_change_nothing(nao, session_on, monkeypatch):
+def test_same_seed_same_bytes(nao, session_on):
+    # the loop runs in one piece (the gate places the shapes per frame: no chunks)
     again = babble(10.0, seed=1, body=nao, config=ON)
     assert again.fingerprint() == session_on.fingerprint()
-    monkeypatch.setattr(occlusion, "CHUNK", 997)
-    chunked = babble(10.0, seed=1, body=nao, config=ON)
-    assert np.array_equal(chunked.frames.status, session_on.frames.status)
-    assert np.array_equal(chunked.frames.head_true_rad, session_on.frames.head_true_rad)
 
 
 def test_fast_loop_matches_the_per_frame_reference_with_occlusion(nao, session_on):
