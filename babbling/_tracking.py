@@ -32,7 +32,7 @@ from babbling._jit import jit, jit_inline
 from nao_kin.errors import URDFError
 from nao_kin.gaze import GazeGeometry, head_pose_chain, look_at_chain
 from nao_kin.gaze.pitch_limits import pitch_bounds
-from nao_kin.occlusion._kernel import blocked, scratch
+from nao_kin.occlusion._kernel import blocked_arm, blocked_head, scratch, sight_segment
 
 #: Frame status codes, as stored (see :class:`babbling.observation.FrameStatus`).
 DETECTED, DEPTH, OUT_OF_IMAGE, GRAZING, DROPOUT = 0, 1, 2, 3, 4
@@ -295,7 +295,11 @@ def track(
     half_diag = prm.marker_side_m * math.sqrt(0.5) * f
     Ro = np.empty((3, 3))
     to = np.empty(3)
-    o_pts, o_Rs, o_ts = scratch(occ.point_depth, occ.point_local, occ.arm_R.shape[0])
+    (o_kinds, o_firsts, o_sizes, o_owner, h_kinds, h_firsts, h_sizes, h_owner, h_object,
+     h_points, h_chain_R, h_chain_t, h_chain_axes, h_chain_n, h_end_R, h_end_t, o_arm_R,
+     o_arm_t, o_arm_axes, o_arm_spec, o_depth, o_local, o_moving, o_bound_r,
+     o_behind) = occ  # unpacked once: per frame it cost more than the test
+    o_pts, o_Rs, o_ts = scratch(o_depth, o_local, o_arm_R.shape[0])
     yaw, pitch, target_yaw, target_pitch = state[0], state[1], state[2], state[3]
     yaw_m, pitch_m = yaw, pitch
     missing = int(state[4])
@@ -319,6 +323,7 @@ def track(
             u, v = math.nan, math.nan
         uv[i, 0], uv[i, 1] = u, v
         code = DETECTED
+        facing = 0.0
         if not (z >= prm.depth_min_m and z <= prm.depth_max_m):
             code = DEPTH
         else:
@@ -333,10 +338,23 @@ def track(
                 facing = -(nx * x + ny * y + nz * z) / math.sqrt(x * x + y * y + z * z)
                 if facing < prm.cos_max_view:
                     code = GRAZING
-            if code == DETECTED and prm.occlusion and blocked(
-                    t[0], t[1], t[2], p_base[i, 0], p_base[i, 1], p_base[i, 2], q_arm, i, occ,
-                    yaw, pitch, prm.end_margin_m, Ro, to, o_pts, o_Rs, o_ts) >= 0:
-                code = OCCLUDED
+            if code == DETECTED and prm.occlusion:
+                dx, dy, dz, ok = sight_segment(t[0], t[1], t[2], p_base[i, 0], p_base[i, 1],
+                                               p_base[i, 2], prm.end_margin_m)
+                hidden = -1
+                if ok:
+                    hidden = blocked_arm(
+                        t[0], t[1], t[2], dx, dy, dz, q_arm, i, o_kinds, o_firsts, o_sizes,
+                        o_owner, o_arm_R, o_arm_t, o_arm_axes, o_arm_spec, o_depth, o_local,
+                        o_moving, o_bound_r, o_behind, o_pts, o_Rs, o_ts,
+                        prm.has_normal and facing > 0.0)
+                if ok and hidden < 0 and h_kinds.shape[0] > 0:
+                    hidden = blocked_head(
+                        t[0], t[1], t[2], dx, dy, dz, h_kinds, h_firsts, h_sizes, h_owner,
+                        h_object, h_points, h_chain_R, h_chain_t, h_chain_axes, h_chain_n,
+                        h_end_R, h_end_t, yaw, pitch, Ro, to)
+                if hidden >= 0:
+                    code = OCCLUDED
             if code == DETECTED:
                 speed = 0.0
                 if prm.continuous and prev_u == prev_u:  # NaN before the first frame

@@ -35,17 +35,17 @@ from pathlib import Path
 import numpy as np
 
 import eval.experiments.paper as paper
-from babbling import FrameStatus, Observer, babble, occupied_voxels
+from babbling import FrameStatus, Observer, occupied_voxels
 from eval.errors import EvalInputError
 from eval.experiments.metrics import IK_LABEL
 from eval.experiments.pointing import pointing_observation, run_pointing
 from eval.experiments.presets import DEFAULT, Preset
 from eval.experiments.robots import NAO
 from eval.experiments.seed_run import pointing_means
-from eval.experiments.sensitivity import Protocol, mean_ci, rows_csv
+from eval.experiments.sensitivity import Protocol, mean_ci, preset_sessions, rows_csv
 from eval.experiments.stats import paired_t
 from eval.experiments.table1 import FIRST, run_table1
-from eval.experiments.training import child_seeds, comma_list
+from eval.experiments.training import comma_list
 from eval.io import write_json, write_text
 from eval.progress import Progress
 from eval.sweep.engine import JoblibEngine
@@ -161,13 +161,8 @@ def condition_seed(preset: Preset, arm_motion: str, seed: int,
         Measure name -> value (see the module docstring); the names are the
         same for every condition and seed of one protocol.
     """
-    s_train, s_test, s_models, s_pointing = child_seeds(seed, 4)
-    body = get_body(NAO)
-    strategy, config = preset.strategy(body), preset.babbling_config()
-    train = babble(protocol.train_minutes, seed=s_train, strategy=strategy, body=body,
-                   config=config)
-    test = babble(protocol.test_minutes, seed=s_test, strategy=strategy, body=body,
-                  config=config)
+    train, test, s_models, s_pointing = preset_sessions(preset, seed, protocol)
+    body, config = get_body(NAO), preset.babbling_config()
     out = {"detection_rate": train.detection_rate,
            "occluded_share": float(np.mean(train.frames.status == FrameStatus.OCCLUDED)),
            "coverage_voxels": float(occupied_voxels(train.X)),

@@ -174,6 +174,25 @@ def seed_list(value: object, name: str = "--seeds") -> tuple[int, ...]:
         raise EvalInputError(str(exc).replace("seeds:", f"{name}:", 1)) from None
 
 
+def preset_sessions(preset: Preset, seed: int, protocol: Protocol) -> tuple:
+    """The Nao's training and test sessions of ``seed`` under ``preset``, seeded as ``reproduce``.
+
+    Returns
+    -------
+    train, test : babbling.BabblingDataset
+    s_models, s_pointing : int
+        The seed's model and pointing child seeds.
+    """
+    s_train, s_test, s_models, s_pointing = child_seeds(seed, 4)
+    body = get_body(NAO)
+    strategy, config = preset.strategy(body), preset.babbling_config()
+    train = babble(protocol.train_minutes, seed=s_train, strategy=strategy, body=body,
+                   config=config)
+    test = babble(protocol.test_minutes, seed=s_test, strategy=strategy, body=body,
+                  config=config)
+    return train, test, s_models, s_pointing
+
+
 def table1_cells(preset: Preset, seed: int, protocol: Protocol = Protocol()) -> list[dict]:
     """Table 1's cells of one seed with ``preset``: map, fraction, sizes and both measures.
 
@@ -187,13 +206,8 @@ def table1_cells(preset: Preset, seed: int, protocol: Protocol = Protocol()) -> 
         ``fraction``, ``seed``, ``n_train``, ``n_test`` and each of
         :data:`MEASURES` (the mean over the test session's targets, mm).
     """
-    s_train, s_test, s_models, _ = child_seeds(seed, 4)
-    body = get_body(NAO)
-    strategy, config = preset.strategy(body), preset.babbling_config()
-    train = babble(protocol.train_minutes, seed=s_train, strategy=strategy, body=body,
-                   config=config)
-    X_test = babble(protocol.test_minutes, seed=s_test, strategy=strategy, body=body,
-                    config=config).X
+    train, test, s_models, _ = preset_sessions(preset, seed, protocol)
+    body, X_test = get_body(NAO), test.X
     model_seeds = iter(child_seeds(s_models, len(protocol.maps) * len(protocol.fractions)))
     training = preset.training(protocol.n_iterations)
     cells = []
@@ -380,5 +394,5 @@ def write_outputs(result: SensitivityResult, out_dir: str | Path, meta: dict,
 
 
 __all__ = ["AXES", "MEASURES", "QUICK", "Axis", "Protocol", "SensitivityResult", "axis_names",
-           "mean_ci", "rows_csv", "run_presets", "run_sensitivity", "seed_list", "select_axes",
-           "summarize", "table1_cells", "write_outputs"]
+           "mean_ci", "preset_sessions", "rows_csv", "run_presets", "run_sensitivity",
+           "seed_list", "select_axes", "summarize", "table1_cells", "write_outputs"]

@@ -107,6 +107,26 @@ def chain_to_joint(body: Body, joint_id: int, what: str) -> tuple[SerialChain, s
     return moved(chain, inv.translation, inv.rotation), side
 
 
+def check_prefixes(chains: list[SerialChain], deepest: SerialChain, what: str) -> None:
+    """Raise unless every chain's joints are the first joints of ``deepest``, in order.
+
+    The kernels place every point from one pass down the deepest chain, so
+    each point's chain must be a prefix of it (same placements and axes).
+
+    Raises
+    ------
+    URDFError
+        Naming the chain that is not (``what``: whose points these are).
+    """
+    for c in chains:
+        k = c.n_joints
+        if k and not (np.array_equal(c.fixed_R, deepest.fixed_R[:k])
+                      and np.array_equal(c.fixed_t, deepest.fixed_t[:k])
+                      and np.array_equal(c.axes, deepest.axes[:k])):
+            raise URDFError(f"the chain to {what} {c.end_frame!r} is not a prefix of the "
+                            f"chain to {deepest.end_frame!r}")
+
+
 def _joint_frame(model: pin.Model, joint_id: int) -> int:
     """A frame of the model attached to joint ``joint_id`` (its JOINT frame, or the universe)."""
     for k, f in enumerate(model.frames):
@@ -123,4 +143,5 @@ def moved(chain: SerialChain, p: np.ndarray, R: np.ndarray | None = None) -> Ser
                                end_R=np.ascontiguousarray(end_R))
 
 
-__all__ = ["base_from_root", "chain_to_joint", "moved", "read_collision_geometry"]
+__all__ = ["base_from_root", "chain_to_joint", "check_prefixes", "moved",
+           "read_collision_geometry"]

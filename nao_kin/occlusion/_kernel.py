@@ -29,6 +29,7 @@ import numba
 import numpy as np
 
 from nao_kin._jit import EXACT_OPTIONS
+from nao_kin._rodrigues import axis_rotation
 
 SPHERE, CYLINDER, BOX = 0, 1, 2
 #: Frames per block (split boundaries are multiples of it).
@@ -71,6 +72,7 @@ class OccluderArrays(NamedTuple):
     point_local: np.ndarray
     moving_points: np.ndarray
     bound_r: np.ndarray
+    behind_marker: np.ndarray
 
 
 def no_occluders() -> OccluderArrays:
@@ -81,7 +83,7 @@ def no_occluders() -> OccluderArrays:
                           np.zeros((0, 2, 3)), i, np.zeros((0, 3, 3)), np.zeros((0, 3)),
                           np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3)),
                           np.zeros((0, 3), dtype=np.int64), i, np.zeros((0, 3)), i,
-                          np.zeros(0))
+                          np.zeros(0), np.zeros(0, dtype=np.bool_))
 
 
 def bound_radii(kinds: np.ndarray, sizes: np.ndarray) -> np.ndarray:
@@ -140,11 +142,8 @@ def place_points(q, i, arm_R, arm_t, arm_axes, arm_spec, depth, local, moving, p
                 Rs[j + 1, r, a] = c * ca + s * cb
                 Rs[j + 1, r, b] = c * cb - s * ca
         else:
-            a0, a1, a2 = arm_axes[j, 0], arm_axes[j, 1], arm_axes[j, 2]
-            v = 1.0 - c
-            r00, r01, r02 = c + v * a0 * a0, v * a0 * a1 - s * a2, v * a0 * a2 + s * a1
-            r10, r11, r12 = v * a1 * a0 + s * a2, c + v * a1 * a1, v * a1 * a2 - s * a0
-            r20, r21, r22 = v * a2 * a0 - s * a1, v * a2 * a1 + s * a0, c + v * a2 * a2
+            r00, r01, r02, r10, r11, r12, r20, r21, r22 = axis_rotation(
+                arm_axes[j, 0], arm_axes[j, 1], arm_axes[j, 2], c, s)
             for r in range(3):
                 m0, m1, m2 = Rs[j + 1, r, 0], Rs[j + 1, r, 1], Rs[j + 1, r, 2]
                 Rs[j + 1, r, 0] = m0 * r00 + m1 * r10 + m2 * r20
@@ -294,41 +293,44 @@ def _compose(R, t, A, b):  # pragma: no cover - jitted
 
 
 @numba.njit(inline="always", **EXACT_OPTIONS)
-def blocked(p0x, p0y, p0z, qx, qy, qz, q_arm, i, occ, pan, tilt, end_margin_m, R, t, pts, Rs,
-            ts):  # pragma: no cover - jitted
-    """The first occluder on the segment from ``p0`` to ``q`` (base frame), or -1.
+def blocked_arm(p0x, p0y, p0z, dx, dy, dz, q_arm, i, kinds, firsts, sizes, owner, arm_R, arm_t,
+                arm_axes, arm_spec, depth, local, moving, bound_r, behind, pts, Rs, ts,
+                front):  # pragma: no cover - jitted
+    """The first arm (or fixed) occluder on the segment ``p0 + f d``, ``f`` in [0, 1], or -1.
 
-    The segment stops ``end_margin_m`` short of ``q``. The arm's shapes are
-    placed at ``q_arm[i]`` (:func:`place_points`, into the scratch ``pts``,
-    ``Rs``, ``ts`` of :func:`scratch`); the head objects at ``(pan, tilt)``,
-    the segment moved into each one's frame. ``occ`` is an
-    :class:`OccluderArrays`; ``R`` (3, 3) and ``t`` (3,) are scratch.
-    Inlined into its callers' loops (numba's IR inliner takes at most about
-    30 arguments, hence the tables as one tuple): a call per frame with the
-    tables as separate arguments cost more than the test itself.
+    The arm's shapes are placed at ``q_arm[i]`` (:func:`place_points`, into
+    the scratch ``pts``, ``Rs``, ``ts`` of :func:`scratch`). ``front`` says
+    that ``p0`` lies in front of the marker's plane (the viewing-angle gate
+    passed): the shapes wholly behind that plane (``behind``) cannot then be
+    on the segment and are skipped, an exact shortcut. The tables are plain
+    arrays (the callers unpack :class:`OccluderArrays` once, outside their
+    frame loops: unpacking the tuple per frame cost more than the test).
     """
-    (kinds, firsts, sizes, owner, head_kinds, head_firsts, head_sizes, head_owner, head_object,
-     head_points, chain_R, chain_t, chain_axes, chain_n, end_R, end_t, arm_R, arm_t, arm_axes,
-     arm_spec, depth, local, moving, bound_r) = occ
-    dx, dy, dz = qx - p0x, qy - p0y, qz - p0z
-    dist = math.sqrt(dx * dx + dy * dy + dz * dz)
     found = -1
-    if dist > end_margin_m:
-        scale = (dist - end_margin_m) / dist
-        dx, dy, dz = dx * scale, dy * scale, dz * scale
-    if dist > end_margin_m and kinds.shape[0] > 0:
+    if kinds.shape[0] > 0:
         place_points(q_arm, i, arm_R, arm_t, arm_axes, arm_spec, depth, local, moving, pts, Rs,
                      ts)
         inv_dd = 1.0 / (dx * dx + dy * dy + dz * dz)
         # every shape, no early exit: the loop compiles much faster than with a
         # return inside it (measured: about half the time per frame); hits are rare
         for s in range(kinds.shape[0]):
-            if found < 0 and not _misses_bound(p0x, p0y, p0z, dx, dy, dz, inv_dd, pts, kinds[s],
-                                               firsts[s], bound_r[s]):
+            if found < 0 and not (front and behind[s]) and not _misses_bound(
+                    p0x, p0y, p0z, dx, dy, dz, inv_dd, pts, kinds[s], firsts[s], bound_r[s]):
                 if _hits(p0x, p0y, p0z, dx, dy, dz, pts, 0, kinds[s], firsts[s], sizes, s):
                     found = owner[s]
-    if found >= 0 or head_kinds.shape[0] == 0 or dist <= end_margin_m:
-        return found
+    return found
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def blocked_head(p0x, p0y, p0z, dx, dy, dz, head_kinds, head_firsts, head_sizes, head_owner,
+                 head_object, head_points, chain_R, chain_t, chain_axes, chain_n, end_R, end_t,
+                 pan, tilt, R, t):  # pragma: no cover - jitted
+    """The first head-moved occluder on the segment ``p0 + f d``, or -1.
+
+    The head objects are placed at ``(pan, tilt)`` (:func:`object_pose`), the
+    segment moved into each one's frame; ``R`` (3, 3) and ``t`` (3,) are scratch.
+    """
+    found = -1
     placed = -1
     lx, ly, lz, ex, ey, ez = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     for s in range(head_kinds.shape[0]):
@@ -347,6 +349,20 @@ def blocked(p0x, p0y, p0z, qx, qy, qz, q_arm, i, occ, pan, tilt, end_margin_m, R
                                head_firsts[s], head_sizes, s):
             found = head_owner[s]
     return found
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def sight_segment(p0x, p0y, p0z, qx, qy, qz, end_margin_m):  # pragma: no cover - jitted
+    """The segment from ``p0`` to ``q`` stopped ``end_margin_m`` short: ``(d, ok)``.
+
+    ``ok`` is False when ``q`` is within the margin of ``p0`` (nothing to test).
+    """
+    dx, dy, dz = qx - p0x, qy - p0y, qz - p0z
+    dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if dist <= end_margin_m:
+        return dx, dy, dz, False
+    scale = (dist - end_margin_m) / dist
+    return dx * scale, dy * scale, dz * scale, True
 
 
 @numba.njit(nogil=True, **EXACT_OPTIONS)
@@ -368,14 +384,29 @@ def first_hit(p_cam, p_marker, q_arm, occ, q_head, end_margin_m, out,
     out : ndarray of int64, shape (n,)
         Written: the ``owner`` of the first shape hit, or -1 for a clear line.
     """
+    (kinds, firsts, sizes, owner, head_kinds, head_firsts, head_sizes, head_owner, head_object,
+     head_points, chain_R, chain_t, chain_axes, chain_n, end_R, end_t, arm_R, arm_t, arm_axes,
+     arm_spec, depth, local, moving, bound_r, behind) = occ
     R = np.empty((3, 3))
     t = np.empty(3)
-    pts, Rs, ts = scratch(occ.point_depth, occ.point_local, occ.arm_R.shape[0])
+    pts, Rs, ts = scratch(depth, local, arm_R.shape[0])
     for i in range(start, stop):
-        out[i] = blocked(p_cam[i, 0], p_cam[i, 1], p_cam[i, 2], p_marker[i, 0], p_marker[i, 1],
-                         p_marker[i, 2], q_arm, i, occ, q_head[i, 0], q_head[i, 1],
-                         end_margin_m, R, t, pts, Rs, ts)
+        p0x, p0y, p0z = p_cam[i, 0], p_cam[i, 1], p_cam[i, 2]
+        dx, dy, dz, ok = sight_segment(p0x, p0y, p0z, p_marker[i, 0], p_marker[i, 1],
+                                       p_marker[i, 2], end_margin_m)
+        found = -1
+        if ok:
+            found = blocked_arm(p0x, p0y, p0z, dx, dy, dz, q_arm, i, kinds, firsts, sizes, owner,
+                                arm_R, arm_t, arm_axes, arm_spec, depth, local, moving, bound_r,
+                                behind, pts, Rs, ts, False)
+        if ok and found < 0 and head_kinds.shape[0] > 0:
+            found = blocked_head(p0x, p0y, p0z, dx, dy, dz, head_kinds, head_firsts, head_sizes,
+                                 head_owner, head_object, head_points, chain_R, chain_t,
+                                 chain_axes, chain_n, end_R, end_t, q_head[i, 0], q_head[i, 1],
+                                 R, t)
+        out[i] = found
 
 
-__all__ = ["BLOCK", "BOX", "CYLINDER", "SPHERE", "OccluderArrays", "blocked", "first_hit",
-           "joint_specs", "no_occluders", "object_pose", "place_points", "scratch", "bound_radii"]
+__all__ = ["BLOCK", "BOX", "CYLINDER", "SPHERE", "OccluderArrays", "blocked_arm", "blocked_head",
+           "bound_radii", "first_hit", "joint_specs", "no_occluders", "object_pose",
+           "place_points", "scratch", "sight_segment"]

@@ -43,6 +43,7 @@ from nao_kin.chain import SerialChain
 from nao_kin.collision_geometry import (
     base_from_root,
     chain_to_joint,
+    check_prefixes,
     moved,
     read_collision_geometry,
 )
@@ -96,6 +97,10 @@ class Occluders:
         The points of depth > 0.
     bound_r : ndarray, shape (n_shapes,), m
         Each shape's bounding radius around its centre (the cheap rejection).
+    behind_marker : ndarray of bool, shape (n_shapes,)
+        The shapes rigid with the marker that lie wholly behind its plane
+        (the Nao's hand box): no line of sight from in front of the marker
+        (the viewing-angle gate passed) can meet them, so the loop skips them.
     volume_ratios : dict of str to float
         For each mesh replaced by its box: box volume over mesh hull volume.
     """
@@ -127,6 +132,7 @@ class Occluders:
     point_local: np.ndarray = field(repr=False)
     moving_points: np.ndarray = field(repr=False)
     bound_r: np.ndarray = field(repr=False)
+    behind_marker: np.ndarray = field(repr=False)
     volume_ratios: dict = field(repr=False)
 
     @classmethod
@@ -145,7 +151,7 @@ class Occluders:
         T_base_root = base_from_root(body)
         camera_joint = model.frames[model.getFrameId(body.camera_frame)].parentJoint
         around_marker = _around_marker(body, gm)
-        names, excluded, chains = [], [], []
+        names, excluded, chains, behind = [], [], [], []
         arm_table, head_table = _Table(), _Table()
         head_points, head_chains = [], []
         for obj in gm.geometryObjects:
@@ -163,6 +169,7 @@ class Occluders:
                                           obj.placement.rotation))
             else:
                 arm_table.add(shapes, len(chains), len(names), 0)
+                behind.extend([_behind_marker(body, obj)] * len(shapes))
                 for p in local_points:  # placement of the object in its joint, then the point
                     chains.append(moved(chain, obj.placement.act(p)))
             names.append(obj.name)
@@ -172,7 +179,8 @@ class Occluders:
             T_base_root=T_base_root, **table, **head_table.arrays("head_"),
             head_points=np.array(head_points, dtype=np.float64).reshape(-1, 3),
             **_head_chain_arrays(head_chains), **_arm_point_arrays(chains),
-            bound_r=_kernel.bound_radii(table["kinds"], table["sizes"]), volume_ratios=ratios,
+            bound_r=_kernel.bound_radii(table["kinds"], table["sizes"]),
+            behind_marker=np.array(behind, dtype=np.bool_), volume_ratios=ratios,
         )
 
     @property
@@ -189,7 +197,7 @@ class Occluders:
             self.head_chain_axes, self.head_chain_n, self.head_end_R, self.head_end_t,
             self.arm_R, self.arm_t, self.arm_axes,
             _kernel.joint_specs(self.arm_R, self.arm_axes), self.point_depth, self.point_local,
-            self.moving_points, self.bound_r)
+            self.moving_points, self.bound_r, self.behind_marker)
 
 
 class _Table:
@@ -237,13 +245,8 @@ def _arm_point_arrays(chains: list[SerialChain]) -> dict:
     """
     deepest = max(chains, key=lambda c: c.n_joints, default=None)
     m = 0 if deepest is None else deepest.n_joints
-    for c in chains:
-        k = c.n_joints
-        if not (np.array_equal(c.fixed_R, deepest.fixed_R[:k])
-                and np.array_equal(c.fixed_t, deepest.fixed_t[:k])
-                and np.array_equal(c.axes, deepest.axes[:k])):
-            raise URDFError(f"the chain to collision point of {c.end_frame!r} is not a "
-                            f"prefix of the arm's chain")
+    if deepest is not None:
+        check_prefixes(chains, deepest, "the collision point of")
     depth = np.array([c.n_joints for c in chains], dtype=np.int64)
     local = np.array([c.end_t for c in chains], dtype=np.float64).reshape(-1, 3)
     fixed_R = deepest.fixed_R if m else np.zeros((0, 3, 3))
@@ -275,6 +278,41 @@ def _primitive(obj: pin.GeometryObject) -> tuple[list, list]:
     raise URDFError(f"collision geometry {obj.name!r} is a {name}; occlusion handles boxes, "
                     f"cylinders, capsules, spheres and meshes only (give the URDF primitive "
                     f"collision shapes)")
+
+
+#: How far behind the marker's plane every corner of a shape must lie to skip it (m).
+BEHIND_MARGIN_M = 1e-6
+
+
+def _half_extents(obj: pin.GeometryObject) -> np.ndarray:
+    """Half sides of a box around the primitive, centred on the object's frame (m)."""
+    g = obj.geometry
+    name = type(g).__name__
+    if name == "Box":
+        return np.asarray(g.halfSide, dtype=float)
+    if name == "Sphere":
+        return np.full(3, float(g.radius))
+    r, h = float(g.radius), float(g.halfLength)  # Cylinder, Capsule (along z)
+    return np.array([r, r, h + (r if name == "Capsule" else 0.0)])
+
+
+def _behind_marker(body: Body, obj: pin.GeometryObject) -> bool:
+    """Whether ``obj`` is rigid with the marker and wholly behind the marker's plane.
+
+    Only for a marker with a normal (its frame's +z): every corner of the
+    box around the primitive, in the marker frame, has z below
+    ``-BEHIND_MARGIN_M``. A segment from a point in front of that plane to
+    the marker then never meets the object.
+    """
+    model = body.model
+    frame = model.frames[model.getFrameId(body.marker_frame)]
+    if not body.marker_has_normal or obj.parentJoint != frame.parentJoint:
+        return False
+    signs = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T
+    corners = signs * _half_extents(obj)  # object frame
+    in_joint = corners @ obj.placement.rotation.T + obj.placement.translation
+    in_marker = (in_joint - frame.placement.translation) @ frame.placement.rotation
+    return bool(np.max(in_marker[:, 2]) < -BEHIND_MARGIN_M)
 
 
 def _around_marker(body: Body, gm: pin.GeometryModel) -> set[str]:

@@ -26,11 +26,11 @@ import numba
 import numpy as np
 
 from nao_kin._jit import EXACT_OPTIONS
+from nao_kin._rodrigues import axis_rotation
 from nao_kin.selfcollision._kernel import (
     _BC,
     _BR,
     _H,
-    _INV_PHI,
     _R,
     _SD,
     BOX,
@@ -45,6 +45,8 @@ from nao_kin.selfcollision._kernel import (
     _box_dist_t,
     box_coords,
     fill_shape,
+    golden_start,
+    golden_step,
 )
 
 
@@ -63,24 +65,14 @@ def _segment_box_within(V, a, b, thr):  # pragma: no cover - jitted
     h0, h1, h2 = V[b, _H], V[b, _H + 1], V[b, _H + 2]
     if _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, 0.5) - 0.5 * length > thr:
         return False  # the whole segment is farther than thr
-    lo, hi = 0.0, 1.0
-    t1 = hi - _INV_PHI * (hi - lo)
-    t2 = lo + _INV_PHI * (hi - lo)
-    f1 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1)
-    f2 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2)
+    lo, hi, t1, t2, f1, f2 = golden_start(P0, P1, P2, D0, D1, D2, h0, h1, h2)
     for _ in range(GOLDEN_STEPS):
         if min(f1, f2) <= thr:
             return True
         if min(f1, f2) - length * (hi - lo) > thr:
             return False
-        if f1 <= f2:
-            hi, t2, f2 = t2, t1, f1
-            t1 = hi - _INV_PHI * (hi - lo)
-            f1 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1)
-        else:
-            lo, t1, f1 = t1, t2, f2
-            t2 = lo + _INV_PHI * (hi - lo)
-            f2 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2)
+        lo, hi, t1, t2, f1, f2 = golden_step(lo, hi, t1, t2, f1, f2, P0, P1, P2, D0, D1, D2,
+                                             h0, h1, h2)
         if f1 == 0.0 or f2 == 0.0:
             return 0.0 <= thr
     return min(f1, f2, _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, 0.0),
@@ -125,11 +117,8 @@ def _place(q, fixed_R, fixed_t, axes, point_joints, point_t, F, P):  # pragma: n
         F[0, j, 3] = 0.0
     for m in range(n):
         c, s = math.cos(q[m]), math.sin(q[m])
-        x, y, z = axes[m, 0], axes[m, 1], axes[m, 2]
-        v = 1.0 - c
-        r00, r01, r02 = c + x * x * v, x * y * v - z * s, x * z * v + y * s
-        r10, r11, r12 = y * x * v + z * s, c + y * y * v, y * z * v - x * s
-        r20, r21, r22 = z * x * v - y * s, z * y * v + x * s, c + z * z * v
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = axis_rotation(
+            axes[m, 0], axes[m, 1], axes[m, 2], c, s)
         for j in range(3):
             # row j of R_{m} F_{m+1}: then times Rot
             g0 = F[m, j, 0] * fixed_R[m, 0, 0] + F[m, j, 1] * fixed_R[m, 1, 0] \

@@ -181,25 +181,47 @@ def box_coords(V, a, b):  # pragma: no cover - jitted
             d0 * V[b, x + 6] + d1 * V[b, x + 7] + d2 * V[b, x + 8])
 
 
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def golden_start(P0, P1, P2, D0, D1, D2, h0, h1, h2):  # pragma: no cover - jitted
+    """The golden-section bracket ``[0, 1]`` of the segment-to-box distance and its two points.
+
+    Returns ``(lo, hi, t1, t2, f1, f2)`` as :func:`golden_step` takes them.
+    """
+    lo, hi = 0.0, 1.0
+    t1 = hi - _INV_PHI * (hi - lo)
+    t2 = lo + _INV_PHI * (hi - lo)
+    return (lo, hi, t1, t2, _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1),
+            _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2))
+
+
+@numba.njit(inline="always", **EXACT_OPTIONS)
+def golden_step(lo, hi, t1, t2, f1, f2, P0, P1, P2, D0, D1, D2, h0, h1,
+                h2):  # pragma: no cover - jitted
+    """One golden-section step of the segment-to-box distance along ``t`` in ``[lo, hi]``.
+
+    ``f1, f2`` are the distances at ``t1 < t2``; the bracket keeps the smaller
+    one and a new point is evaluated. Returns ``(lo, hi, t1, t2, f1, f2)``.
+    """
+    if f1 <= f2:
+        hi, t2, f2 = t2, t1, f1
+        t1 = hi - _INV_PHI * (hi - lo)
+        f1 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1)
+    else:
+        lo, t1, f1 = t1, t2, f2
+        t2 = lo + _INV_PHI * (hi - lo)
+        f2 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2)
+    return lo, hi, t1, t2, f1, f2
+
+
 @numba.njit(**EXACT_OPTIONS)
 def _segment_box(V, a, b):  # pragma: no cover - jitted
     """Distance from row ``a``'s segment to row ``b``'s solid box (golden section, convex)."""
     P0, P1, P2, D0, D1, D2 = box_coords(V, a, b)
     h0, h1, h2 = V[b, _H], V[b, _H + 1], V[b, _H + 2]
-    lo, hi = 0.0, 1.0
-    t1 = hi - _INV_PHI * (hi - lo)
-    t2 = lo + _INV_PHI * (hi - lo)
-    f1 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1)
-    f2 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2)
+    lo, hi, t1, t2, f1, f2 = golden_start(P0, P1, P2, D0, D1, D2, h0, h1, h2)
     for _ in range(GOLDEN_STEPS):
-        if f1 <= f2:
-            hi, t2, f2 = t2, t1, f1
-            t1 = hi - _INV_PHI * (hi - lo)
-            f1 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t1)
-        else:
-            lo, t1, f1 = t1, t2, f2
-            t2 = lo + _INV_PHI * (hi - lo)
-            f2 = _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, t2)
+        lo, hi, t1, t2, f1, f2 = golden_step(lo, hi, t1, t2, f1, f2, P0, P1, P2, D0, D1, D2,
+                                             h0, h1, h2)
         if f1 == 0.0 or f2 == 0.0:
             return 0.0
     return min(f1, f2, _box_dist_t(P0, P1, P2, D0, D1, D2, h0, h1, h2, 0.0),

@@ -29,6 +29,7 @@ from nao_kin.body import Body
 from nao_kin.collision_geometry import (
     base_from_root,
     chain_to_joint,
+    check_prefixes,
     moved,
     read_collision_geometry,
 )
@@ -174,13 +175,7 @@ class CollisionPairs:
         chains = [c for c, _ in self._point_chains]
         longest = max(chains, key=lambda c: c.n_joints)
         n = longest.n_joints
-        for c in chains:
-            m = c.n_joints
-            if m and not (np.array_equal(c.fixed_R, longest.fixed_R[:m])
-                          and np.array_equal(c.fixed_t, longest.fixed_t[:m])
-                          and np.array_equal(c.axes, longest.axes[:m])):
-                raise URDFError(f"the arm shapes' chain to {c.end_frame!r} is not a prefix "
-                                f"of the chain to {longest.end_frame!r}")
+        check_prefixes(chains, longest, "the arm shape point")
         point_joints = np.array([c.n_joints for c in chains], dtype=np.int64)
         point_t = np.array([c.end_t for c in chains], dtype=np.float64).reshape(-1, 3)
         moving = np.array([point_joints[f] > 0 for f in self.firsts], dtype=np.bool_)

@@ -144,13 +144,12 @@ def test_a_marker_facing_the_camera_in_the_open_is_seen(nao, grid):
     assert (ref.segment_distances(nao, q_arm[pick], q_head[pick]) > 0).all()
 
 
-def test_batches_broadcast_and_chunks_change_nothing(nao, random_frames, monkeypatch):
-    import nao_kin.occlusion as occlusion
-
+def test_batches_broadcast_and_splits_change_nothing(nao, random_frames):
     q_arm, q_head, _ = random_frames
     whole = first_occluder(nao, q_arm[:3000], q_head[:3000])
-    monkeypatch.setattr(occlusion, "CHUNK", 700)
-    assert np.array_equal(first_occluder(nao, q_arm[:3000], q_head[:3000]), whole)
+    cuts = [(a, min(a + 700, 3000)) for a in range(0, 3000, 700)]
+    parts = [first_occluder(nao, q_arm[a:b], q_head[a:b]) for a, b in cuts]
+    assert np.array_equal(np.concatenate(parts), whole)
     grid = marker_occluded(nao, q_arm[:12].reshape(3, 4, 4), q_head[0])
     assert grid.shape == (3, 4)
     assert np.array_equal(grid, first_occluder(nao, q_arm[:12], q_head[0]).reshape(3, 4) >= 0)
@@ -163,3 +162,21 @@ def test_bad_input_raises(nao):
         marker_occluded(nao, np.full(4, 3.0), np.zeros(2))
     with pytest.raises(InputError, match="broadcast"):
         marker_occluded(nao, np.zeros((3, 4)) + nao.rest_posture_rad, np.zeros((2, 2)))
+
+
+def test_shapes_behind_the_marker_plane_never_hide_a_marker_that_faces_the_camera(nao,
+                                                                                  random_frames):
+    """The loop's shortcut is exact: the stand-alone test (which skips nothing) agrees."""
+    occ = occluders(nao)
+    behind = {occ.names[k] for k in np.unique(occ.owner[occ.behind_marker])}
+    assert behind == {"l_wrist_0"}  # the Nao's hand box, 1 mm under the marker
+    q_arm, q_head, _ = random_frames
+    marker = nao.marker_pose(q_arm)
+    camera = nao.camera_pose(q_head)[..., :3, 3]
+    facing = np.einsum("ni,ni->n", camera - marker[:, :3, 3], marker[:, :3, 2]) > 0
+    assert facing.sum() > 1000
+    hidden_by = first_occluder(nao, q_arm[facing], q_head[facing])
+    assert not np.isin(hidden_by, [occ.names.index(n) for n in behind]).any()
+    # and seen from behind, that box does hide the marker
+    assert np.isin(first_occluder(nao, q_arm[~facing], q_head[~facing]),
+                   [occ.names.index(n) for n in behind]).any()
