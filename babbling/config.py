@@ -103,10 +103,10 @@ class ObservationConfig(Config):
         frame has status :attr:`~babbling.observation.FrameStatus.OCCLUDED`
         and is not a detection (the head does not re-aim at it). Tested after
         the depth, image and angle gates, before the dropout (whose draws
-        stay the same). Default False for now, so that every dataset made
-        before, and the Nao's Table 1, stay bit-identical; the default is to
-        be decided from the effects study (the real robot's arm does hide
-        its marker).
+        stay the same). Default False: the realism study (docs/realism.md)
+        found that with the default ``TrackingConfig.on_lost="hold"`` one
+        occlusion can lose the marker for the rest of a session; use it with
+        ``on_lost="search"``.
     """
 
     #: Fields added after the first release: left out of dataset fingerprints at
@@ -285,9 +285,9 @@ def middle_gaze(body: Body) -> tuple[float, ...]:
 class SelfCollisionConfig(Config):
     """The arm-collision protection: babbling keeps the arm clear of the rest of the body.
 
-    Off by default for now, so that every existing dataset and Table 1 stay
-    bit-identical; the coordinator decides the default from the effects study
-    (issue 16). With it on, a target whose straight path would bring the arm
+    Off by default: the realism study (docs/realism.md) measured that on the
+    Nao it skips about 3 targets in 40 minutes and changes Table 1 by less
+    than 0.1 mm, not worth every pinned result. With it on, a target whose straight path would bring the arm
     within ``margin_m`` of the torso, pelvis, thighs or the other arm is
     skipped and the next one drawn (``random_targets``, synchronized); a
     colliding posture is drawn again (``uniform``). docs/babbling.md.

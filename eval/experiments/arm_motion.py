@@ -1,6 +1,6 @@
 """How the pointing experiment's arm reaches each chosen posture: at once, or moving.
 
-``"instant"`` (the default, for now): the arm is at each frame's chosen
+``"instant"`` (the default: docs/realism.md, "Defaults"): the arm is at each frame's chosen
 posture in that frame, as the pointing experiment always did (``reproduce``'s
 numbers unchanged). ``"follow"``: each camera frame (30 Hz) the chosen
 posture is the command, and the real posture moves towards it under per-joint

@@ -26,7 +26,7 @@ TABLE1_AXES = ("speed", "accel", "workspace", "lr_end", "sigma_end", "noise", "o
                "standardize", "schedule", "activation", "hebbian_rule")
 POINTING_AXES = ("person_radius",)
 #: How the pointing experiment's arm reaches its postures (:mod:`eval.experiments.arm_motion`),
-#: and the default: ``instant`` for now, until the effects study of issue 16 decides.
+#: and the default: ``instant`` (the realism study's reasons: docs/realism.md, "Defaults").
 ARM_MOTIONS = ("instant", "follow")
 DEFAULT_ARM_MOTION = ARM_MOTIONS[0]
 

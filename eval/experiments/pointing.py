@@ -340,8 +340,8 @@ def run_pointing(
     arm_motion : {"instant", "follow"} or ArmMotion
         How the arm reaches each chosen posture
         (:class:`~eval.experiments.arm_motion.ArmMotion`). ``"instant"`` (the
-        default for now, so ``reproduce``'s numbers stay as they were; the
-        effects study decides): in the frame it is chosen. ``"follow"``: every
+        default: the moving arm makes every pointing error 8-24 mm larger,
+        further from the paper's; docs/realism.md): in the frame it is chosen. ``"follow"``: every
         model, the IK alike, is chosen on every camera frame and commands an
         arm that moves there under the babbling's joint speed and acceleration
         limits, and the errors are those of where its marker really is on each
