@@ -288,9 +288,10 @@ class SelfCollisionConfig(Config):
     Off by default: the realism study (docs/realism.md) measured that on the
     Nao it skips about 3 targets in 40 minutes and changes Table 1 by less
     than 0.1 mm, not worth every pinned result. With it on, a target whose
-    straight path would bring the arm within ``margin_m`` of the torso, pelvis, thighs or the other arm is
-    skipped and the next one drawn (``random_targets``, synchronized); a
-    colliding posture is drawn again (``uniform``). docs/babbling.md.
+    straight path would bring the arm within ``margin_m`` of the torso,
+    pelvis, thighs or the other arm is skipped and the next one drawn
+    (``random_targets``, synchronized); a colliding posture is drawn again
+    (``uniform``); goal babbling stops short. docs/babbling.md.
 
     Attributes
     ----------
