@@ -178,10 +178,9 @@ def condition_seed(preset: Preset, arm_motion: str, seed: int,
                 out[_cell(row.map, row.fraction, m)] = row.metrics[m].mean
     full = max(protocol.fractions)
     large, small = models[(protocol.maps[-1], full)], models[(protocol.maps[0], full)]
-    # the object is not occluded by the pointing arm: the arm's posture follows the
-    # detections, so the two would need one loop (docs/realism.md)
-    observer = Observer(pointing_observation(body, config.observation.replace(occlusion=False)),
-                        config.tracking, body=body)
+    # the condition's camera and head; run_pointing watches the object without occlusion
+    observer = Observer(pointing_observation(body, config.observation), config.tracking,
+                        body=body)
     result = run_pointing(body, large, small, seed=s_pointing, observer=observer,
                           arm_motion=arm_motion)
     means = pointing_means(result, {result.maps[0]: large, result.maps[1]: small})
