@@ -26,3 +26,13 @@ def jit_inline(function):
     the loop over the frames.
     """
     return numba.njit(inline="always", **OPTIONS)(function)
+
+
+def jit_loop(function):
+    """:func:`jit` for a frame loop that allocates nothing (:data:`nao_kin._jit.LOOP_OPTIONS`).
+
+    numba's reference counting is off in it: the per-frame helpers it inlines
+    take many arrays, and counting their references cost more than the helpers'
+    arithmetic. The caller passes every work array in.
+    """
+    return numba.njit(**OPTIONS, _nrt=False)(function)

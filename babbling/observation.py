@@ -52,7 +52,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from babbling import _body, _tracking
+from babbling import _body, _head, _tracking
 from babbling._validate import as_matrix, check_float, check_instance
 from babbling.config import ObservationConfig, TrackingConfig
 from babbling.errors import DataError
@@ -61,9 +61,11 @@ from babbling.observation_noise import ObservationNoise
 from nao_kin import occlusion
 from nao_kin.body import Body
 from nao_kin.occlusion._kernel import no_occluders
+from nao_kin.occlusion._placement import moving_centres
 
 _NO_OCCLUDERS = no_occluders()
 _NO_ARM = np.zeros((0, 0))
+_NO_CENTRES = np.zeros((0, 0, 3))
 
 
 class FrameStatus(IntEnum):
@@ -163,7 +165,7 @@ class Observer:
         self.config = config.bind(self.body)
         self.tracking = tracking.bind(self.body)
         self.camera = self.config.camera(self.body)
-        self.head = _tracking.HeadGeometry.of(self.body)
+        self.head = _head.HeadGeometry.of(self.body)
         #: The yaw-dependent pitch table applied to the head (``tracking.yaw_dependent_pitch``
         #: on and the body has one, :attr:`nao_kin.body.Body.head_pitch_limits`), else None.
         self.pitch_limits = (self.body.head_pitch_limits
@@ -367,10 +369,14 @@ class Observer:
             np.ascontiguousarray(self.initial_head(p[0]), dtype=np.float64))
         head_rad, estimate, dropout_u = (np.ascontiguousarray(a) for a in (
             noise.head_rad, noise.estimate, noise.dropout_u))
-        tables = _NO_OCCLUDERS if rows_arm is None else self.occluders.arrays()
-        _tracking.track(  # one run: the gate places the shapes per frame, no per-frame memory
+        if rows_arm is None:
+            tables, rows_arm, centres = _NO_OCCLUDERS, _NO_ARM, _NO_CENTRES
+        else:  # the arm's shapes' centres batched; their points placed in the loop, if need be
+            tables = self.occluders.arrays()
+            centres = moving_centres(tables, rows_arm)
+        _tracking.track(
             p, normals, head_rad, estimate, dropout_u, state, self.head, prm, tables,
-            _NO_ARM if rows_arm is None else rows_arm, out.head_true_rad, out.head_meas_rad,
+            rows_arm, centres, out.head_true_rad, out.head_meas_rad,
             out.uv_px, out.depth_m, out.p_est_torso_m, out.status,
         )
         self.apply_outliers(p, out.p_est_torso_m, out.status, noise)

@@ -47,6 +47,18 @@ MAX_ITERATIONS = 40
 MAX_HALVINGS = 30
 #: Refinement stops below this angle (rad).
 _CONVERGED_RAD = 1e-15
+#: 3x3 blocks of scratch the kernels share (:func:`gaze_work`).
+WORK_SIZE = 8
+
+
+@exact
+def gaze_work():  # pragma: no cover - jitted
+    """Scratch for :func:`head_pose_chain` and :func:`look_at_chain`, shape (WORK_SIZE, 3, 3).
+
+    Blocks 0-2 serve the pose's products, 3-4 (two rows each) the joints'
+    axes and origins, 5-7 the pose, the angles, the step and the Jacobian.
+    """
+    return np.empty((WORK_SIZE, 3, 3))
 
 
 @exact
@@ -77,11 +89,12 @@ def _matmul(A, B, out):  # pragma: no cover - jitted
 
 @exact
 def _forward(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t, R_out, t_out,
-             w_out, o_out):  # pragma: no cover - jitted
-    """Camera pose, and each joint's axis ``w_out`` and origin ``o_out`` (2, 3), base frame."""
-    rot = np.empty((3, 3))
-    M = np.empty((3, 3))
-    N = np.empty((3, 3))
+             w_out, o_out, work):  # pragma: no cover - jitted
+    """Camera pose, and each joint's axis ``w_out`` and origin ``o_out`` (2, 3), base frame.
+
+    ``work[:3]`` is scratch (:func:`gaze_work`).
+    """
+    rot, M, N = work[0], work[1], work[2]
     # joint 1: frame F_1, axis F_1.R a_1 through F_1.t
     _rotation(axes[0], yaw, rot)
     _matmul(fixed_R[0], rot, M)  # F_1.R Rot(a_1, yaw)
@@ -104,7 +117,7 @@ def _forward(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t, R_out, t_out,
 
 @exact
 def head_pose_chain(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t,
-                    R_out, t_out):  # pragma: no cover - jitted
+                    R_out, t_out, work):  # pragma: no cover - jitted
     """``T_base_cam`` of a two-joint head chain, written into ``R_out`` and ``t_out``.
 
     Parameters
@@ -120,10 +133,12 @@ def head_pose_chain(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t,
         Written: the optical frame's rotation in the base frame.
     t_out : ndarray, shape (3,)
         Written: the optical centre in the base frame (m).
+    work : ndarray, shape (WORK_SIZE, 3, 3)
+        Scratch (:func:`gaze_work`): the kernels allocate nothing, so that
+        loops compiled without reference counting can call them.
     """
-    w = np.empty((2, 3))
-    o = np.empty((2, 3))
-    _forward(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t, R_out, t_out, w, o)
+    _forward(yaw, pitch, fixed_R, fixed_t, axes, end_R, end_t, R_out, t_out, work[3, :2],
+             work[4, :2], work)
 
 
 @exact
@@ -140,20 +155,17 @@ def _signed_angle(a, u0, u1, u2, v0, v1, v2):  # pragma: no cover - jitted
 
 @exact
 def _first_guess(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
-                 pitch0):  # pragma: no cover - jitted
+                 pitch0, work):  # pragma: no cover - jitted
     """Yaw then pitch, each turning the optical axis onto the point about its own axis."""
-    rot = np.empty((3, 3))
-    M = np.empty((3, 3))
+    rot, M = work[0], work[1]
+    d, u, c = work[2, 0], work[2, 1], work[2, 2]
     # the point in the joint-1 frame
     e0, e1, e2 = px - fixed_t[0, 0], py - fixed_t[0, 1], pz - fixed_t[0, 2]
-    d = np.empty(3)
     for i in range(3):
         d[i] = fixed_R[0, 0, i] * e0 + fixed_R[0, 1, i] * e1 + fixed_R[0, 2, i] * e2
     # optical axis and centre in the joint-1 frame at yaw 0, pitch pitch0
     _rotation(axes[1], pitch0, rot)
     _matmul(fixed_R[1], rot, M)
-    u = np.empty(3)
-    c = np.empty(3)
     for i in range(3):
         u[i] = M[i, 0] * end_R[0, 2] + M[i, 1] * end_R[1, 2] + M[i, 2] * end_R[2, 2]
         c[i] = fixed_t[1, i] + M[i, 0] * end_t[0] + M[i, 1] * end_t[1] + M[i, 2] * end_t[2]
@@ -185,17 +197,12 @@ def _off_axis(px, py, pz, R, t):  # pragma: no cover - jitted
 
 @exact
 def _refine(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
-            yaw, pitch):  # pragma: no cover - jitted
+            yaw, pitch, work):  # pragma: no cover - jitted
     """Projected Gauss-Newton from ``(yaw, pitch)``; returns ``(yaw, pitch, off_axis_rad)``."""
-    R = np.empty((3, 3))
-    t = np.empty(3)
-    w = np.empty((2, 3))
-    o = np.empty((2, 3))
-    J = np.empty((3, 2))
-    q = np.empty(2)
-    step = np.empty(2)
+    R, t, w, o = work[5], work[6, 0], work[3, :2], work[4, :2]
+    J, q, step = work[7, :, :2], work[6, 1, :2], work[6, 2, :2]
     q[0], q[1] = yaw, pitch
-    _forward(q[0], q[1], fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o)
+    _forward(q[0], q[1], fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o, work)
     angle = _off_axis(px, py, pz, R, t)
     for _ in range(MAX_ITERATIONS):
         if angle < _CONVERGED_RAD:
@@ -257,7 +264,7 @@ def _refine(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
         for _ in range(MAX_HALVINGS):
             y0 = min(max(q[0] + alpha * step[0], lower[0]), upper[0])
             y1 = min(max(q[1] + alpha * step[1], lower[1]), upper[1])
-            _forward(y0, y1, fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o)
+            _forward(y0, y1, fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o, work)
             trial = _off_axis(px, py, pz, R, t)
             if trial < angle:
                 q[0], q[1], angle = y0, y1, trial
@@ -265,14 +272,14 @@ def _refine(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
                 break
             alpha *= 0.5
         if not accepted:
-            _forward(q[0], q[1], fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o)
+            _forward(q[0], q[1], fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o, work)
             break
     return q[0], q[1], angle
 
 
 @exact
 def look_at_chain(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
-                  yaw0, pitch0):  # pragma: no cover - jitted
+                  yaw0, pitch0, work):  # pragma: no cover - jitted
     """Head angles within ``[lower, upper]`` that put a point on the optical axis.
 
     Parameters
@@ -286,6 +293,8 @@ def look_at_chain(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper
     yaw0, pitch0 : float
         A start (e.g. the head's current angles, rad); used when it is nearer
         the answer than the closed-form first guess.
+    work : ndarray, shape (WORK_SIZE, 3, 3)
+        Scratch (:func:`gaze_work`).
 
     Returns
     -------
@@ -295,26 +304,24 @@ def look_at_chain(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper
         True when a limit or the geometry kept the point more than
         :data:`CENTRED_RAD` off the optical axis.
     """
-    R = np.empty((3, 3))
-    t = np.empty(3)
-    w = np.empty((2, 3))
-    o = np.empty((2, 3))
+    R, t, w, o = work[5], work[6, 0], work[3, :2], work[4, :2]
     ys = min(max(yaw0, lower[0]), upper[0])
     ps = min(max(pitch0, lower[1]), upper[1])
-    yg, pg = _first_guess(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper, ps)
-    _forward(ys, ps, fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o)
+    yg, pg = _first_guess(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper, ps,
+                          work)
+    _forward(ys, ps, fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o, work)
     angle_start = _off_axis(px, py, pz, R, t)
-    _forward(yg, pg, fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o)
+    _forward(yg, pg, fixed_R, fixed_t, axes, end_R, end_t, R, t, w, o, work)
     angle_guess = _off_axis(px, py, pz, R, t)
     if angle_start < angle_guess:
         ya, pa, yb, pb = ys, ps, yg, pg
     else:
         ya, pa, yb, pb = yg, pg, ys, ps
     yaw, pitch, angle = _refine(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t,
-                                lower, upper, ya, pa)
+                                lower, upper, ya, pa, work)
     if angle > CENTRED_RAD:  # the other start may reach the axis
         y2, p2, a2 = _refine(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t,
-                             lower, upper, yb, pb)
+                             lower, upper, yb, pb, work)
         if a2 < angle:
             yaw, pitch, angle = y2, p2, a2
     return yaw, pitch, angle > CENTRED_RAD
@@ -323,9 +330,11 @@ def look_at_chain(px, py, pz, fixed_R, fixed_t, axes, end_R, end_t, lower, upper
 @exact
 def _look_at_many(p, q0, fixed_R, fixed_t, axes, end_R, end_t, lower, upper,
                   q_out, clipped_out):  # pragma: no cover - jitted
+    work = gaze_work()
     for i in range(p.shape[0]):
         yaw, pitch, clipped = look_at_chain(p[i, 0], p[i, 1], p[i, 2], fixed_R, fixed_t, axes,
-                                            end_R, end_t, lower, upper, q0[i, 0], q0[i, 1])
+                                            end_R, end_t, lower, upper, q0[i, 0], q0[i, 1],
+                                            work)
         q_out[i, 0] = yaw
         q_out[i, 1] = pitch
         clipped_out[i] = clipped

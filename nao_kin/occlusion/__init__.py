@@ -31,6 +31,7 @@ from nao_kin._split import default_threads, run_split
 from nao_kin.body import Body, as_body
 from nao_kin.errors import InputError
 from nao_kin.occlusion import _kernel
+from nao_kin.occlusion._placement import moving_centres
 from nao_kin.occlusion.shapes import Occluders
 
 #: The line of sight stops this far short of the marker (m): below the Nao's
@@ -78,7 +79,8 @@ def line_of_sight_blocked(occ: Occluders, p_cam: np.ndarray, p_marker: np.ndarra
     p_marker = np.ascontiguousarray(p_marker, dtype=np.float64)
     q_arm = np.ascontiguousarray(np.asarray(qT_arm, dtype=np.float64).T)
     head = _head_rows(qT_head)
-    run_split(lambda s, e: _kernel.first_hit(p_cam, p_marker, q_arm, tables, head,
+    centres = moving_centres(tables, q_arm)
+    run_split(lambda s, e: _kernel.first_hit(p_cam, p_marker, q_arm, centres, tables, head,
                                              float(end_margin_m), out, s, e),
               n, default_threads(n), _kernel.BLOCK)
     return out

@@ -4,16 +4,16 @@
 (``pin.buildGeomFromUrdf(..., pin.COLLISION)``), so that the sizes and
 placements are the GeometryModel's, never retyped. Each geometry object is
 a box, cylinder, capsule or sphere fixed to a joint; its few defining points
-(:mod:`nao_kin.occlusion._kernel`) are kept in the frame of the last arm joint
+(:mod:`nao_kin.occlusion._segment`) are kept in the frame of the last arm joint
 moving them (or in the base frame, when no joint moves them), and the kernel
 places them per frame from one pass down the arm's chain
-(:func:`~nao_kin.occlusion._kernel.place_points`).
+(:func:`~nao_kin.occlusion._placement.place_points`).
 
 Objects moved by head joints (other than those fixed to the camera's link)
 cannot be placed before the head's posture is known: they are kept apart
 (``head_*`` arrays), each with its own short chain of head joints, and the
 kernel moves the line of sight into the object's frame at the frame's head
-posture instead (:func:`nao_kin.occlusion._kernel.object_pose`).
+posture instead (:func:`nao_kin.occlusion._placement.object_pose`).
 
 Mesh objects (the example-robot-data bodies) are replaced by the oriented box
 around their vertices (:mod:`nao_kin.collision_geometry.standin`); the stored
@@ -48,7 +48,7 @@ from nao_kin.collision_geometry import (
     read_collision_geometry,
 )
 from nao_kin.errors import URDFError
-from nao_kin.occlusion import _kernel
+from nao_kin.occlusion import _kernel, _placement, _segment
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,6 +101,16 @@ class Occluders:
         The shapes rigid with the marker that lie wholly behind its plane
         (the Nao's hand box): no line of sight from in front of the marker
         (the viewing-angle gate passed) can meet them, so the loop skips them.
+    shape_depth : ndarray of int64, shape (n_shapes,)
+        How many arm joints move each shape (its points' depth).
+    shape_moves : ndarray of bool, shape (n_shapes,)
+        ``shape_depth > 0``: the shapes the arm moves.
+    centre_local : ndarray, shape (n_shapes, 3), m
+        Each shape's bounding centre in its last joint's frame (base frame
+        for the fixed ones), the centre ``bound_r`` is around.
+    arm_kinds : ndarray of int64, shape (n_arm_used,)
+        The arm chain's joint kinds for the batched position kernel
+        (:attr:`~nao_kin.chain.SerialChain.kinds`).
     volume_ratios : dict of str to float
         For each mesh replaced by its box: box volume over mesh hull volume.
     """
@@ -133,6 +143,10 @@ class Occluders:
     moving_points: np.ndarray = field(repr=False)
     bound_r: np.ndarray = field(repr=False)
     behind_marker: np.ndarray = field(repr=False)
+    shape_depth: np.ndarray = field(repr=False)
+    shape_moves: np.ndarray = field(repr=False)
+    centre_local: np.ndarray = field(repr=False)
+    arm_kinds: np.ndarray = field(repr=False)
     volume_ratios: dict = field(repr=False)
 
     @classmethod
@@ -174,13 +188,18 @@ class Occluders:
                     chains.append(moved(chain, obj.placement.act(p)))
             names.append(obj.name)
         table = arm_table.arrays("")
+        points = _arm_point_arrays(chains)
+        depth = points["point_depth"][table["firsts"]]
         return cls(
             names=tuple(names), excluded=tuple(excluded), geometry_model=gm,
             T_base_root=T_base_root, **table, **head_table.arrays("head_"),
             head_points=np.array(head_points, dtype=np.float64).reshape(-1, 3),
-            **_head_chain_arrays(head_chains), **_arm_point_arrays(chains),
-            bound_r=_kernel.bound_radii(table["kinds"], table["sizes"]),
-            behind_marker=np.array(behind, dtype=np.bool_), volume_ratios=ratios,
+            **_head_chain_arrays(head_chains), **points,
+            bound_r=_segment.bound_radii(table["kinds"], table["sizes"]),
+            behind_marker=np.array(behind, dtype=np.bool_), shape_depth=depth,
+            shape_moves=depth > 0, volume_ratios=ratios,
+            centre_local=_segment.shape_centres(table["kinds"], table["firsts"],
+                                                points["point_local"]),
         )
 
     @property
@@ -196,8 +215,10 @@ class Occluders:
             self.head_points.reshape(1, -1, 3), self.head_chain_R, self.head_chain_t,
             self.head_chain_axes, self.head_chain_n, self.head_end_R, self.head_end_t,
             self.arm_R, self.arm_t, self.arm_axes,
-            _kernel.joint_specs(self.arm_R, self.arm_axes), self.point_depth, self.point_local,
-            self.moving_points, self.bound_r, self.behind_marker)
+            _placement.joint_specs(self.arm_R, self.arm_axes), self.point_depth, self.point_local,
+            self.moving_points, self.bound_r, self.behind_marker, self.shape_moves,
+            np.flatnonzero(self.shape_moves).astype(np.int64), self.shape_depth,
+            self.centre_local, self.arm_kinds)
 
 
 class _Table:
@@ -252,7 +273,9 @@ def _arm_point_arrays(chains: list[SerialChain]) -> dict:
     fixed_R = deepest.fixed_R if m else np.zeros((0, 3, 3))
     fixed_t = deepest.fixed_t if m else np.zeros((0, 3))
     axes = deepest.axes if m else np.zeros((0, 3))
-    return {"arm_R": np.ascontiguousarray(fixed_R, dtype=np.float64),
+    kinds = deepest.kinds if m else np.zeros(0, dtype=np.int64)
+    return {"arm_kinds": np.ascontiguousarray(kinds, dtype=np.int64),
+            "arm_R": np.ascontiguousarray(fixed_R, dtype=np.float64),
             "arm_t": np.ascontiguousarray(fixed_t, dtype=np.float64),
             "arm_axes": np.ascontiguousarray(axes, dtype=np.float64),
             "point_depth": depth, "point_local": local,
@@ -264,17 +287,17 @@ def _primitive(obj: pin.GeometryObject) -> tuple[list, list]:
     g = obj.geometry
     name = type(g).__name__
     if name == "Sphere":
-        return [(_kernel.SPHERE, 0, (g.radius, 0.0, 0.0))], [np.zeros(3)]
+        return [(_segment.SPHERE, 0, (g.radius, 0.0, 0.0))], [np.zeros(3)]
     if name in ("Cylinder", "Capsule"):
         h = float(g.halfLength)
         ends = [np.array([0.0, 0.0, -h]), np.array([0.0, 0.0, h])]
-        shapes = [(_kernel.CYLINDER, 0, (g.radius, 2.0 * h, 0.0))]
+        shapes = [(_segment.CYLINDER, 0, (g.radius, 2.0 * h, 0.0))]
         if name == "Capsule":
-            shapes += [(_kernel.SPHERE, k, (g.radius, 0.0, 0.0)) for k in (0, 1)]
+            shapes += [(_segment.SPHERE, k, (g.radius, 0.0, 0.0)) for k in (0, 1)]
         return shapes, ends
     if name == "Box":
         half = np.asarray(g.halfSide, dtype=float)
-        return [(_kernel.BOX, 0, tuple(half))], [np.zeros(3), *np.eye(3)]
+        return [(_segment.BOX, 0, tuple(half))], [np.zeros(3), *np.eye(3)]
     raise URDFError(f"collision geometry {obj.name!r} is a {name}; occlusion handles boxes, "
                     f"cylinders, capsules, spheres and meshes only (give the URDF primitive "
                     f"collision shapes)")

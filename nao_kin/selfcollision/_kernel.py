@@ -1,7 +1,7 @@
 """numba kernel: lower bounds on the distances between pairs of primitive shapes.
 
 Every object is given per frame by a few points in the base frame (as in
-:mod:`nao_kin.occlusion._kernel`) and static sizes:
+:mod:`nao_kin.occlusion._segment`) and static sizes:
 
 - :data:`SPHERE`: point 0 the centre; ``size[0]`` the radius;
 - :data:`CAPSULE`: points 0 and 1 the ends of the axis; ``size[0]`` the radius;

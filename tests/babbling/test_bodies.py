@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from babbling import _tracking
+from babbling import _head
 from babbling.config import BabblingConfig, ObservationConfig, TrackingConfig
 from babbling.dataset import BabblingDataset
 from babbling.errors import ConfigError
@@ -132,11 +132,11 @@ def test_the_generic_head_kernel_agrees_with_the_closed_form_on_the_nao(nao):
     p, normal = nao.marker_points(q)
     closed = Observer(body=nao)
     generic = Observer(body=nao)
-    generic.head = generic.head._replace(kind=_tracking.CHAIN)
+    generic.head = generic.head._replace(kind=_head.CHAIN)
     noise = closed.draw_noise(len(p), np.random.default_rng(4))
     a = closed.observe(p, normal, noise=noise)
     b = generic.observe(p, normal, noise=noise)
-    assert closed.head.kind == _tracking.CLOSED_FORM
+    assert closed.head.kind == _head.CLOSED_FORM
     assert np.mean(a.status == b.status) > 0.99
     np.testing.assert_allclose(b.head_true_rad, a.head_true_rad, atol=1e-6)
     det = a.detected & b.detected

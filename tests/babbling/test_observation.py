@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from babbling import _tracking
+from babbling import _head
 from babbling.config import ObservationConfig, TrackingConfig
 from babbling.errors import ConfigError, DataError
 from babbling.observation import FrameStatus, Observer
@@ -18,13 +18,13 @@ STILL = TrackingConfig(enabled=False)
 def test_loop_head_pose_matches_the_model(nao):
     obs = Observer(body=nao)
     h = obs.head
-    assert h.kind == _tracking.CLOSED_FORM  # the Nao's head: the closed form
+    assert h.kind == _head.CLOSED_FORM  # the Nao's head: the closed form
     rng = np.random.default_rng(0)
     q = rng.uniform(nao.head_lower, nao.head_upper, (300, 2))
     T = nao.camera_pose(q)
     R, t = np.empty((3, 3)), np.empty(3)
     for k in range(len(q)):
-        _tracking.head_pose(q[k, 0], q[k, 1], h.fixed_t[0], h.end_R, h.end_t, R, t)
+        _head.head_pose(q[k, 0], q[k, 1], h.fixed_t[0], h.end_R, h.end_t, R, t)
         np.testing.assert_allclose(R, T[k, :3, :3], atol=1e-14)
         np.testing.assert_allclose(t, T[k, :3, 3], atol=1e-14)
 
@@ -36,7 +36,7 @@ def test_loop_look_at_matches_the_model(nao):
     hands = nao.marker_pose(rng.uniform(nao.arm_lower, nao.arm_upper, (2000, 4)))[:, :3, 3]
     points = np.concatenate([hands, rng.uniform(-1, 1, (2000, 3))])
     want, _ = nao.look_at(points)
-    got = np.array([_tracking.look_at(*p, h.fixed_t[0], h.center, h.axis, h.lower, h.upper)
+    got = np.array([_head.look_at(*p, h.fixed_t[0], h.center, h.axis, h.lower, h.upper)
                     for p in points])
     np.testing.assert_allclose(got, want, atol=1e-12)
 

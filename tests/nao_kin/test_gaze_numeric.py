@@ -7,6 +7,7 @@ import pytest
 
 from nao_kin import InputError, available_bodies, get_body, invert_pose, transform_points
 from nao_kin.gaze import head_pose_chain, look_at_chain, look_at_numeric
+from nao_kin.gaze.numeric import gaze_work
 
 
 def off_axis_rad(T_base_cam, p_base):
@@ -81,14 +82,14 @@ def test_scalar_kernels_match_the_chain(nao):
     R, t = np.empty((3, 3)), np.empty(3)
     for yaw, pitch in [(0.0, 0.0), (0.7, -0.3), (-1.2, 0.5)]:
         head_pose_chain(yaw, pitch, chain.fixed_R, chain.fixed_t, chain.axes, chain.end_R,
-                        chain.end_t, R, t)
+                        chain.end_t, R, t, gaze_work())
         T = chain.poses(np.array([yaw, pitch]))
         np.testing.assert_allclose(R, T[:3, :3], atol=1e-14)
         np.testing.assert_allclose(t, T[:3, 3], atol=1e-14)
     p = T[:3, 3] + 0.8 * T[:3, 2]
     yaw, pitch, clipped = look_at_chain(*p, chain.fixed_R, chain.fixed_t, chain.axes,
                                         chain.end_R, chain.end_t, SKEWED_LOWER, SKEWED_UPPER,
-                                        0.0, 0.0)
+                                        0.0, 0.0, gaze_work())
     assert not clipped
     np.testing.assert_allclose([yaw, pitch], [-1.2, 0.5], atol=1e-8)
 
@@ -116,7 +117,7 @@ def test_numeric_gaze_on_every_registered_body(name):
     R, t = np.empty((3, 3)), np.empty(3)
     for yaw, pitch in rng.uniform(body.head_lower, body.head_upper, (20, 2)):
         head_pose_chain(yaw, pitch, chain.fixed_R, chain.fixed_t, chain.axes, chain.end_R,
-                        chain.end_t, R, t)
+                        chain.end_t, R, t, gaze_work())
         T = chain.poses(np.array([yaw, pitch]))
         np.testing.assert_allclose(R, T[:3, :3], atol=1e-14)
         np.testing.assert_allclose(t, T[:3, 3], atol=1e-14)
