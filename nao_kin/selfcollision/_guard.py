@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-from nao_kin._jit import EXACT_OPTIONS
+from nao_kin._jit import EXACT_OPTIONS, LOOP_OPTIONS
 from nao_kin._rodrigues import axis_rotation
 from nao_kin.selfcollision._kernel import (
     _BC,
@@ -186,6 +186,14 @@ def postures_free(q, fixed_R, fixed_t, axes, point_joints, point_t, kinds, first
                   moving, pair_a, pair_b, margin_m, out):  # pragma: no cover - jitted
     """``out[i]``: whether posture ``q[i]`` (n, n_arm) keeps every pair beyond ``margin_m``."""
     F, P, V = _scratch(fixed_R, point_joints, point_t, kinds, firsts, sizes, moving)
+    _postures_free(q, fixed_R, fixed_t, axes, point_joints, point_t, kinds, firsts, sizes,
+                   moving, pair_a, pair_b, margin_m, out, F, P, V)
+
+
+@numba.njit(nogil=True, **LOOP_OPTIONS)
+def _postures_free(q, fixed_R, fixed_t, axes, point_joints, point_t, kinds, firsts, sizes,
+                   moving, pair_a, pair_b, margin_m, out, F, P, V):  # pragma: no cover
+    """:func:`postures_free`'s loop, on its scratch (no allocation, no reference counting)."""
     for i in range(q.shape[0]):
         out[i] = not _blocked(q[i], fixed_R, fixed_t, axes, point_joints, point_t, kinds,
                               firsts, sizes, moving, pair_a, pair_b, margin_m, F, P, V)
@@ -305,9 +313,18 @@ def segments_free(waypoints, sweep_m, tolerance_m, fixed_R, fixed_t, axes, point
         Written: the ``f`` of the blocking sample (1.0 where clear).
     """
     F, P, V = _scratch(fixed_R, point_joints, point_t, kinds, firsts, sizes, moving)
+    _segments_free(waypoints, sweep_m, tolerance_m, fixed_R, fixed_t, axes, point_joints,
+                   point_t, kinds, firsts, sizes, moving, pair_a, pair_b, margin_m, out,
+                   out_samples, out_at, F, P, V, np.empty(waypoints.shape[1]))
+
+
+@numba.njit(nogil=True, **LOOP_OPTIONS)
+def _segments_free(waypoints, sweep_m, tolerance_m, fixed_R, fixed_t, axes, point_joints,
+                   point_t, kinds, firsts, sizes, moving, pair_a, pair_b, margin_m, out,
+                   out_samples, out_at, F, P, V, q):  # pragma: no cover - jitted
+    """:func:`segments_free`'s loop, on its scratch (no allocation, no reference counting)."""
     n_arm = waypoints.shape[1]
     m = sweep_m.shape[0]
-    q = np.empty(n_arm)
     closest = 0
     ahead = -1.0  # the first step of this segment, found at the previous one's end
     for k in range(m):
