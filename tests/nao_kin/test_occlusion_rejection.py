@@ -1,12 +1,11 @@
-"""The occlusion kernel's cheap rejection: batched centres, and answers as if every shape were tested."""
+"""The occlusion kernel's cheap rejection: batched centres; answers as if every shape were tested."""
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from nao_kin.bodies import available_bodies, get_body
-from nao_kin.occlusion import END_MARGIN_M, occluders
-from nao_kin.occlusion import _kernel
+from nao_kin.occlusion import END_MARGIN_M, _kernel, occluders
 from nao_kin.occlusion._placement import moving_centres
 from nao_kin.occlusion._segment import BOUND_WIDEN_ABS_M
 
