@@ -1,4 +1,4 @@
-"""The occlusion kernel's cheap rejection: batched centres; answers as if every shape were tested."""
+"""The occlusion kernel's cheap rejection: batched centres, and no answer changed."""
 
 import numpy as np
 import pinocchio as pin
