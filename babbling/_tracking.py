@@ -63,6 +63,7 @@ class TrackingParams(NamedTuple):
     occlusion: bool
     end_margin_m: float
     yaw_dependent_pitch: bool
+    external: bool
 
 
 def initial_state(q_head0: np.ndarray) -> np.ndarray:
@@ -78,7 +79,7 @@ def initial_state(q_head0: np.ndarray) -> np.ndarray:
 @jit
 def track(
     p_base, n_base, head_noise, est_noise, u_drop, state, head, prm, occ, q_arm, c_arm,
-    head_true, head_meas, uv, depth, p_est, status,
+    ext_found, ext_cam, head_true, head_meas, uv, depth, p_est, status,
 ):  # pragma: no cover - jitted
     """Run head tracking and the marker detector over a run of frames.
 
@@ -106,6 +107,13 @@ def track(
         The centres of the arm's shapes at ``q_arm``
         (:func:`nao_kin.occlusion._placement.moving_centres`), for the
         rejection before the exact tests; shape (0, 0, 3) without occlusion.
+    ext_found, ext_cam : ndarray, shapes (n,) bool, (n, 3) m
+        With ``prm.external``: an outside detector's answer per frame (the
+        rendered observer's), whether it found the marker and its estimate in
+        the optical frame of the true head posture; it replaces the dropout
+        and the noise model (a frame the gates pass but the detector misses
+        is ``DROPOUT``, one it finds is ``DETECTED`` whatever the gates say).
+        Shapes (0,), (0, 3) otherwise.
     head_true, head_meas, uv, depth, p_est, status : outputs, written in place
         shapes (n, n_head), (n, n_head), (n, 2), (n,), (n, 3), (n,); ``p_est``
         is NaN where the marker was not detected, ``uv`` NaN behind the camera.
@@ -115,13 +123,13 @@ def track(
             np.empty(3), gaze_work()) + scratch(
         occ.point_depth, occ.point_local, occ.arm_R.shape[0], occ.shape_moves, occ.centre_local)
     _frames(p_base, n_base, head_noise, est_noise, u_drop, state, head, prm, occ, q_arm, c_arm,
-            head_true, head_meas, uv, depth, p_est, status, work)
+            ext_found, ext_cam, head_true, head_meas, uv, depth, p_est, status, work)
 
 
 @jit_loop
 def _frames(
     p_base, n_base, head_noise, est_noise, u_drop, state, head, prm, occ, q_arm, c_arm,
-    head_true, head_meas, uv, depth, p_est, status, work,
+    ext_found, ext_cam, head_true, head_meas, uv, depth, p_est, status, work,
 ):  # pragma: no cover - jitted
     """:func:`track`'s loop over the frames; ``work`` its scratch arrays (no allocation here)."""
     kind, fR, ft, ax, eR, et = head.kind, head.fixed_R, head.fixed_t, head.axes, head.end_R, \
@@ -194,7 +202,7 @@ def _frames(
                         h_end_R, h_end_t, yaw, pitch, Ro, to)
                 if hidden >= 0:
                     code = OCCLUDED
-            if code == DETECTED:
+            if code == DETECTED and not prm.external:
                 speed = 0.0
                 if prm.continuous and prev_u == prev_u:  # NaN before the first frame
                     du, dv = u - prev_u, v - prev_v
@@ -204,16 +212,23 @@ def _frames(
                     1.0 - math.exp(-blur * blur))
                 if u_drop[i] < p_miss:
                     code = DROPOUT
+        if prm.external:
+            if ext_found[i]:
+                code = DETECTED
+            elif code == DETECTED:
+                code = DROPOUT
         prev_u, prev_v = u, v
         status[i] = code
         if code == DETECTED:
-            # lateral noise across the line of sight, depth noise along it
-            s_lat = prm.lateral_noise_factor * z * prm.corner_noise_px / f
-            s_dep = z * z * prm.corner_noise_px / (f * prm.marker_side_m)
-            scale = 1.0 + s_dep * est_noise[i, 2] / z
-            ex = x * scale + s_lat * est_noise[i, 0]
-            ey = y * scale + s_lat * est_noise[i, 1]
-            ez = z * scale
+            if prm.external:
+                ex, ey, ez = ext_cam[i, 0], ext_cam[i, 1], ext_cam[i, 2]
+            else:  # lateral noise across the line of sight, depth noise along it
+                s_lat = prm.lateral_noise_factor * z * prm.corner_noise_px / f
+                s_dep = z * z * prm.corner_noise_px / (f * prm.marker_side_m)
+                scale = 1.0 + s_dep * est_noise[i, 2] / z
+                ex = x * scale + s_lat * est_noise[i, 0]
+                ey = y * scale + s_lat * est_noise[i, 1]
+                ez = z * scale
             camera_pose(kind, yaw_m, pitch_m, fR, ft, ax, eR, et, Rm, tm, gw)
             for r in range(3):
                 p_est[i, r] = tm[r] + Rm[r, 0] * ex + Rm[r, 1] * ey + Rm[r, 2] * ez

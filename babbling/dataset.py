@@ -30,6 +30,7 @@ import numpy as np
 from babbling import logs, schema
 from babbling._validate import check_float
 from babbling.config import BabblingConfig
+from babbling.detector_fields import DetectorFields
 from babbling.errors import BabblingError, CorruptFileError, DataError
 from babbling.frames import DETECTED_COLUMN, NAO_LAYOUT, BodyLayout, Frames
 from babbling.observation import FrameStatus
@@ -95,7 +96,11 @@ class BabblingDataset:
     self_collision_skipped : int or None
         Targets (or postures) the arm-collision protection skipped in the
         session (:class:`~babbling.config.SelfCollisionConfig`); None when it
-        was off. Kept in memory only: not yet in the file format.
+        was off.
+    detector : DetectorFields or None
+        The fiducial detector's corners and reprojection error per frame, for a
+        session watched by the rendered observer (:mod:`babbling.render`);
+        None otherwise. Saved as the ``det_*`` columns.
     """
 
     frames: Frames
@@ -106,6 +111,7 @@ class BabblingDataset:
     source: str = "synthetic"
     layout: BodyLayout = NAO_LAYOUT
     self_collision_skipped: int | None = None
+    detector: DetectorFields | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.frames, Frames):
@@ -123,6 +129,10 @@ class BabblingDataset:
             isinstance(self.seed, bool) or not isinstance(self.seed, numbers.Integral)
         ):
             raise DataError(f"seed must be an int or None, got {self.seed!r}")
+        if self.detector is not None and (not isinstance(self.detector, DetectorFields)
+                                          or len(self.detector) != self.frames.n):
+            raise DataError(f"detector must be DetectorFields of {self.frames.n} frames or "
+                            f"None, got {self.detector!r}")
         det = self.frames.detected
         X = np.compress(det, self.frames.marker_est_m, axis=0)  # faster than [det] on 2-D
         Y = np.compress(det, self.frames.arm_meas_rad, axis=0)
@@ -226,6 +236,7 @@ class BabblingDataset:
         return BabblingDataset(
             self.frames.take(slice(0, last + 1)), config=self.config, strategy=self.strategy,
             seed=self.seed, minutes=self.minutes, source=self.source, layout=self.layout,
+            detector=None if self.detector is None else self.detector.take(slice(0, last + 1)),
         )
 
     def summary(self, voxel_m: float = 0.01) -> DatasetSummary:
@@ -266,7 +277,8 @@ class BabblingDataset:
         The body's names enter the hash unless they are the Nao's, so that a
         Nao dataset keeps the fingerprint it had under schema 1; so do
         configuration fields added later unless they differ from their defaults
-        (:meth:`~babbling.config.Config.fingerprint_dict`).
+        (:meth:`~babbling.config.Config.fingerprint_dict`), and the detector's
+        fields when there are any.
         """
         meta = self.metadata()
         body = meta.pop("body")
@@ -276,12 +288,18 @@ class BabblingDataset:
         h.update(json.dumps(meta, sort_keys=True).encode())
         if self.layout != NAO_LAYOUT:
             h.update(json.dumps(body, sort_keys=True).encode())
+        if self.detector is not None:
+            for column in self.detector.columns().values():
+                h.update(column.tobytes())
         return h.hexdigest()
 
     # ------------------------------------------------------------------ I/O
     def columns(self) -> dict[str, np.ndarray]:
         """The flat per-frame columns, named from the body's joints (as in the file)."""
-        return self.frames.columns(self.layout)
+        columns = self.frames.columns(self.layout)
+        if self.detector is not None:
+            columns.update(self.detector.columns())
+        return columns
 
     def save(self, path: str | Path) -> Path:
         """Write to Parquet atomically (the format: :mod:`babbling.schema`); returns the path.
@@ -322,7 +340,8 @@ class BabblingDataset:
                         else strategy_from_dict(meta["strategy"]))
             return cls(frames, config=config, strategy=strategy, seed=meta["seed"],
                        minutes=meta["minutes"], source=meta["source"], layout=meta["layout"],
-                       self_collision_skipped=meta["self_collision_skipped"])
+                       self_collision_skipped=meta["self_collision_skipped"],
+                       detector=DetectorFields.from_columns(columns))
         except BabblingError as exc:
             raise CorruptFileError(f"{str(path)!r} holds invalid data: {exc}") from None
 

@@ -66,6 +66,8 @@ from nao_kin.occlusion._placement import moving_centres
 _NO_OCCLUDERS = no_occluders()
 _NO_ARM = np.zeros((0, 0))
 _NO_CENTRES = np.zeros((0, 0, 3))
+_NO_FOUND = np.zeros(0, dtype=np.bool_)
+_NO_CAM = np.zeros((0, 3))
 
 
 class FrameStatus(IntEnum):
@@ -255,7 +257,7 @@ class Observer:
             search_tilt_rad=float(search[1]),
             continuous=bool(continuous), tracking=tr.enabled, has_normal=bool(has_normal),
             occlusion=bool(c.occlusion), end_margin_m=occlusion.END_MARGIN_M,
-            yaw_dependent_pitch=self.pitch_limits is not None,
+            yaw_dependent_pitch=self.pitch_limits is not None, external=False,
         )
 
     def _within_table(self, q_head: np.ndarray) -> np.ndarray:
@@ -376,7 +378,7 @@ class Observer:
             centres = moving_centres(tables, rows_arm)
         _tracking.track(
             p, normals, head_rad, estimate, dropout_u, state, self.head, prm, tables,
-            rows_arm, centres, out.head_true_rad, out.head_meas_rad,
+            rows_arm, centres, _NO_FOUND, _NO_CAM, out.head_true_rad, out.head_meas_rad,
             out.uv_px, out.depth_m, out.p_est_torso_m, out.status,
         )
         self.apply_outliers(p, out.p_est_torso_m, out.status, noise)

@@ -21,6 +21,9 @@ key-value metadata holds (all values UTF-8 strings, JSON where noted):
     when it is not None, read as None from files without it (older files,
     sessions with the protection off).
 
+Optional columns: the rendered observer's detector fields
+(:data:`babbling.detector_fields.COLUMNS`), all of them or none.
+
 Schema 1 (the first release) stored the Nao only and had no body keys: its
 files read as the Nao's (:func:`_from_v1`). Writes are atomic
 (:func:`nao_kin.files.atomic_write`): an interrupted save leaves the old file,
@@ -37,6 +40,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from babbling.detector_fields import COLUMNS as DETECTOR_COLUMNS
 from babbling.errors import (
     BabblingError,
     CorruptFileError,
@@ -80,13 +84,19 @@ def layout_metadata(layout: BodyLayout) -> dict:
             "head_joints": list(layout.head_joints)}
 
 
-def arrow_schema(layout: BodyLayout) -> pa.Schema:
-    """The Parquet columns of a dataset of ``layout`` (no metadata)."""
+def arrow_schema(layout: BodyLayout, detector: bool = False) -> pa.Schema:
+    """The Parquet columns of a dataset of ``layout`` (no metadata).
+
+    ``detector``: with the rendered observer's optional columns
+    (:data:`babbling.detector_fields.COLUMNS`, float64, NaN where nothing was found).
+    """
     fields = []
     for name, cols in layout.columns().items():
         kind = pa.int8() if name == "status" else pa.float64()
         fields.extend(pa.field(c, kind, nullable=False) for c in cols)
     fields.append(pa.field(DETECTED_COLUMN, pa.bool_(), nullable=False))
+    if detector:
+        fields.extend(pa.field(c, pa.float64(), nullable=False) for c in DETECTOR_COLUMNS)
     return pa.schema(fields)
 
 
@@ -107,7 +117,8 @@ def write(path: str | Path, columns: dict[str, np.ndarray], layout: BodyLayout,
     values.update({k: provenance[k] for k in OPTIONAL_KEYS if provenance.get(k) is not None})
     meta = {k: json.dumps(v) for k, v in values.items()}
     meta.update(kind=KIND, schema_version=str(SCHEMA_VERSION), package_version=package_version())
-    schema = arrow_schema(layout).with_metadata({PREFIX + k: v for k, v in meta.items()})
+    schema = arrow_schema(layout, DETECTOR_COLUMNS[0] in columns).with_metadata(
+        {PREFIX + k: v for k, v in meta.items()})
     table = pa.Table.from_pydict(columns, schema=schema)
     try:
         return atomic_write(path, lambda f: pq.write_table(table, f, compression="zstd"))
@@ -211,7 +222,7 @@ def read(path: str | Path) -> tuple[dict[str, np.ndarray], dict]:
     """
     path = Path(path)
     schema, meta = _read_schema(path)
-    expected = arrow_schema(meta["layout"])
+    expected = arrow_schema(meta["layout"], DETECTOR_COLUMNS[0] in schema.names)
     if schema.remove_metadata() != expected:
         wanted, have = set(expected.names), set(schema.names)
         raise ForeignFileError(
