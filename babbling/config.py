@@ -46,6 +46,10 @@ from nao_kin.errors import NaoKinError
 ON_LOST = ("hold", "search")
 
 
+#: The observers that can watch a session (``ObservationConfig.observer``).
+OBSERVERS = ("model", "rendered")
+
+
 @dataclass(frozen=True)
 class ObservationConfig(Config):
     """The camera, the marker detector's gates and noise, the head encoders.
@@ -107,12 +111,19 @@ class ObservationConfig(Config):
         found that with the default ``TrackingConfig.on_lost="hold"`` one
         occlusion can lose the marker for the rest of a session; use it with
         ``on_lost="search"``.
+    observer : {"model", "rendered"}
+        Who decides detections and estimates: ``"model"`` (default), the
+        statistical model above (gates, dropout, corner noise); ``"rendered"``,
+        each frame rendered into pixels and read by OpenCV's ArUco detector
+        (:mod:`babbling.render`, the ``render`` extra; the gates then only
+        name the reason of a miss, and the dropout and noise parameters are
+        not used). About a thousand times slower.
     """
 
     #: Fields added after the first release: left out of dataset fingerprints at
     #: their defaults, so that every dataset made before keeps its fingerprint.
     LATER_FIELDS: typing.ClassVar[dict[str, object]] = {
-        "outlier_rate": 0.0, "outlier_scale_m": 0.22, "occlusion": False}
+        "outlier_rate": 0.0, "outlier_scale_m": 0.22, "occlusion": False, "observer": "model"}
 
     resolution_px: tuple[int, int] = (640, 480)
     marker_side_m: float = 0.030
@@ -129,9 +140,13 @@ class ObservationConfig(Config):
     outlier_rate: float = 0.0
     outlier_scale_m: float = 0.22
     occlusion: bool = False
+    observer: str = "model"
 
     def __post_init__(self) -> None:
         self._set("occlusion", check_bool(self.occlusion, "occlusion"))
+        if self.observer not in OBSERVERS:
+            raise ConfigError(f"observer must be one of {', '.join(OBSERVERS)}, got "
+                              f"{self.observer!r}")
         self._set("resolution_px", tuple(check_int(v, "resolution_px", 1)
                                          for v in check_pair(self.resolution_px, "resolution_px")))
         self._set("marker_side_m", check_float(self.marker_side_m, "marker_side_m", 0, 1))

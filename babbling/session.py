@@ -139,6 +139,8 @@ def babble(
     *,
     progress: Callable[[str], None] | None = None,
     model: Body | None = None,
+    frames_progress: Callable[[int, int], None] | None = None,
+    keep_frame: Callable[[int, object], None] | None = None,
 ) -> BabblingDataset:
     """Simulate a babbling session of a body's arm, watched by its camera.
 
@@ -161,6 +163,12 @@ def babble(
         Called with each stage's name (:data:`STAGES`) as it starts.
     model : nao_kin.body.Body, optional
         Deprecated spelling of ``body`` (kept for one release).
+    frames_progress : callable, optional
+        With ``ObservationConfig(observer="rendered")``: ``frames_progress(done,
+        n)`` as the frames are rendered and read (every few hundred frames).
+    keep_frame : callable, optional
+        With the rendered observer: ``keep_frame(k, rendered)`` with each
+        frame's :class:`~babbling.render.image.RenderedImage`.
 
     Returns
     -------
@@ -191,14 +199,24 @@ def babble(
     marker, normal = body.marker_points(q_true)
     hand = body.hand_position(q_true)
     report("camera")
-    obs = observer.observe(marker, normal if body.marker_has_normal else None,
-                           noise=draws.observation, continuous=strategy.continuous,
-                           q_arm=q_true if config.observation.occlusion else None)
+    normal = normal if body.marker_has_normal else None
+    detector = None
+    if config.observation.observer == "rendered":
+        from babbling.render.observer import RenderedObserver
+
+        obs, detector = RenderedObserver(observer).observe(
+            marker, normal, body.marker_pose(q_true), q_true, draws.observation, seed,
+            continuous=strategy.continuous, progress=frames_progress, keep=keep_frame)
+    else:
+        obs = observer.observe(marker, normal, noise=draws.observation,
+                               continuous=strategy.continuous,
+                               q_arm=q_true if config.observation.occlusion else None)
     report("dataset")
     frames = session_frames(config.frame_rate_hz, draws, q_meas, hand, marker, obs)
     return BabblingDataset(frames, layout=BodyLayout.of(body), config=config, strategy=strategy,
                            seed=seed, minutes=minutes,
-                           self_collision_skipped=draws.self_collision_skipped)
+                           self_collision_skipped=draws.self_collision_skipped,
+                           detector=detector)
 
 
 def session_frames(
