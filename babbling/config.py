@@ -36,7 +36,7 @@ from babbling._validate import (
     posture_for_body,
 )
 from babbling.config_base import Config
-from babbling.defaults import CORNER_NOISE_PX
+from babbling.defaults import CORNER_NOISE_PX, OBSERVERS
 from babbling.errors import ConfigError
 from nao_kin.body import Body
 from nao_kin.camera import PinholeCamera
@@ -44,10 +44,6 @@ from nao_kin.errors import NaoKinError
 
 #: What the head does when the marker is lost.
 ON_LOST = ("hold", "search")
-
-
-#: The observers that can watch a session (``ObservationConfig.observer``).
-OBSERVERS = ("model", "rendered")
 
 
 @dataclass(frozen=True)

@@ -13,8 +13,11 @@ PAPER_STRATEGY = "random_targets"
 #: "approximately 2.5 minutes", s, logged at t(1400), i.e. 1,400 frames.
 PERSON_DURATION_S = 150.0
 PERSON_FRAMES = 1400
+#: The observers that can watch a session (``ObservationConfig.observer``): the
+#: statistical model, or frames rendered and read by OpenCV's ArUco detector.
+OBSERVERS = ("model", "rendered")
 #: The marker corners' pixel noise, px (:attr:`babbling.config.ObservationConfig.corner_noise_px`).
 CORNER_NOISE_PX = 0.3
 
-__all__ = ["CORNER_NOISE_PX", "PAPER_STRATEGY", "PERSON_DURATION_S", "PERSON_FRAMES",
+__all__ = ["CORNER_NOISE_PX", "OBSERVERS", "PAPER_STRATEGY", "PERSON_DURATION_S", "PERSON_FRAMES",
            "STRATEGIES"]

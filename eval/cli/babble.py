@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from typing import TYPE_CHECKING
 
 import eval.experiments.paper as paper
-from babbling.defaults import STRATEGIES
+from babbling.defaults import OBSERVERS, STRATEGIES
 from eval.cli import _types
 from eval.cli._options import add_force_option, add_robot_option, default_help
 from eval.progress import Progress
@@ -44,6 +45,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--self-collision", action="store_true",
                    help="arm-collision protection: skip targets whose path brings the arm "
                    "within 10 mm of the body (random_targets, uniform; default off)")
+    p.add_argument("--observer", default="model", choices=OBSERVERS,
+                   help="who detects the marker: 'model', the statistical observation model "
+                   "(default); 'rendered', every frame rendered and read by OpenCV's ArUco "
+                   "detector (needs the render extra; about a minute per 40-minute session)")
+    p.add_argument("--save-frames", default=None, metavar="DIR",
+                   help="with --observer rendered: save a sample of the rendered frames as "
+                   "PNG pictures (and frames.json) into the folder DIR")
+    p.add_argument("--save-count", type=_types.count(1, 10_000, "a number of frames"),
+                   default=12, help="frames to save with --save-frames, spread evenly over "
+                   "the session (default 12)")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
@@ -54,43 +65,83 @@ SELF_COLLISION_STRATEGIES = ("random_targets", "uniform")
 
 def run(args: argparse.Namespace) -> int:
     """Generate, save, and print the summary on stdout."""
-    from babbling.config import BabblingConfig, SelfCollisionConfig
-    from babbling.session import STAGES, babble
+    from babbling.config import BabblingConfig, ObservationConfig, SelfCollisionConfig
+    from babbling.session import STAGES, babble, n_frames_for
     from eval.cli._memory import check_session
     from eval.cli._paths import check_out_file, is_dataset_file
     from eval.errors import EvalInputError
+    from eval.io import ResultFolder
     from nao_kin.bodies import get_body
 
     if getattr(args, "self_collision", False) and args.strategy not in SELF_COLLISION_STRATEGIES:
         raise EvalInputError(f"--self-collision works with --strategy "
                              f"{' or '.join(SELF_COLLISION_STRATEGIES)}, not {args.strategy}")
-    config = BabblingConfig(self_collision=SelfCollisionConfig(
-        enabled=bool(getattr(args, "self_collision", False))))
+    observer = getattr(args, "observer", "model")
+    save_frames = getattr(args, "save_frames", None)
+    if save_frames and observer != "rendered":
+        raise EvalInputError("--save-frames saves rendered frames: give --observer rendered")
+    if observer == "rendered":
+        check_render_extra()
+    config = BabblingConfig(
+        self_collision=SelfCollisionConfig(enabled=bool(getattr(args, "self_collision", False))),
+        observation=ObservationConfig(observer=observer))
     body = get_body(args.robot)
     if args.out:
         check_out_file(args.out, what="a dataset written by nao-pointing", ours=is_dataset_file,
                        force=args.force)
+    folder = ResultFolder(save_frames, command=" ".join(sys.argv), force=args.force) \
+        if save_frames else None
     check_session(args.minutes, body, force=args.force)
-    steps = len(STAGES) + (1 if args.out else 0)
+    n = n_frames_for(args.minutes, config.frame_rate_hz)
+    sample = None
+    if folder is not None:
+        from babbling.render.pictures import FrameSample
+
+        sample = FrameSample(n, args.save_count)
+    rendered = observer == "rendered"
+    steps = (n if rendered else len(STAGES)) + (1 if args.out else 0)
     started: list[str] = []
     with Progress(steps, "babbling", enabled=not args.quiet) as bar:
 
         def stage(name: str) -> None:
-            if started:
+            if started and not rendered:
                 bar.update(1)
             started.append(name)
             bar.label = f"babbling: {name:<10}"
 
+        def frames(done: int, total: int) -> None:
+            bar.update(done - frames.done)
+            frames.done = done
+
+        frames.done = 0
         t0 = time.perf_counter()
-        dataset = babble(args.minutes, args.seed, args.strategy, body, config, progress=stage)
-        bar.update(1)
+        dataset = babble(args.minutes, args.seed, args.strategy, body, config, progress=stage,
+                         frames_progress=frames if rendered else None,
+                         keep_frame=None if sample is None else sample.keep)
+        if not rendered:
+            bar.update(1)
         elapsed = time.perf_counter() - t0
         if args.out:
             bar.label = "babbling: saving    "
             dataset.save(args.out)
             bar.update(1)
+        if folder is not None:
+            with folder as tmp:
+                sample.write(tmp, dataset.frames.status)
     print(format_summary(dataset, args, elapsed))
+    if folder is not None:
+        print(f"saved             {len(sample.images)} rendered frames in {save_frames}")
     return 0
+
+
+def check_render_extra() -> None:
+    """Refuse ``--observer rendered`` before any work when OpenCV is missing."""
+    import importlib.util
+
+    from eval.errors import EvalInputError
+
+    if importlib.util.find_spec("cv2") is None:
+        raise EvalInputError('--observer rendered needs OpenCV: pip install "nao-pointing[render]"')
 
 
 def range_lines(title: str, names, lo: np.ndarray, hi: np.ndarray, scale: float,
