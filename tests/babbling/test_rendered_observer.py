@@ -1,0 +1,103 @@
+"""The rendered observer in a babbling session: detections from pictures drive the head."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+pytest.importorskip("cv2")
+
+from babbling import BabblingConfig, ObservationConfig, TrackingConfig, babble  # noqa: E402
+from babbling.observation import FrameStatus, Observer  # noqa: E402
+from babbling.render.observer import RenderedObserver, RenderedSettings  # noqa: E402
+from nao_kin.bodies import get_body  # noqa: E402
+from nao_kin.occlusion import marker_occluded  # noqa: E402
+
+MINUTES = 0.05  # 90 frames
+
+
+def _config(**observation):
+    return BabblingConfig(observation=ObservationConfig(observer="rendered", **observation))
+
+
+@pytest.fixture(scope="module")
+def session():
+    return babble(MINUTES, seed=5, config=_config())
+
+
+def test_same_seed_same_bytes_other_seed_other_pixels(session):
+    again = babble(MINUTES, seed=5, config=_config())
+    assert again.fingerprint() == session.fingerprint()
+    other = babble(MINUTES, seed=6, config=_config())
+    assert not np.array_equal(np.nan_to_num(other.detector.corners_px),
+                              np.nan_to_num(session.detector.corners_px))
+
+
+def test_detections_carry_the_detectors_fields_and_misses_none(session):
+    f, det = session.frames, session.detector
+    found = f.detected
+    assert 0.5 < found.mean() <= 1.0  # the head keeps the marker in view: the test can fail
+    assert np.isfinite(det.corners_px[found]).all()
+    assert np.isfinite(det.reprojection_px[found]).all()
+    assert np.isnan(det.corners_px[~found]).all()
+    # the detector's corners lie around the marker centre's true projection
+    centre = det.corners_px[found].mean(axis=1)
+    assert np.median(np.linalg.norm(centre - f.uv_px[found], axis=1)) < 2.0
+    err_mm = 1e3 * np.linalg.norm(f.marker_est_m[found] - f.marker_true_m[found], axis=1)
+    assert np.median(err_mm) < 10.0
+
+
+def test_the_head_follows_the_detector():
+    # the estimate the head aims at is the detector's: with the statistical model's
+    # noise and dropout changed, the rendered session does not change at all
+    base = babble(MINUTES, seed=2, config=_config())
+    other = babble(MINUTES, seed=2, config=_config(corner_noise_px=3.0, dropout_base=0.5))
+    np.testing.assert_array_equal(base.frames.head_true_rad, other.frames.head_true_rad)
+    np.testing.assert_array_equal(base.frames.status, other.frames.status)
+    # and the head did move to follow the marker
+    assert np.ptp(base.frames.head_true_rad, axis=0).max() > 0.05
+
+
+def test_a_forearm_across_the_line_of_sight_is_drawn_and_hides_the_marker():
+    nao = get_body("nao")
+    axes = [np.linspace(lo, hi, 9) for lo, hi in zip(nao.arm_lower, nao.arm_upper, strict=True)]
+    q = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, nao.n_arm)
+    q_head = nao.look_at(nao.marker_position(q))[0]
+    cam = nao.camera_pose(q_head)
+    p_cam = np.einsum("nji,nj->ni", cam[:, :3, :3], nao.marker_position(q) - cam[:, :3, 3])
+    hidden = marker_occluded(nao, q, q_head) & (p_cam[:, 2] > 0.15)
+    assert hidden.any()
+    k = int(np.flatnonzero(hidden)[0])
+    config = dataclasses.replace(_config(occlusion=True).observation)
+    observer = Observer(config, TrackingConfig(), 30.0, nao)
+    marker, normal = nao.marker_points(q[k:k + 1])
+    noise = observer.draw_noise(1, np.random.default_rng(0))
+    for occlusion, want in ((True, FrameStatus.OCCLUDED), (False, None)):
+        obs = observer if occlusion else Observer(
+            dataclasses.replace(config, occlusion=False), TrackingConfig(), 30.0, nao)
+        out, _ = RenderedObserver(obs).observe(marker, normal, nao.marker_pose(q[k:k + 1]),
+                                               q[k:k + 1], noise, seed=0)
+        if want is not None:
+            assert out.status[0] == want
+        else:  # the arm not drawn: no reason left to miss it
+            assert out.status[0] != FrameStatus.OCCLUDED
+
+
+def test_region_of_interest_and_full_frame_sessions_agree():
+    roi = babble(0.02, seed=1, config=_config())
+    nao = get_body("nao")
+    config = BabblingConfig(observation=ObservationConfig(observer="rendered")).bind(nao)
+    observer = Observer(config.observation, config.tracking, config.frame_rate_hz, nao)
+    full = RenderedObserver(observer, RenderedSettings(roi=False))
+    q = roi.frames.arm_cmd_rad[np.maximum(np.arange(roi.n_frames) - config.arm_lag_frames, 0)]
+    marker, normal = nao.marker_points(q)
+    from babbling.session import draw_session
+    from babbling.strategies import get_strategy
+
+    draws = draw_session(roi.n_frames, 1, get_strategy("random_targets").bind(nao), config,
+                         observer, nao)
+    out, _ = full.observe(marker, normal, nao.marker_pose(q), q, draws.observation, seed=1)
+    np.testing.assert_array_equal(out.status, roi.frames.status)
+    found = roi.frames.detected
+    np.testing.assert_allclose(out.p_est_torso_m[found], roi.frames.marker_est_m[found],
+                               atol=5e-4)
