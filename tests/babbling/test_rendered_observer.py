@@ -25,6 +25,13 @@ def session():
     return babble(MINUTES, seed=5, config=_config())
 
 
+def _diagonals_cross(c):
+    """Where the diagonals 0-2 and 1-3 of a quadrilateral (4, 2) cross."""
+    d1, d2 = c[2] - c[0], c[3] - c[1]
+    t = np.linalg.solve(np.array([d1, -d2]).T, c[1] - c[0])[0]
+    return c[0] + t * d1
+
+
 def test_same_seed_same_bytes_other_seed_other_pixels(session):
     again = babble(MINUTES, seed=5, config=_config())
     assert again.fingerprint() == session.fingerprint()
@@ -40,9 +47,10 @@ def test_detections_carry_the_detectors_fields_and_misses_none(session):
     assert np.isfinite(det.corners_px[found]).all()
     assert np.isfinite(det.reprojection_px[found]).all()
     assert np.isnan(det.corners_px[~found]).all()
-    # the detector's corners lie around the marker centre's true projection
-    centre = det.corners_px[found].mean(axis=1)
-    assert np.median(np.linalg.norm(centre - f.uv_px[found], axis=1)) < 2.0
+    # the square's centre projects to where its diagonals cross: the detector's
+    # corners put it at the marker centre's true projection
+    centre = np.array([_diagonals_cross(c) for c in det.corners_px[found]])
+    assert np.median(np.linalg.norm(centre - f.uv_px[found], axis=1)) < 1.0
     err_mm = 1e3 * np.linalg.norm(f.marker_est_m[found] - f.marker_true_m[found], axis=1)
     assert np.median(err_mm) < 10.0
 
@@ -64,13 +72,17 @@ def test_a_forearm_across_the_line_of_sight_is_drawn_and_hides_the_marker():
     q = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, nao.n_arm)
     q_head = nao.look_at(nao.marker_position(q))[0]
     cam = nao.camera_pose(q_head)
-    p_cam = np.einsum("nji,nj->ni", cam[:, :3, :3], nao.marker_position(q) - cam[:, :3, 3])
-    hidden = marker_occluded(nao, q, q_head) & (p_cam[:, 2] > 0.15)
+    marker, normal = nao.marker_points(q)
+    p_cam = np.einsum("nji,nj->ni", cam[:, :3, :3], marker - cam[:, :3, 3])
+    n_cam = np.einsum("nji,nj->ni", cam[:, :3, :3], normal)
+    facing = -(n_cam * p_cam).sum(axis=1) / np.linalg.norm(p_cam, axis=1)
+    config = _config(occlusion=True).observation  # the other gates pass: only the arm hides it
+    hidden = marker_occluded(nao, q, q_head) & (p_cam[:, 2] > 0.15) & (
+        facing > np.cos(config.max_view_angle_rad) + 0.05)
     assert hidden.any()
     k = int(np.flatnonzero(hidden)[0])
-    config = dataclasses.replace(_config(occlusion=True).observation)
     observer = Observer(config, TrackingConfig(), 30.0, nao)
-    marker, normal = nao.marker_points(q[k:k + 1])
+    marker, normal = marker[k:k + 1], normal[k:k + 1]
     noise = observer.draw_noise(1, np.random.default_rng(0))
     for occlusion, want in ((True, FrameStatus.OCCLUDED), (False, None)):
         obs = observer if occlusion else Observer(
