@@ -1,0 +1,235 @@
+"""One camera frame of the marker: warped print over a textured background, links, blur, noise.
+
+:func:`render_marker` draws, in linear intensity, the background (a window
+into a fixed smoothed-noise tile, :mod:`~babbling.render.tiles`), the links
+behind the marker, the marker (its print, quiet zone included, warped by the
+homography from texture pixels to image pixels, ``cv2.warpPerspective``; its
+uniform back when the camera is behind its plane), the links in front of it,
+then scales by a per-frame brightness, encodes with the gamma, adds sensor
+noise and quantizes to 8 bits.
+
+Motion blur: the marker's corners are moved (in 3-D, linearly) from where
+they are at the exposure's start to where they are at its end (the current
+pose); the print is warped at ``n`` evenly spaced instants and the copies
+averaged (a box kernel along the motion, ``n`` from the corners' largest image
+displacement over ``RenderConfig.blur_step_px``). The exposure ends at the
+current pose and lasts ``exposure_s``; the previous pose is one frame
+period (``1 / frame_rate_hz``) before. The links are drawn sharp.
+
+Pixels: the returned image is in OpenCV's convention (pixel ``(i, j)``
+covers ``[i - 0.5, i + 0.5)``); the corner pixels returned are in
+:mod:`nao_kin.camera`'s continuous convention (pixel ``(i, j)``'s centre at
+``(i + 0.5, j + 0.5)``), as ``K`` (the principal point at ``width / 2``)
+projects: the detector converts back (:mod:`~babbling.render.detector`).
+
+The frame's generator draws, in this order: the background tile offset (2
+integers), the noise tile offset (2 integers), the log-brightness (1 normal),
+whatever the pose and whether the region of interest or the full frame is
+rendered, so that both hold the same pixels in the region of interest.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import NamedTuple
+
+import numpy as np
+
+from babbling.errors import ConfigError
+from babbling.render import tiles
+from babbling.render._cv import cv2
+from babbling.render.config import RenderConfig
+from babbling.render.marker import MarkerSpec
+
+#: Nearest depth a corner of the print may have to be drawn, m.
+NEAR_M = 0.01
+#: Below this |cos| of the viewing angle the marker is edge-on: drawn as nothing.
+EDGE_ON_COS = 1e-3
+
+
+class RenderedImage(NamedTuple):
+    """A rendered frame or its region of interest.
+
+    Attributes
+    ----------
+    image : ndarray of uint8, shape (h, w)
+        The pixels (h = w = 0 when the region of interest is empty).
+    offset_px : tuple of int
+        ``(x0, y0)``: the full-frame pixel of ``image[0, 0]``.
+    corners_px : ndarray, shape (4, 2), px
+        The black square's true corners (ArUco order) in the full frame,
+        continuous convention; NaN when behind the camera.
+    drawn : bool
+        Whether any of the marker's print was drawn (False: behind the
+        camera, edge-on, seen from behind, or wholly outside the image).
+    """
+
+    image: np.ndarray
+    offset_px: tuple[int, int]
+    corners_px: np.ndarray
+    drawn: bool
+
+
+def _project(K: np.ndarray, p: np.ndarray) -> np.ndarray:
+    uv = p @ K.T
+    return uv[..., :2] / uv[..., 2:3]
+
+
+def _in_camera(T: np.ndarray, p_marker: np.ndarray) -> np.ndarray:
+    return p_marker @ T[:3, :3].T + T[:3, 3]
+
+
+def _check_pose(T: np.ndarray, name: str) -> np.ndarray:
+    a = np.asarray(T, dtype=np.float64)
+    if a.shape != (4, 4) or not np.isfinite(a).all():
+        raise ConfigError(f"{name} must be a finite (4, 4) pose, got shape {a.shape}")
+    return a
+
+
+def render_marker(K: np.ndarray, width: int, height: int, T_cam_marker: np.ndarray,
+                  T_cam_marker_prev: np.ndarray | None, spec: MarkerSpec, cfg: RenderConfig,
+                  rng: np.random.Generator, occluders: list | None = None,
+                  roi: bool = True) -> RenderedImage:
+    """Render what the camera sees of the marker in one frame.
+
+    Parameters
+    ----------
+    K : ndarray, shape (3, 3)
+        Camera matrix, px (continuous pixel convention, :mod:`nao_kin.camera`).
+    width, height : int
+        Full image size, px.
+    T_cam_marker : ndarray, shape (4, 4)
+        The marker frame in the optical frame now (at the exposure's end), m.
+    T_cam_marker_prev : ndarray, shape (4, 4), or None
+        One frame period before (None: still, no blur).
+    spec : MarkerSpec
+    cfg : RenderConfig
+    rng : numpy.random.Generator
+        The frame's generator (5 draws, see the module docstring).
+    occluders : list of Silhouette, optional
+        The links (:func:`~babbling.render.occluders.silhouettes`), farthest first.
+    roi : bool
+        True: only the marker's bounding box over the exposure plus
+        ``cfg.roi_margin_px``, clipped to the image (empty when the marker is
+        not drawn); False: the full frame.
+
+    Returns
+    -------
+    RenderedImage
+    """
+    K = np.asarray(K, dtype=np.float64)
+    T = _check_pose(T_cam_marker, "T_cam_marker")
+    T0 = T if T_cam_marker_prev is None else _check_pose(T_cam_marker_prev, "T_cam_marker_prev")
+    bg_off = rng.integers(0, tiles.TILE_PX, 2)
+    noise_off = rng.integers(0, tiles.TILE_PX, 2)
+    gain = math.exp(cfg.illumination_sigma * float(rng.standard_normal()))
+
+    outer = spec.outer_corners_marker_m()
+    end = _in_camera(T, outer)
+    start = end + (1.0 - cfg.exposure_fraction) * (_in_camera(T0, outer) - end)
+    to_camera = -T[:3, 3]
+    dist = float(np.linalg.norm(to_camera))
+    cos_view = float(T[:3, 2] @ to_camera) / dist if dist > 0 else 0.0
+    drawable = bool(min(end[:, 2].min(), start[:, 2].min()) > NEAR_M
+                    and abs(cos_view) > EDGE_ON_COS)
+    corners_cam = _in_camera(T, spec.corners_marker_m())
+    corners_px = (_project(K, corners_cam) if (corners_cam[:, 2] > 0).all()
+                  else np.full((4, 2), np.nan))
+
+    uv_end = _project(K, end) if drawable else None
+    uv_start = _project(K, start) if drawable else None
+    if roi:
+        if not drawable:
+            return RenderedImage(np.zeros((0, 0), np.uint8), (0, 0), corners_px, False)
+        both = np.vstack([uv_end, uv_start])
+        m = cfg.roi_margin_px
+        x0 = int(np.clip(math.floor(both[:, 0].min()) - m, 0, width))
+        x1 = int(np.clip(math.ceil(both[:, 0].max()) + m, 0, width))
+        y0 = int(np.clip(math.floor(both[:, 1].min()) - m, 0, height))
+        y1 = int(np.clip(math.ceil(both[:, 1].max()) + m, 0, height))
+        if x1 <= x0 or y1 <= y0:
+            return RenderedImage(np.zeros((0, 0), np.uint8), (0, 0), corners_px, False)
+    else:
+        x0, y0, x1, y1 = 0, 0, int(width), int(height)
+    w, h = x1 - x0, y1 - y0
+
+    bg = tiles.window(tiles.background_tile(cfg.tile_seed, cfg.background_blur_px),
+                      x0, y0, w, h, int(bg_off[0]), int(bg_off[1]))
+    img = np.maximum(cfg.background_level * (1.0 + cfg.background_contrast * bg), 0.0)
+    img = img.astype(np.float32)
+    front = cos_view > 0
+    depth = float(T[2, 3])
+    later = []
+    for s in occluders or ():
+        if (s.behind_marker and front) or (not s.behind_marker and s.depth_m >= depth):
+            _fill(img, s.polygon_px, x0, y0, cfg.occluder_level)
+        else:
+            later.append(s)
+    drawn = False
+    if drawable:
+        layer = _marker_layer(uv_start, uv_end, x0, y0, w, h, spec, cfg, front)
+        drawn = bool(layer[..., 1].max() > 0.0)
+        img = layer[..., 0] + (1.0 - layer[..., 1]) * img
+    for s in later:
+        _fill(img, s.polygon_px, x0, y0, cfg.occluder_level)
+
+    enc = np.power(np.clip(img * np.float32(gain), 0.0, 1.0), np.float32(1.0 / cfg.gamma))
+    enc *= np.float32(255.0)
+    if cfg.read_noise_levels > 0:
+        enc += np.float32(cfg.read_noise_levels) * tiles.window(
+            tiles.noise_tile(cfg.tile_seed), x0, y0, w, h, int(noise_off[0]), int(noise_off[1]))
+    out = np.clip(np.rint(enc), 0, 255).astype(np.uint8)
+    return RenderedImage(out, (x0, y0), corners_px, drawn and front)
+
+
+def _fill(img: np.ndarray, polygon_px: np.ndarray, x0: int, y0: int, level: float) -> None:
+    """Fill a convex polygon (full-frame continuous px) into the box image, 1/16 px precision."""
+    pts = np.rint((np.asarray(polygon_px) - 0.5 - (x0, y0)) * 16.0)
+    pts = np.clip(pts, -(2 ** 20), 2 ** 20).astype(np.int32)
+    cv2().fillConvexPoly(img, pts, float(level), lineType=cv2().LINE_8, shift=4)
+
+
+def _marker_layer(uv_start: np.ndarray, uv_end: np.ndarray, x0: int, y0: int, w: int, h: int,
+                  spec: MarkerSpec, cfg: RenderConfig, front: bool) -> np.ndarray:
+    """The print (or its back) over the exposure: premultiplied ``(L alpha, alpha)``, (h, w, 2)."""
+    c = cv2()
+    tex = _texture2(spec, cfg) if front else _back2(cfg)
+    n_tex = tex.shape[0]
+    src = np.array([[-0.5, -0.5], [n_tex - 0.5, -0.5], [n_tex - 0.5, n_tex - 0.5],
+                    [-0.5, n_tex - 0.5]], dtype=np.float32)
+    shift = np.array([x0 + 0.5, y0 + 0.5])
+    travel = float(np.abs(uv_end - uv_start).max())
+    n = int(min(cfg.blur_samples, max(1, math.ceil(travel / cfg.blur_step_px))))
+    acc = None
+    for k in range(n):
+        f = 1.0 if n == 1 else k / (n - 1)
+        dst = (uv_start + f * (uv_end - uv_start) - shift).astype(np.float32)
+        H = c.getPerspectiveTransform(src, dst)
+        warped = c.warpPerspective(tex, H, (w, h), flags=c.INTER_LINEAR,
+                                   borderMode=c.BORDER_CONSTANT, borderValue=(0.0, 0.0))
+        acc = warped if acc is None else acc + warped
+    if n > 1:
+        acc *= np.float32(1.0 / n)
+    return acc
+
+
+@lru_cache(maxsize=8)
+def _texture2(spec: MarkerSpec, cfg: RenderConfig) -> np.ndarray:
+    """The print as premultiplied ``(L, 1)`` float32 (n, n, 2), linear levels."""
+    t = spec.texture(cfg.texture_px_per_module).astype(np.float32) / np.float32(255.0)
+    out = np.empty(t.shape + (2,), np.float32)
+    out[..., 0] = cfg.black_level + (cfg.white_level - cfg.black_level) * t
+    out[..., 1] = 1.0
+    return out
+
+
+@lru_cache(maxsize=8)
+def _back2(cfg: RenderConfig) -> np.ndarray:
+    """The marker's back: uniform ``(back_level, 1)``, (2, 2, 2)."""
+    out = np.ones((2, 2, 2), np.float32)
+    out[..., 0] = cfg.back_level
+    return out
+
+
+__all__ = ["EDGE_ON_COS", "NEAR_M", "RenderedImage", "render_marker"]

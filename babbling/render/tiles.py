@@ -1,0 +1,68 @@
+"""Fixed random tiles keyed on absolute pixel coordinates: the background and the sensor noise.
+
+A frame's background and sensor noise are windows into two fixed tiles
+(made once per seed from their own generator, then cached), at an offset the
+frame's generator draws. A pixel's value depends only on its absolute
+coordinates in the full frame and the frame's offsets, so a region-of-interest
+render holds exactly the pixels of the full-frame render there (the test of
+:mod:`babbling.render` relies on it), and a frame costs only the pixels it draws.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from babbling.render._cv import cv2
+
+#: Side of both tiles, px: larger than the largest Nao image (1280 x 960).
+TILE_PX = 1024
+
+
+@lru_cache(maxsize=4)
+def noise_tile(seed: int) -> np.ndarray:
+    """Standard normal noise, float32 (TILE_PX, TILE_PX), fixed by ``seed``."""
+    t = np.random.default_rng(seed).standard_normal((TILE_PX, TILE_PX), dtype=np.float32)
+    t.setflags(write=False)
+    return t
+
+
+@lru_cache(maxsize=4)
+def background_tile(seed: int, blur_px: float) -> np.ndarray:
+    """Smoothed noise, float32 (TILE_PX, TILE_PX), zero mean and unit standard deviation.
+
+    White noise blurred by two Gaussians (``blur_px`` and four times it) and
+    summed, so that the texture has structure at two scales (blobs like an
+    out-of-focus room).
+    """
+    rng = np.random.default_rng(seed + 1)
+    white = rng.standard_normal((TILE_PX, TILE_PX), dtype=np.float32)
+    out = np.zeros_like(white)
+    for sigma in (blur_px, 4.0 * blur_px):
+        b = cv2().GaussianBlur(white, (0, 0), sigma, borderType=cv2().BORDER_REFLECT)
+        out += b / max(float(b.std()), 1e-12)
+    out -= out.mean()
+    out /= max(float(out.std()), 1e-12)
+    out.setflags(write=False)
+    return out
+
+
+def window(tile: np.ndarray, x0: int, y0: int, w: int, h: int, ox: int, oy: int) -> np.ndarray:
+    """The tile's pixels of the full-frame box ``[x0, x0 + w) x [y0, y0 + h)`` at offset ``(ox, oy)``.
+
+    Returns
+    -------
+    ndarray, shape (h, w)
+        ``tile[(y + oy) % T, (x + ox) % T]`` for the box's absolute pixels ``(x, y)``.
+    """
+    n = tile.shape[0]
+    xs, ys = (x0 + ox) % n, (y0 + oy) % n
+    if xs + w <= n and ys + h <= n:  # no wrap: a view
+        return tile[ys:ys + h, xs:xs + w]
+    rows = (np.arange(y0, y0 + h) + oy) % n
+    cols = (np.arange(x0, x0 + w) + ox) % n
+    return tile[np.ix_(rows, cols)]
+
+
+__all__ = ["TILE_PX", "background_tile", "noise_tile", "window"]
