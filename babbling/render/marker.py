@@ -16,7 +16,7 @@ which is also the object-point order ``cv2.SOLVEPNP_IPPE_SQUARE`` requires.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 
@@ -132,7 +132,7 @@ def _dictionary_size(name: str) -> int:
     return int(_dictionary(name).bytesList.shape[0])
 
 
-@lru_cache(maxsize=None)
+@cache
 def _dictionary(name: str):
     aruco = cv2().aruco
     code = getattr(aruco, name, None) if isinstance(name, str) and name.startswith("DICT_") \

@@ -49,7 +49,7 @@ def background_tile(seed: int, blur_px: float) -> np.ndarray:
 
 
 def window(tile: np.ndarray, x0: int, y0: int, w: int, h: int, ox: int, oy: int) -> np.ndarray:
-    """The tile's pixels of the full-frame box ``[x0, x0 + w) x [y0, y0 + h)`` at offset ``(ox, oy)``.
+    """The tile's pixels of the full-frame box ``[x0, x0 + w) x [y0, y0 + h)``, offset ``(ox, oy)``.
 
     Returns
     -------
