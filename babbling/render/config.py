@@ -60,8 +60,9 @@ class RenderConfig:
         Region of interest: the marker's bounding box (over the exposure)
         plus this margin, px, clipped to the image (40: measured; with 8 px
         ArUco missed in the region 13 of 60 random poses it found in the full
-        frame, with 24 px 1, with 32 and 40 px none; head-on at 0.3 m, 32 px still missed 2 of 60 seeds the full frame found, 40 px none: its adaptive threshold
-        and candidate search need context around the marker).
+        frame, with 24 px 1, with 32 and 40 px none; head-on at 0.3 m, 32 px
+        still missed 2 of 60 seeds the full frame found, 40 px none: its
+        adaptive threshold and candidate search need context around the marker).
     tile_seed : int
         Seed of the fixed background and noise tiles (:mod:`~babbling.render.tiles`).
 

@@ -30,7 +30,7 @@ def camera():
 
 
 def facing_pose(depth_m, angle_rad, x_m=0.0, y_m=0.0):
-    """The marker at (x, y, depth) in the optical frame, its normal turned ``angle`` off the camera."""
+    """The marker at (x, y, depth), optical frame, its normal ``angle`` off the camera."""
     c, s = np.cos(angle_rad), np.sin(angle_rad)
     R_face = np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])  # normal towards the camera
     T = np.eye(4)
