@@ -268,6 +268,12 @@
   </link>
 
   <!-- the fiducial marker on the back of the hand (normal = +z of this frame) -->
+  <!-- printed marker (babbling.render.marker, docs/babbling.md "Rendered observer: the
+       printed marker"): ArUco DICT_4X4_50 id 0, black square 30 mm centred on this
+       frame's origin, 1-cell white quiet zone around it; the printed image's x axis
+       (right) along +x, its y axis (down) along -y, so seen from +z the top of the
+       print is +y; corners in ArUco order (top-left, top-right, bottom-right,
+       bottom-left) at (-s/2, s/2, 0), (s/2, s/2, 0), (s/2, -s/2, 0), (-s/2, -s/2, 0). -->
   <joint name="LMarker_joint" type="fixed">
     <parent link="l_wrist"/>
     <child link="LMarker"/>

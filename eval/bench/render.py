@@ -51,8 +51,8 @@ def run(quick: bool = False) -> list[BenchRow]:
     t_roi = best_time_s(lambda: frames(True), repeat=1 if quick else 3)
     t_full = best_time_s(lambda: frames(False), repeat=1 if quick else 2)
     ours, full = frames(True), frames(False)
-    err = np.array([np.linalg.norm(d.p_cam_m - T[:3, 3]) for d, (T, _) in zip(ours, poses, strict=True)
-                    if d.found]) * 1e3
+    err = 1e3 * np.array([np.linalg.norm(d.p_cam_m - T[:3, 3])
+                          for d, (T, _) in zip(ours, poses, strict=True) if d.found])
     cores = min(2, os.cpu_count() or 1)
     rate = n / t_roi
     row = BenchRow(
@@ -64,7 +64,8 @@ def run(quick: bool = False) -> list[BenchRow]:
         extra={"n": n, "ms_per_frame_roi": 1e3 * t_roi / n, "ms_per_frame_full": 1e3 * t_full / n,
                "found_roi": int(sum(d.found for d in ours)),
                "found_full": int(sum(d.found for d in full)),
-               "agreement": float(np.mean([a.found == b.found for a, b in zip(ours, full, strict=True)])),
+               "agreement": float(np.mean([a.found == b.found
+                                           for a, b in zip(ours, full, strict=True)])),
                "median_error_mm": float(np.median(err)) if err.size else float("nan"),
                "p95_error_mm": float(np.percentile(err, 95)) if err.size else float("nan"),
                "cores_counted": cores},
