@@ -31,17 +31,17 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from babbling.render.config import RenderConfig
-from babbling.render.detector import DetectorConfig, detect
-from babbling.render.image import render_marker
-from babbling.render.marker import MarkerSpec
-from babbling.render.occluders import silhouettes
 
 from babbling import _tracking
 from babbling.detector_fields import DetectorFields
 from babbling.errors import ConfigError
 from babbling.observation import Observation, Observer
 from babbling.observation_noise import ObservationNoise
+from babbling.render.config import RenderConfig
+from babbling.render.detector import DetectorConfig, detect
+from babbling.render.image import render_marker
+from babbling.render.marker import MarkerSpec
+from babbling.render.occluders import silhouettes
 from nao_kin.occlusion._kernel import no_occluders
 from nao_kin.occlusion._placement import moving_centres
 

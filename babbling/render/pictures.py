@@ -7,11 +7,11 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from babbling.render._cv import cv2
-from babbling.render.image import RenderedImage
 
 from babbling.errors import ConfigError
 from babbling.observation import FrameStatus
+from babbling.render._cv import cv2
+from babbling.render.image import RenderedImage
 
 
 class FrameSample:
