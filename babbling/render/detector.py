@@ -116,7 +116,8 @@ def _detector(dictionary: str, cfg: DetectorConfig, w: int, h: int, full_side: i
     p.adaptiveThreshWinSizeStep = cfg.adaptive_thresh_win_size_step
     scale = full_side / max(w, h)
     p.minMarkerPerimeterRate = cfg.min_marker_perimeter_rate * scale
-    p.maxMarkerPerimeterRate = 4.0 * scale
+    # the upper limit stays OpenCV's 4.0 (the perimeter of the whole image): scaled to a
+    # region, 4.0 * scale (> 4) was measured to reject plainly visible markers
     return c.aruco.ArucoDetector(MarkerSpec(dictionary).aruco_dictionary, p)
 
 

@@ -46,6 +46,9 @@ from babbling.render.marker import MarkerSpec
 NEAR_M = 0.01
 #: Below this |cos| of the viewing angle the marker is edge-on: drawn as nothing.
 EDGE_ON_COS = 1e-3
+#: The gamma is read from a table of this many linear steps (16 bits: below a tenth
+#: of an 8-bit level apart except at the darkest 1/1000 of the range).
+GAMMA_STEPS = 65535
 
 
 class RenderedImage(NamedTuple):
@@ -144,20 +147,18 @@ def render_marker(K: np.ndarray, width: int, height: int, T_cam_marker: np.ndarr
             return RenderedImage(np.zeros((0, 0), np.uint8), (0, 0), corners_px, False)
         both = np.vstack([uv_end, uv_start])
         m = cfg.roi_margin_px
-        x0 = int(np.clip(math.floor(both[:, 0].min()) - m, 0, width))
-        x1 = int(np.clip(math.ceil(both[:, 0].max()) + m, 0, width))
-        y0 = int(np.clip(math.floor(both[:, 1].min()) - m, 0, height))
-        y1 = int(np.clip(math.ceil(both[:, 1].max()) + m, 0, height))
+        lo, hi = both.min(axis=0), both.max(axis=0)
+        x0 = min(max(math.floor(lo[0]) - m, 0), int(width))
+        x1 = min(max(math.ceil(hi[0]) + m, 0), int(width))
+        y0 = min(max(math.floor(lo[1]) - m, 0), int(height))
+        y1 = min(max(math.ceil(hi[1]) + m, 0), int(height))
         if x1 <= x0 or y1 <= y0:
             return RenderedImage(np.zeros((0, 0), np.uint8), (0, 0), corners_px, False)
     else:
         x0, y0, x1, y1 = 0, 0, int(width), int(height)
     w, h = x1 - x0, y1 - y0
 
-    bg = tiles.window(tiles.background_tile(cfg.tile_seed, cfg.background_blur_px),
-                      x0, y0, w, h, int(bg_off[0]), int(bg_off[1]))
-    img = np.maximum(cfg.background_level * (1.0 + cfg.background_contrast * bg), 0.0)
-    img = img.astype(np.float32)
+    img = tiles.window(_background(cfg), x0, y0, w, h, int(bg_off[0]), int(bg_off[1])).copy()
     front = cos_view > 0
     depth = float(T[2, 3])
     later = []
@@ -168,18 +169,21 @@ def render_marker(K: np.ndarray, width: int, height: int, T_cam_marker: np.ndarr
             later.append(s)
     drawn = False
     if drawable:
-        layer = _marker_layer(uv_start, uv_end, x0, y0, w, h, spec, cfg, front)
-        drawn = bool(layer[..., 1].max() > 0.0)
-        img = layer[..., 0] + (1.0 - layer[..., 1]) * img
+        lum, alpha = _marker_layer(uv_start, uv_end, x0, y0, w, h, spec, cfg, front)
+        drawn = bool(alpha.max() > 0.0)
+        img = lum + (1.0 - alpha) * img
     for s in later:
         _fill(img, s.polygon_px, x0, y0, cfg.occluder_level)
 
-    enc = np.power(np.clip(img * np.float32(gain), 0.0, 1.0), np.float32(1.0 / cfg.gamma))
-    enc *= np.float32(255.0)
+    img *= np.float32(gain * GAMMA_STEPS)
+    np.clip(img, 0.0, GAMMA_STEPS, out=img)
+    img += np.float32(0.5)
+    enc = _gamma_table(cfg.gamma)[img.astype(np.uint16)]
     if cfg.read_noise_levels > 0:
-        enc += np.float32(cfg.read_noise_levels) * tiles.window(
-            tiles.noise_tile(cfg.tile_seed), x0, y0, w, h, int(noise_off[0]), int(noise_off[1]))
-    out = np.clip(np.rint(enc), 0, 255).astype(np.uint8)
+        enc += tiles.window(_noise(cfg), x0, y0, w, h, int(noise_off[0]), int(noise_off[1]))
+    np.rint(enc, out=enc)
+    np.clip(enc, 0, 255, out=enc)
+    out = enc.astype(np.uint8)
     return RenderedImage(out, (x0, y0), corners_px, drawn and front)
 
 
@@ -191,45 +195,76 @@ def _fill(img: np.ndarray, polygon_px: np.ndarray, x0: int, y0: int, level: floa
 
 
 def _marker_layer(uv_start: np.ndarray, uv_end: np.ndarray, x0: int, y0: int, w: int, h: int,
-                  spec: MarkerSpec, cfg: RenderConfig, front: bool) -> np.ndarray:
-    """The print (or its back) over the exposure: premultiplied ``(L alpha, alpha)``, (h, w, 2)."""
+                  spec: MarkerSpec, cfg: RenderConfig,
+                  front: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The print (or its back) over the exposure: premultiplied ``L alpha`` and ``alpha``, (h, w).
+
+    Each is warped as its own one-channel image: OpenCV's warp of a
+    two-channel float image was measured 37 times slower than of one channel.
+    """
     c = cv2()
-    tex = _texture2(spec, cfg) if front else _back2(cfg)
-    n_tex = tex.shape[0]
+    lum, alpha = _texture(spec, cfg) if front else _back(cfg)
+    n_tex = lum.shape[0]
     src = np.array([[-0.5, -0.5], [n_tex - 0.5, -0.5], [n_tex - 0.5, n_tex - 0.5],
                     [-0.5, n_tex - 0.5]], dtype=np.float32)
     shift = np.array([x0 + 0.5, y0 + 0.5])
     travel = float(np.abs(uv_end - uv_start).max())
     n = int(min(cfg.blur_samples, max(1, math.ceil(travel / cfg.blur_step_px))))
-    acc = None
+    acc_l = acc_a = None
     for k in range(n):
         f = 1.0 if n == 1 else k / (n - 1)
         dst = (uv_start + f * (uv_end - uv_start) - shift).astype(np.float32)
         H = c.getPerspectiveTransform(src, dst)
-        warped = c.warpPerspective(tex, H, (w, h), flags=c.INTER_LINEAR,
-                                   borderMode=c.BORDER_CONSTANT, borderValue=(0.0, 0.0))
-        acc = warped if acc is None else acc + warped
+        wl, wa = (c.warpPerspective(t, H, (w, h), flags=c.INTER_LINEAR,
+                                    borderMode=c.BORDER_CONSTANT, borderValue=0.0)
+                  for t in (lum, alpha))
+        acc_l, acc_a = (wl, wa) if acc_l is None else (acc_l + wl, acc_a + wa)
     if n > 1:
-        acc *= np.float32(1.0 / n)
-    return acc
+        acc_l *= np.float32(1.0 / n)
+        acc_a *= np.float32(1.0 / n)
+    return acc_l, acc_a
 
 
 @lru_cache(maxsize=8)
-def _texture2(spec: MarkerSpec, cfg: RenderConfig) -> np.ndarray:
-    """The print as premultiplied ``(L, 1)`` float32 (n, n, 2), linear levels."""
+def _background(cfg: RenderConfig) -> np.ndarray:
+    """The background tile in linear intensity, ``level (1 + contrast t)`` floored at 0."""
+    t = tiles.background_tile(cfg.tile_seed, cfg.background_blur_px)
+    out = np.maximum(cfg.background_level * (1.0 + cfg.background_contrast * t), 0.0)
+    out = out.astype(np.float32)
+    out.setflags(write=False)
+    return out
+
+
+@lru_cache(maxsize=8)
+def _noise(cfg: RenderConfig) -> np.ndarray:
+    """The sensor-noise tile in 8-bit levels (``read_noise_levels`` times the unit tile)."""
+    out = (np.float32(cfg.read_noise_levels) * tiles.noise_tile(cfg.tile_seed)).astype(
+        np.float32)
+    out.setflags(write=False)
+    return out
+
+
+@lru_cache(maxsize=8)
+def _gamma_table(gamma: float) -> np.ndarray:
+    """``255 (k / GAMMA_STEPS)^(1 / gamma)`` for ``k = 0..GAMMA_STEPS``, float32, read-only."""
+    table = (255.0 * (np.arange(GAMMA_STEPS + 1) / GAMMA_STEPS) ** (1.0 / gamma)).astype(
+        np.float32)
+    table.setflags(write=False)
+    return table
+
+
+@lru_cache(maxsize=8)
+def _texture(spec: MarkerSpec, cfg: RenderConfig) -> tuple[np.ndarray, np.ndarray]:
+    """The print as premultiplied ``L`` and ``alpha`` float32 (n, n), linear levels."""
     t = spec.texture(cfg.texture_px_per_module).astype(np.float32) / np.float32(255.0)
-    out = np.empty(t.shape + (2,), np.float32)
-    out[..., 0] = cfg.black_level + (cfg.white_level - cfg.black_level) * t
-    out[..., 1] = 1.0
-    return out
+    lum = (cfg.black_level + (cfg.white_level - cfg.black_level) * t).astype(np.float32)
+    return lum, np.ones_like(lum)
 
 
 @lru_cache(maxsize=8)
-def _back2(cfg: RenderConfig) -> np.ndarray:
-    """The marker's back: uniform ``(back_level, 1)``, (2, 2, 2)."""
-    out = np.ones((2, 2, 2), np.float32)
-    out[..., 0] = cfg.back_level
-    return out
+def _back(cfg: RenderConfig) -> tuple[np.ndarray, np.ndarray]:
+    """The marker's back: uniform ``back_level``, (2, 2), and its ``alpha``."""
+    return np.full((2, 2), cfg.back_level, np.float32), np.ones((2, 2), np.float32)
 
 
 __all__ = ["EDGE_ON_COS", "NEAR_M", "RenderedImage", "render_marker"]

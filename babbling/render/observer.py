@@ -33,6 +33,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from babbling import _tracking
+from babbling._head import camera_pose
 from babbling.detector_fields import DetectorFields
 from babbling.errors import ConfigError
 from babbling.observation import Observation, Observer
@@ -42,6 +43,7 @@ from babbling.render.detector import DetectorConfig, detect
 from babbling.render.image import render_marker
 from babbling.render.marker import MarkerSpec
 from babbling.render.occluders import silhouettes
+from nao_kin.gaze.numeric import gaze_work
 from nao_kin.occlusion._kernel import no_occluders
 from nao_kin.occlusion._placement import moving_centres
 
@@ -195,11 +197,19 @@ class RenderedObserver:
         found = np.zeros(1, dtype=np.bool_)
         cam = np.zeros((1, 3))
         s = self.settings
+        h = obs.head
+        T_base_cam, R, t, work = np.eye(4), np.empty((3, 3)), np.empty(3), gaze_work()
         T_prev = None
         for k in range(n):
             q_head = state[:k_head].copy()
-            T_base_cam = body.camera_pose(q_head)
-            T_cam_marker = np.linalg.solve(T_base_cam, T_marker[k])
+            # the loop's own camera pose (the kernel it runs next frame), not Pinocchio's
+            camera_pose(h.kind, state[0], state[1], h.fixed_R, h.fixed_t, h.axes, h.end_R,
+                        h.end_t, R, t, work)
+            T_base_cam[:3, :3], T_base_cam[:3, 3] = R, t
+            T_cam_marker = np.empty((4, 4))
+            T_cam_marker[:3, :3] = R.T @ T_marker[k, :3, :3]
+            T_cam_marker[:3, 3] = R.T @ (T_marker[k, :3, 3] - t)
+            T_cam_marker[3] = (0.0, 0.0, 0.0, 1.0)
             links = silhouettes(body, q_arm[k], q_head, T_base_cam, self.K) if occlusion \
                 else None
             rendered = render_marker(self.K, *self.size, T_cam_marker,

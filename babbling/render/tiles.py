@@ -18,19 +18,21 @@ from babbling.render._cv import cv2
 
 #: Side of both tiles, px: larger than the largest Nao image (1280 x 960).
 TILE_PX = 1024
+#: Each tile is stored with this many of its own rows and columns repeated after
+#: it, so that a window up to this size is a view whatever its offset (px).
+PAD_PX = 1024
 
 
 @lru_cache(maxsize=4)
 def noise_tile(seed: int) -> np.ndarray:
-    """Standard normal noise, float32 (TILE_PX, TILE_PX), fixed by ``seed``."""
+    """Standard normal noise, float32 (TILE_PX, TILE_PX), padded (:data:`PAD_PX`), by ``seed``."""
     t = np.random.default_rng(seed).standard_normal((TILE_PX, TILE_PX), dtype=np.float32)
-    t.setflags(write=False)
-    return t
+    return _padded(t)
 
 
 @lru_cache(maxsize=4)
 def background_tile(seed: int, blur_px: float) -> np.ndarray:
-    """Smoothed noise, float32 (TILE_PX, TILE_PX), zero mean and unit standard deviation.
+    """Smoothed noise, float32 (TILE_PX, TILE_PX) (padded), zero mean and unit standard deviation.
 
     White noise blurred by two Gaussians (``blur_px`` and four times it) and
     summed, so that the texture has structure at two scales (blobs like an
@@ -44,6 +46,12 @@ def background_tile(seed: int, blur_px: float) -> np.ndarray:
         out += b / max(float(b.std()), 1e-12)
     out -= out.mean()
     out /= max(float(out.std()), 1e-12)
+    return _padded(out)
+
+
+def _padded(tile: np.ndarray) -> np.ndarray:
+    """``tile`` (T, T) followed by its first :data:`PAD_PX` rows and columns, read-only."""
+    out = np.pad(tile, ((0, PAD_PX), (0, PAD_PX)), mode="wrap")
     out.setflags(write=False)
     return out
 
@@ -54,15 +62,16 @@ def window(tile: np.ndarray, x0: int, y0: int, w: int, h: int, ox: int, oy: int)
     Returns
     -------
     ndarray, shape (h, w)
-        ``tile[(y + oy) % T, (x + ox) % T]`` for the box's absolute pixels ``(x, y)``.
+        ``tile[(y + oy) % T, (x + ox) % T]`` for the box's absolute pixels ``(x, y)``
+        (``T`` = :data:`TILE_PX`; ``tile`` as :func:`noise_tile` gives it, padded).
     """
-    n = tile.shape[0]
+    n = TILE_PX
     xs, ys = (x0 + ox) % n, (y0 + oy) % n
-    if xs + w <= n and ys + h <= n:  # no wrap: a view
+    if w <= PAD_PX and h <= PAD_PX:  # within the repeated border: a view
         return tile[ys:ys + h, xs:xs + w]
     rows = (np.arange(y0, y0 + h) + oy) % n
     cols = (np.arange(x0, x0 + w) + ox) % n
     return tile[np.ix_(rows, cols)]
 
 
-__all__ = ["TILE_PX", "background_tile", "noise_tile", "window"]
+__all__ = ["PAD_PX", "TILE_PX", "background_tile", "noise_tile", "window"]

@@ -68,7 +68,11 @@ def test_head_on_found_within_2mm(camera):
     T = facing_pose(0.3, 0.0)
     r, d = run(camera, T, 0)
     assert d.found and r.drawn
-    assert np.linalg.norm(d.p_cam_m - T[:3, 3]) < 2e-3
+    # within 2 mm but for ArUco's own bias: its refined corners lie about 0.13 px inside
+    # the black square (measured on noise-free renders: 1.4 mm deeper at gamma 1, 2.0 mm
+    # at gamma 2.2, 5.7 mm at 0.45 m), so a head-on marker reads about 2 mm too far
+    assert np.linalg.norm(d.p_cam_m - T[:3, 3]) < 2.5e-3
+    assert np.linalg.norm(d.p_cam_m[:2] - T[:2, 3]) < 0.5e-3  # across the view: exact
     assert np.max(np.abs(d.corners_px - r.corners_px)) < 1.0  # same corner order, same pixels
 
 
