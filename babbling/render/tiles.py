@@ -14,8 +14,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from babbling.render._cv import cv2
-
 #: Side of both tiles, px: larger than the largest Nao image (1280 x 960).
 TILE_PX = 1024
 #: Each tile is stored with this many of its own rows and columns repeated after
@@ -36,17 +34,23 @@ def background_tile(seed: int, blur_px: float) -> np.ndarray:
 
     White noise blurred by two Gaussians (``blur_px`` and four times it) and
     summed, so that the texture has structure at two scales (blobs like an
-    out-of-focus room).
+    out-of-focus room). The blur is a circular convolution (in the Fourier
+    domain), so the tile is periodic: windows that wrap show no seam.
     """
     rng = np.random.default_rng(seed + 1)
-    white = rng.standard_normal((TILE_PX, TILE_PX), dtype=np.float32)
-    out = np.zeros_like(white)
+    white = rng.standard_normal((TILE_PX, TILE_PX))
+    spectrum = np.fft.rfft2(white)
+    fy = np.fft.fftfreq(TILE_PX)[:, None]
+    fx = np.fft.rfftfreq(TILE_PX)[None, :]
+    f2 = fx * fx + fy * fy
+    out = np.zeros((TILE_PX, TILE_PX))
     for sigma in (blur_px, 4.0 * blur_px):
-        b = cv2().GaussianBlur(white, (0, 0), sigma, borderType=cv2().BORDER_REFLECT)
+        b = np.fft.irfft2(spectrum * np.exp(-2.0 * np.pi ** 2 * sigma ** 2 * f2),
+                          s=(TILE_PX, TILE_PX))
         out += b / max(float(b.std()), 1e-12)
     out -= out.mean()
     out /= max(float(out.std()), 1e-12)
-    return _padded(out)
+    return _padded(out.astype(np.float32))
 
 
 def _padded(tile: np.ndarray) -> np.ndarray:
