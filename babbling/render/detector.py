@@ -36,8 +36,9 @@ class DetectorConfig:
         Half window of the sub-pixel refinement, px (OpenCV's default 5 is
         more than a cell of a far 30 mm marker: 3 keeps it within the border).
     adaptive_thresh_win_size_min, adaptive_thresh_win_size_max, adaptive_thresh_win_size_step : int
-        Adaptive threshold windows, px (OpenCV's defaults 3, 23, 10: we keep
-        them, listed because they decide the near/far limits).
+        Adaptive threshold windows, px: 3 and 13 (OpenCV's defaults 3, 23, 10
+        add a third pass at 23 px; measured on 300 stratified frames, it found
+        215 of them against 212 without it, at twice the detector's time).
     min_marker_perimeter_rate : float
         Smallest marker perimeter as a share of the image's larger side
         (OpenCV's default 0.03 = 77 px at 640 px is a 30 mm marker at 0.85 m:
@@ -49,7 +50,7 @@ class DetectorConfig:
     corner_refinement: str = "subpix"
     corner_refinement_win_size: int = 3
     adaptive_thresh_win_size_min: int = 3
-    adaptive_thresh_win_size_max: int = 23
+    adaptive_thresh_win_size_max: int = 13
     adaptive_thresh_win_size_step: int = 10
     min_marker_perimeter_rate: float = 0.03
 

@@ -40,6 +40,7 @@ from babbling.errors import ConfigError
 from babbling.render import tiles
 from babbling.render._cv import cv2
 from babbling.render.config import RenderConfig
+from babbling.render.encode import composite, encode
 from babbling.render.marker import MarkerSpec
 
 #: Nearest depth a corner of the print may have to be drawn, m.
@@ -49,6 +50,7 @@ EDGE_ON_COS = 1e-3
 #: The gamma is read from a table of this many linear steps (16 bits: below a tenth
 #: of an 8-bit level apart except at the darkest 1/1000 of the range).
 GAMMA_STEPS = 65535
+_NO_NOISE = np.zeros((0, 0), np.float32)
 
 
 class RenderedImage(NamedTuple):
@@ -171,19 +173,13 @@ def render_marker(K: np.ndarray, width: int, height: int, T_cam_marker: np.ndarr
     if drawable:
         lum, alpha = _marker_layer(uv_start, uv_end, x0, y0, w, h, spec, cfg, front)
         drawn = bool(alpha.max() > 0.0)
-        img = lum + (1.0 - alpha) * img
+        composite(lum, alpha, img)
     for s in later:
         _fill(img, s.polygon_px, x0, y0, cfg.occluder_level)
-
-    img *= np.float32(gain * GAMMA_STEPS)
-    np.clip(img, 0.0, GAMMA_STEPS, out=img)
-    img += np.float32(0.5)
-    enc = _gamma_table(cfg.gamma)[img.astype(np.uint16)]
-    if cfg.read_noise_levels > 0:
-        enc += tiles.window(_noise(cfg), x0, y0, w, h, int(noise_off[0]), int(noise_off[1]))
-    np.rint(enc, out=enc)
-    np.clip(enc, 0, 255, out=enc)
-    out = enc.astype(np.uint8)
+    noise = tiles.window(_noise(cfg), x0, y0, w, h, int(noise_off[0]), int(noise_off[1])) \
+        if cfg.read_noise_levels > 0 else _NO_NOISE
+    out = np.empty((h, w), np.uint8)
+    encode(img, gain * GAMMA_STEPS, GAMMA_STEPS, _gamma_table(cfg.gamma), noise, out)
     return RenderedImage(out, (x0, y0), corners_px, drawn and front)
 
 

@@ -1,8 +1,19 @@
-"""The rendered observer's frames: region-of-interest render + ArUco beside the full frame."""
+"""The rendered observer: its frames (region of interest beside the full frame) and sessions.
+
+Two rows. Per frame: render + ArUco on a region of interest around the marker
+("ours") beside the same pipeline on the full 640x480 frame, on the same
+stratified frames. Per session: a rendered babbling session alone (one
+process; OpenCV may use both cores inside the detector), beside two sessions
+side by side in two processes (joblib, OpenCV on one thread each): a session
+is one sequential loop (each frame's head posture depends on the previous
+detection), so two cores serve two sessions (seeds) at once, not one faster.
+The goal (>= 1,000 frames/s on 2 cores) is read on the two side by side.
+"""
 
 from __future__ import annotations
 
 import os
+import time
 
 import numpy as np
 
@@ -32,8 +43,8 @@ def _poses(n: int, rng: np.random.Generator) -> list[tuple[np.ndarray, np.ndarra
     return out
 
 
-def run(quick: bool = False) -> list[BenchRow]:
-    """Time render + detect per frame, ROI (ours) beside the full frame, on the same frames."""
+def _frames_row(quick: bool) -> BenchRow:
+    """Render + detect per frame: region of interest (ours) beside the full frame."""
     from babbling.render import DetectorConfig, MarkerSpec, RenderConfig, detect, render_marker
 
     cam = get_body(NAO).camera
@@ -53,24 +64,65 @@ def run(quick: bool = False) -> list[BenchRow]:
     ours, full = frames(True), frames(False)
     err = 1e3 * np.array([np.linalg.norm(d.p_cam_m - T[:3, 3])
                           for d, (T, _) in zip(ours, poses, strict=True) if d.found])
-    cores = min(2, os.cpu_count() or 1)
-    rate = n / t_roi
-    row = BenchRow(
+    return BenchRow(
         name="rendered frame + ArUco", unit="frames",
         ours="region of interest (marker box + margin), warp, noise, ArUco + IPPE",
-        ours_per_s=rate, baseline="full 640x480 frame, same pipeline",
-        baseline_per_s=n / t_full,
-        goal=f">= {GOAL_RATE:,} frames/s on 2 cores", goal_met=bool(rate * cores >= GOAL_RATE),
+        ours_per_s=n / t_roi, baseline="full 640x480 frame, same pipeline",
+        baseline_per_s=n / t_full, goal="faster than the full frame, same detections",
+        goal_met=bool(t_roi < t_full and all(a.found == b.found
+                                             for a, b in zip(ours, full, strict=True))),
         extra={"n": n, "ms_per_frame_roi": 1e3 * t_roi / n, "ms_per_frame_full": 1e3 * t_full / n,
                "found_roi": int(sum(d.found for d in ours)),
                "found_full": int(sum(d.found for d in full)),
-               "agreement": float(np.mean([a.found == b.found
-                                           for a, b in zip(ours, full, strict=True)])),
                "median_error_mm": float(np.median(err)) if err.size else float("nan"),
-               "p95_error_mm": float(np.percentile(err, 95)) if err.size else float("nan"),
-               "cores_counted": cores},
-        notes=(f"render: goal evaluated as the single-core ROI rate ({rate:,.0f}/s) times "
-               f"min(2, cores) = {cores}: the session loop is sequential, the babble loop "
-               "parallelizes across sessions/samples with joblib."),
+               "p95_error_mm": float(np.percentile(err, 95)) if err.size else float("nan")},
+        notes="per frame, one process; stratified 0.15-0.5 m, 0-70 deg, a little motion",
     )
-    return [row]
+
+
+def _session(minutes: float, seed: int, one_thread: bool) -> tuple[int, float]:
+    """One rendered babbling session: (frames, seconds), timed inside the process."""
+    from babbling import BabblingConfig, ObservationConfig, babble
+    from babbling.render._cv import cv2
+
+    if one_thread:
+        cv2().setNumThreads(1)
+    config = BabblingConfig(observation=ObservationConfig(observer="rendered"))
+    t0 = time.perf_counter()
+    data = babble(minutes, seed=seed, config=config)
+    return data.n_frames, time.perf_counter() - t0
+
+
+def _sessions_row(quick: bool) -> BenchRow:
+    """A rendered session alone beside two side by side (the goal's reading)."""
+    from joblib import Parallel, delayed
+
+    minutes = 0.1 if quick else 1.0
+    _session(0.02, 0, False)  # numba and the tiles warm
+    n_one, t_one = _session(minutes, 0, False)
+    jobs = min(2, os.cpu_count() or 1)
+    with Parallel(n_jobs=jobs) as pool:
+        pool(delayed(_session)(0.02, s, True) for s in range(jobs))  # workers warm
+        t0 = time.perf_counter()
+        done = pool(delayed(_session)(minutes, s, True) for s in range(jobs))
+        wall = time.perf_counter() - t0
+    n_both = sum(n for n, _ in done)
+    both = n_both / wall
+    one = n_one / t_one
+    return BenchRow(
+        name="babbling, rendered observer", unit="frames",
+        ours=f"{jobs} sessions side by side (joblib, OpenCV 1 thread each)", ours_per_s=both,
+        baseline="one session alone (OpenCV threads: default)", baseline_per_s=one,
+        goal=f">= {GOAL_RATE:,} frames/s on 2 cores", goal_met=bool(both >= GOAL_RATE),
+        extra={"minutes_per_session": minutes, "jobs": jobs,
+               "session_40min_s_alone": 72_000 / one,
+               "session_40min_s_two_at_once": 72_000 / (both / jobs)},
+        notes=(f"a 40-minute session takes {72_000 / one / 60:.1f} min alone; "
+               f"{jobs} at once take {72_000 / (both / jobs) / 60:.1f} min (a session is one "
+               "sequential loop: the head follows each detection)"),
+    )
+
+
+def run(quick: bool = False) -> list[BenchRow]:
+    """The per-frame row and the per-session row (module docstring)."""
+    return [_frames_row(quick), _sessions_row(quick)]
