@@ -58,11 +58,12 @@ class RenderConfig:
         about 18 image px, at 0.45 m about 6).
     roi_margin_px : int
         Region of interest: the marker's bounding box (over the exposure)
-        plus this margin, px, clipped to the image (40: measured; with 8 px
-        ArUco missed in the region 13 of 60 random poses it found in the full
-        frame, with 24 px 1, with 32 and 40 px none; head-on at 0.3 m, 32 px
-        still missed 2 of 60 seeds the full frame found, 40 px none: its
-        adaptive threshold and candidate search need context around the marker).
+        plus this margin, px, clipped to the image (32: measured against the
+        full frame on 300 stratified frames, a margin of 8 px disagreed on 35
+        of them, 16 px on 7, 24, 32 and 40 px on none; head-on at 0.3 m over
+        60 seeds, 16 px missed 2 the full frame found, 24 px and more none:
+        ArUco's adaptive threshold and candidate search need context around
+        the marker; 32 keeps a margin over the smallest that agreed).
     tile_seed : int
         Seed of the fixed background and noise tiles (:mod:`~babbling.render.tiles`).
 
@@ -87,7 +88,7 @@ class RenderConfig:
     illumination_sigma: float = 0.1
     read_noise_levels: float = 2.0
     texture_px_per_module: int = 8
-    roi_margin_px: int = 40
+    roi_margin_px: int = 32
     tile_seed: int = 0
 
     def __post_init__(self) -> None:
