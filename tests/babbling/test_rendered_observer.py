@@ -117,3 +117,38 @@ def test_region_of_interest_and_full_frame_sessions_agree():
     found = roi.frames.detected[:first]
     np.testing.assert_allclose(out.p_est_torso_m[:first][found],
                                roi.frames.marker_est_m[:first][found], atol=5e-4)
+
+
+def _pose(p, normal):
+    """A marker frame at ``p`` (base frame) whose +z is ``normal``."""
+    z = np.asarray(normal, float) / np.linalg.norm(normal)
+    x = np.cross([0.0, 0.0, 1.0], z) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x /= np.linalg.norm(x)
+    T = np.eye(4)
+    T[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
+    T[:3, 3] = p
+    return T
+
+
+def test_misses_keep_the_geometric_reason():
+    # frames 0-1 face the camera (found); 2 turns its back (GRAZING); 3 jumps out of the
+    # image faster than the head can follow (OUT_OF_IMAGE); 4 lies beyond the depth range
+    nao = get_body("nao")
+    config = _config().observation
+    observer = Observer(config, TrackingConfig(), 30.0, nao)
+    cam = nao.camera_pose(nao.look_at(np.array([0.25, 0.1, 0.0]))[0])
+    toward = cam[:3, 3] - np.array([0.25, 0.1, 0.0])
+    p = np.array([[0.25, 0.1, 0.0], [0.25, 0.1, 0.0], [0.25, 0.1, 0.0], [0.25, -0.3, 0.0],
+                  [1.6, 0.4, 0.0]])
+    normals = np.array([toward, toward, -toward, toward, [-1.0, 0.0, 0.0]])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    T = np.stack([_pose(pi, ni) for pi, ni in zip(p, normals, strict=True)])
+    q = np.tile(nao.rest_posture_rad, (5, 1))
+    noise = observer.draw_noise(5, np.random.default_rng(0))
+    out, det = RenderedObserver(observer).observe(p, normals, T, q, noise, seed=0,
+                                                   continuous=False)
+    assert list(out.status[:2]) == [FrameStatus.DETECTED] * 2
+    assert out.status[2] == FrameStatus.GRAZING
+    assert out.status[3] == FrameStatus.OUT_OF_IMAGE
+    assert out.status[4] == FrameStatus.DEPTH
+    assert np.isnan(det.corners_px[2:]).all()
