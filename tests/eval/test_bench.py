@@ -28,8 +28,10 @@ def test_fk_quick_rows():
     assert "hand FK" in table and "x" in table
 
 
-@pytest.mark.parametrize("name", ["babbling", "ik", "occlusion"])
+@pytest.mark.parametrize("name", ["babbling", "ik", "occlusion", "render"])
 def test_quick_rows_of_other_benchmarks(name):
+    if name == "render":
+        pytest.importorskip("cv2")
     rows = run_all([name], quick=True)
     assert rows and all(r.ours_per_s > 0 and r.baseline_per_s > 0 for r in rows)
 
