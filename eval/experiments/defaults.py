@@ -9,7 +9,7 @@ against them (tests/eval/test_startup.py). The paper's protocol itself is
 from som.size import MapSize
 
 #: The presets (:func:`eval.experiments.presets.preset_names`), the default first.
-PRESETS = ("default", "paper-fit")
+PRESETS = ("default", "paper-fit", "detector-calibrated")
 #: The preset of a run that names none: the configs' own defaults.
 DEFAULT_PRESET = PRESETS[0]
 #: The smallest map the study grows from, and its one seed (:mod:`eval.experiments.study`).

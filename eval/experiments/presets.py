@@ -16,6 +16,11 @@ name stays at the configs' defaults.
   from :data:`PAPER_FIT_FILE`, which ``nao-pointing sensitivity --fit``
   writes (:func:`eval.experiments.sensitivity.fit_paper`), with the fit's
   provenance (seeds, objective, bounds) beside them.
+- ``detector-calibrated``: the observation model fitted to the rendered
+  observer (OpenCV's ArUco on rendered frames): corner noise, outliers and
+  the other :class:`babbling.ObservationConfig` fields of :attr:`Preset.observation`
+  (gates, dropout, blur, lateral noise), read from :data:`CALIBRATED_FILE`,
+  which ``nao-pointing calibrate-observer`` writes (docs/calibration.md).
 
 Apply a preset to a run::
 
@@ -50,6 +55,12 @@ _BABBLING = BabblingConfig()
 PAPER_FIT_FILE = Path(__file__).with_name("paper_fit.json")
 #: The format of :data:`PAPER_FIT_FILE`.
 PAPER_FIT_VERSION = 1
+#: The fitted observation model of ``detector-calibrated`` (``calibrate-observer`` writes it).
+CALIBRATED_FILE = Path(__file__).with_name("detector_calibrated.json")
+#: The format of :data:`CALIBRATED_FILE`.
+CALIBRATED_VERSION = 1
+#: The preset's own observation fields: not in :attr:`Preset.observation`.
+_OWN_OBSERVATION = ("corner_noise_px", "outlier_rate", "occlusion")
 
 #: The numeric fields: (lower bound, upper bound) of a valid value.
 BOUNDS: dict[str, tuple[float, float]] = {
@@ -143,6 +154,11 @@ class Preset:
         The head's yaw-dependent pitch range in tracking
         (:attr:`babbling.TrackingConfig.yaw_dependent_pitch`).
 
+    observation : tuple of (str, float)
+        Other :class:`babbling.ObservationConfig` fields and their values
+        (gates, dropout, blur, lateral noise, outlier scale), applied by
+        :meth:`babbling_config`; empty (the defaults) but in
+        ``detector-calibrated``. Not a tunable field of :data:`FIELDS`.
     rationale : dict
         Why each value is what it is (field name -> text).
     provenance : dict or None
@@ -164,6 +180,7 @@ class Preset:
     occlusion: bool = _CAMERA.occlusion
     self_collision: bool = _BABBLING.self_collision.enabled
     head_pitch_table: bool = _BABBLING.tracking.yaw_dependent_pitch
+    observation: tuple = ()
     rationale: dict = field(default_factory=lambda: dict(DEFAULT_RATIONALE), compare=False)
     provenance: dict | None = field(default=None, compare=False)
 
@@ -183,6 +200,21 @@ class Preset:
                 raise EvalInputError(f"preset {self.name!r}: {name} must be a number in "
                                      f"[{low:g}, {high:g}], got {value!r}")
             object.__setattr__(self, name, float(value))
+        self._check_observation()
+
+    def _check_observation(self) -> None:
+        from babbling.errors import BabblingError
+
+        pairs = tuple(sorted((str(k), v) for k, v in dict(self.observation).items()))
+        own = sorted(set(dict(pairs)) & set(_OWN_OBSERVATION))
+        if own:
+            raise EvalInputError(f"preset {self.name!r}: observation must not set {own} "
+                                 "(fields of the preset itself)")
+        try:
+            _CAMERA.replace(**dict(pairs))
+        except (BabblingError, TypeError) as exc:
+            raise EvalInputError(f"preset {self.name!r}: bad observation field: {exc}") from None
+        object.__setattr__(self, "observation", pairs)
 
     def values(self) -> dict:
         """The tunable fields by name (:data:`FIELDS`), plain values."""
@@ -221,7 +253,7 @@ class Preset:
         return default.replace(
             observation=default.observation.replace(
                 corner_noise_px=self.corner_noise_px, outlier_rate=self.outlier_rate,
-                occlusion=self.occlusion),
+                occlusion=self.occlusion, **dict(self.observation)),
             tracking=default.tracking.replace(yaw_dependent_pitch=self.head_pitch_table),
             self_collision=default.self_collision.replace(enabled=self.self_collision))
 
@@ -234,7 +266,8 @@ class Preset:
 
     def to_dict(self) -> dict:
         """Name, values, rationale and provenance (for JSON)."""
-        return {"name": self.name, "values": self.values(), "rationale": dict(self.rationale),
+        return {"name": self.name, "values": self.values(),
+                "observation": dict(self.observation), "rationale": dict(self.rationale),
                 "provenance": self.provenance}
 
 
@@ -284,7 +317,45 @@ def fitted_preset(path: str | Path = PAPER_FIT_FILE) -> Preset:
                                provenance=data.get("provenance"))
 
 
-_PRESETS = {"default": lambda: DEFAULT, "paper-fit": fitted_preset}
+def calibrated_preset(path: str | Path = CALIBRATED_FILE) -> Preset:
+    """``detector-calibrated``: the default with the observation model fitted to ArUco.
+
+    ``path`` is a file of ``nao-pointing calibrate-observer`` (version
+    :data:`CALIBRATED_VERSION`): ``values`` (the preset's own fields),
+    ``observation`` (other ObservationConfig fields), ``rationale``, ``provenance``.
+
+    Raises
+    ------
+    EvalInputError
+        If the file is missing, unreadable, of another version, or holds bad values.
+    """
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise EvalInputError(f"the detector-calibrated values {str(path)!r} do not exist; "
+                             "run `nao-pointing calibrate-observer`") from None
+    except (OSError, ValueError) as exc:
+        raise EvalInputError(f"cannot read the detector-calibrated values {str(path)!r}: "
+                             f"{exc}") from None
+    if not isinstance(data, dict) or data.get("version") != CALIBRATED_VERSION \
+            or not isinstance(data.get("values"), dict) \
+            or not isinstance(data.get("observation"), dict):
+        raise EvalInputError(f"{str(path)!r} is not a detector-calibrated file of version "
+                             f"{CALIBRATED_VERSION}; rerun `nao-pointing calibrate-observer`")
+    rationale = dict(DEFAULT_RATIONALE)
+    rationale.update({k: str(v) for k, v in dict(data.get("rationale") or {}).items()})
+    try:
+        preset = DEFAULT.replace(**data["values"])
+    except TypeError as exc:
+        raise EvalInputError(f"{str(path)!r}: {exc}") from None
+    return dataclasses.replace(preset, name="detector-calibrated", rationale=rationale,
+                               observation=tuple(data["observation"].items()),
+                               provenance=data.get("provenance"))
+
+
+_PRESETS = {"default": lambda: DEFAULT, "paper-fit": fitted_preset,
+            "detector-calibrated": calibrated_preset}
 
 
 def preset_names() -> tuple[str, ...]:
@@ -298,13 +369,14 @@ def get_preset(name: str) -> Preset:
     Raises
     ------
     EvalInputError
-        On an unknown name (listing the valid ones), or if ``paper-fit``'s file is unusable.
+        On an unknown name (listing the valid ones), or if a fitted preset's file is unusable.
     """
     if name not in _PRESETS:
         raise EvalInputError(f"unknown preset {name!r}; choose one of {list(preset_names())}")
     return _PRESETS[name]()
 
 
-__all__ = ["BOUNDS", "DEFAULT", "DEFAULT_RATIONALE", "FIELDS", "OPTIONS", "PAPER_FIT_FILE",
-           "PAPER_FIT_VERSION", "REALISM_FIELDS", "SWITCHES", "Preset", "fitted_preset",
-           "get_preset", "preset_names", "read_fit"]
+__all__ = ["BOUNDS", "CALIBRATED_FILE", "CALIBRATED_VERSION", "DEFAULT", "DEFAULT_RATIONALE",
+           "FIELDS", "OPTIONS", "PAPER_FIT_FILE", "PAPER_FIT_VERSION", "REALISM_FIELDS",
+           "SWITCHES", "Preset", "calibrated_preset", "fitted_preset", "get_preset",
+           "preset_names", "read_fit"]
