@@ -52,10 +52,9 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from babbling.errors import ConfigError
+    from babbling.render._cv import INSTALL_HINT, cv2
     from eval.errors import EvalInputError
     from eval.io import ResultFolder
-
-    from babbling.render._cv import INSTALL_HINT, cv2
 
     try:
         cv2()

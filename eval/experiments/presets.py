@@ -274,6 +274,17 @@ class Preset:
 DEFAULT = Preset("default")
 
 
+def _read_json(path: Path, what: str, command: str) -> object:
+    """The JSON of a fitted preset's file; a missing or unreadable one says what to run."""
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise EvalInputError(f"the {what} values {str(path)!r} do not exist; run "
+                             f"`nao-pointing {command}`") from None
+    except (OSError, ValueError) as exc:
+        raise EvalInputError(f"cannot read the {what} values {str(path)!r}: {exc}") from None
+
+
 def read_fit(path: str | Path = PAPER_FIT_FILE) -> dict:
     """The fit file's content: ``{"version", "values", "rationale", "provenance"}``.
 
@@ -284,13 +295,7 @@ def read_fit(path: str | Path = PAPER_FIT_FILE) -> dict:
         the message says to run ``nao-pointing sensitivity --fit``.
     """
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise EvalInputError(f"the paper-fit values {str(path)!r} do not exist; run "
-                             "`nao-pointing sensitivity --fit`") from None
-    except (OSError, ValueError) as exc:
-        raise EvalInputError(f"cannot read the paper-fit values {str(path)!r}: {exc}") from None
+    data = _read_json(path, "paper-fit", "sensitivity --fit")
     if not isinstance(data, dict) or data.get("version") != PAPER_FIT_VERSION \
             or not isinstance(data.get("values"), dict):
         raise EvalInputError(f"{str(path)!r} is not a paper-fit file of version "
@@ -306,15 +311,19 @@ def fitted_preset(path: str | Path = PAPER_FIT_FILE) -> Preset:
     EvalInputError
         If the file is unusable (:func:`read_fit`) or names unknown fields or bad values.
     """
-    data = read_fit(path)
+    return _from_file(read_fit(path), path, "paper-fit")
+
+
+def _from_file(data: dict, path: str | Path, name: str, **extra: object) -> Preset:
+    """The default with a file's ``values``, ``rationale`` and ``provenance`` (and ``extra``)."""
     rationale = dict(DEFAULT_RATIONALE)
     rationale.update({k: str(v) for k, v in dict(data.get("rationale") or {}).items()})
     try:
         preset = DEFAULT.replace(**data["values"])
     except TypeError as exc:
         raise EvalInputError(f"{str(path)!r}: {exc}") from None
-    return dataclasses.replace(preset, name="paper-fit", rationale=rationale,
-                               provenance=data.get("provenance"))
+    return dataclasses.replace(preset, name=name, rationale=rationale,
+                               provenance=data.get("provenance"), **extra)
 
 
 def calibrated_preset(path: str | Path = CALIBRATED_FILE) -> Preset:
@@ -330,28 +339,14 @@ def calibrated_preset(path: str | Path = CALIBRATED_FILE) -> Preset:
         If the file is missing, unreadable, of another version, or holds bad values.
     """
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise EvalInputError(f"the detector-calibrated values {str(path)!r} do not exist; "
-                             "run `nao-pointing calibrate-observer`") from None
-    except (OSError, ValueError) as exc:
-        raise EvalInputError(f"cannot read the detector-calibrated values {str(path)!r}: "
-                             f"{exc}") from None
+    data = _read_json(path, "detector-calibrated", "calibrate-observer")
     if not isinstance(data, dict) or data.get("version") != CALIBRATED_VERSION \
             or not isinstance(data.get("values"), dict) \
             or not isinstance(data.get("observation"), dict):
         raise EvalInputError(f"{str(path)!r} is not a detector-calibrated file of version "
                              f"{CALIBRATED_VERSION}; rerun `nao-pointing calibrate-observer`")
-    rationale = dict(DEFAULT_RATIONALE)
-    rationale.update({k: str(v) for k, v in dict(data.get("rationale") or {}).items()})
-    try:
-        preset = DEFAULT.replace(**data["values"])
-    except TypeError as exc:
-        raise EvalInputError(f"{str(path)!r}: {exc}") from None
-    return dataclasses.replace(preset, name="detector-calibrated", rationale=rationale,
-                               observation=tuple(data["observation"].items()),
-                               provenance=data.get("provenance"))
+    return _from_file(data, path, "detector-calibrated",
+                      observation=tuple(data["observation"].items()))
 
 
 _PRESETS = {"default": lambda: DEFAULT, "paper-fit": fitted_preset,

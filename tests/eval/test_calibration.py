@@ -11,11 +11,10 @@ pytest.importorskip("cv2")
 
 from babbling import ObservationConfig  # noqa: E402
 from eval.cli import main  # noqa: E402
+from eval.errors import EvalInputError  # noqa: E402
 from eval.experiments import calibration as cal  # noqa: E402
 from eval.experiments.calibration_sample import run_sample  # noqa: E402
-from eval.experiments.presets import (  # noqa: E402
-    CALIBRATED_FILE, DEFAULT, calibrated_preset, get_preset)
-from eval.errors import EvalInputError  # noqa: E402
+from eval.experiments.presets import CALIBRATED_FILE, DEFAULT, calibrated_preset, get_preset  # noqa: E402
 from tests.eval.test_cli_conventions import cli  # noqa: E402
 
 
