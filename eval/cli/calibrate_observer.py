@@ -61,6 +61,11 @@ def run(args: argparse.Namespace) -> int:
     except ConfigError:
         raise EvalInputError(f"calibrate-observer needs OpenCV (opencv-python-headless); "
                              f"install it with: {INSTALL_HINT}") from None
+    from eval.bounds import check_memory
+    from eval.experiments.calibration_sample import sample_bytes
+
+    check_memory(f"--frames {args.frames}: the sample", sample_bytes(args.frames),
+                 force=args.force)
     folder = ResultFolder(args.out, _command(args), args.force)
     from eval.experiments.calibration import calibrate
     from eval.experiments.calibration_report import write_outputs

@@ -209,9 +209,15 @@ def preset_file(result: dict, command: str) -> dict:
     fit, chk, noise = result["fitted"], result["check"], result["noise_fit"]
     why = (f"fitted by `{command}` on {result['n_frames'] // 2} rendered ArUco frames "
            f"(seed {result['seed']}; docs/calibration.md)")
-    rationale = {"corner_noise_px": f"sigma reproducing ArUco's depth errors ({why})",
-                 "outlier_rate": f"share of detections with {noise['outlier_rule']} ({why})",
-                 "observation": f"detection gates, dropout, blur and lateral noise {why}"}
+    rationale = {
+        "corner_noise_px": f"the sigma that reproduces ArUco's depth errors, {why}",
+        "outlier_rate": f"share of detections with {noise['outlier_rule']}, {why}",
+        "lateral_noise_factor": f"reproduces ArUco's lateral errors at that sigma, {why}",
+        "max_view_angle_rad": f"50 % point of the detection's logistic fall-off, {why}",
+        "depth_max_m": f"50 % point of the detection's fall-off with depth, {why}",
+        "dropout_base": f"maximum likelihood of the found/missed frames, {why}",
+        "blur_scale_px": f"maximum likelihood of the found/missed frames, {why}",
+        "outlier_scale_m": f"4/3 of the outliers' mean error (a uniform ball), {why}"}
     return {"version": PRESET_VERSION, "name": "detector-calibrated",
             "values": {"corner_noise_px": fit["corner_noise_px"],
                        "outlier_rate": fit["outlier_rate"]},

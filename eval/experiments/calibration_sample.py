@@ -71,6 +71,16 @@ def nao_camera() -> Camera:
                   int(cam.width), int(cam.height))
 
 
+#: Float64 values kept per frame: poses (2 x 16), factors (5), outcomes (3 + 2 x 8 + 2),
+#: derived (4 + 3 + 3 + 2 + 8), masks; twice over for the halves and tables.
+_FLOATS_PER_FRAME = 2 * (32 + 5 + 21 + 20 + 4)
+
+
+def sample_bytes(n: int) -> int:
+    """Memory of a sample of ``n`` frames and its fit, bytes (an estimate, for check_memory)."""
+    return int(n) * _FLOATS_PER_FRAME * 8
+
+
 def _strata(n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` values in [0, 1), one per stratum ``[k/n, (k+1)/n)``, in random order."""
     return rng.permutation((np.arange(n) + rng.random(n)) / n)
@@ -240,4 +250,4 @@ def derived(data: dict, cam: Camera) -> dict:
 
 
 __all__ = ["ANGLE_DEG", "CHUNK", "DISTANCE_M", "SPEED_PX_S", "Camera", "derived", "nao_camera",
-           "run_sample", "sample_poses"]
+           "run_sample", "sample_bytes", "sample_poses"]

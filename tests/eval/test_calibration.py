@@ -138,3 +138,10 @@ def test_cli_refuses_a_missing_opencv(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert 'pip install "nao-pointing[render]"' in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "c").exists()
+
+
+def test_cli_refuses_a_sample_past_the_memory_bound(tmp_path, capsys):
+    assert main(["calibrate-observer", "--frames", "1000000", "--out", str(tmp_path / "c")]) == 2
+    err = capsys.readouterr().err
+    assert "--frames 1000000" in err and "memory" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "c").exists()
