@@ -27,8 +27,10 @@ def _figures(result: dict, out: Path) -> list[str]:
     fig, axes = plt.subplots(1, 4, figsize=(16, 3.6), sharey=True)
     for ax, (name, rows) in zip(axes, table.items(), strict=True):
         mid = [0.5 * (r["low"] + r["high"]) for r in rows if r["n"]]
-        ax.plot(mid, [r["detector"] for r in rows if r["n"]], "o-", label="ArUco (rendered)")
-        ax.plot(mid, [r["model"] for r in rows if r["n"]], "s--", label="fitted fast model")
+        ax.plot(mid, [r["detector"] for r in rows if r["n"]], "o-", color="C0",
+                label="ArUco (rendered)")
+        ax.plot(mid, [r["model"] for r in rows if r["n"]], "s--", color="C1",
+                label="fitted fast model")
         ax.set_xlabel(_LABELS[name])
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("detection rate (held-out half)")
@@ -45,15 +47,17 @@ def _figures(result: dict, out: Path) -> list[str]:
     dist = test["distance_m"][found]
     edges = cal.FACTORS["distance_m"]
     fig, ax = plt.subplots(figsize=(6, 4))
-    for err, style, label in ((err_det, "o-", "ArUco"), (err_mod, "s--", "fitted model")):
-        for q, alpha in ((50, 1.0), (95, 0.5)):
+    for err, style, colour, label in ((err_det, "o-", "C0", "ArUco"),
+                                      (err_mod, "s--", "C1", "fitted model")):
+        for q, alpha in ((50, 1.0), (95, 0.45)):
             mids, vals = [], []
             for lo, hi in zip(edges[:-1], edges[1:], strict=True):
                 m = (dist >= lo) & (dist <= hi)
                 if m.sum() >= 5:
                     mids.append(0.5 * (lo + hi))
                     vals.append(np.percentile(err[m], q))
-            ax.plot(mids, vals, style, alpha=alpha, label=f"{label}, {q}th percentile")
+            ax.plot(mids, vals, style, color=colour, alpha=alpha,
+                    label=f"{label}, {q}th percentile")
     ax.set_xlabel("distance (m)")
     ax.set_ylabel("position error (mm)")
     ax.set_yscale("log")
