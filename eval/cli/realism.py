@@ -11,6 +11,8 @@ from eval.experiments.defaults import DEFAULT_PRESET, PRESETS
 
 #: The switches' condition names (kept here so that the help imports no numpy).
 CONDITION_NAMES = ("occlusion", "self_collision", "head_limits", "arm_motion", "all")
+#: The observers compared with the statistical model, run only when named.
+OBSERVER_NAMES = ("calibrated", "rendered")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,9 +33,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", default="0-4", type=_types.seeds,
                    help="seeds, e.g. 0-4 or 0,2,5 (default 0-4; at least 2 for the CIs)")
     p.add_argument("--only", default=None, metavar="NAME[,NAME...]",
-                   type=_types.names(CONDITION_NAMES, "condition"),
-                   help=f"the conditions besides all-off (default all: "
-                   f"{','.join(CONDITION_NAMES)})")
+                   type=_types.names(CONDITION_NAMES + OBSERVER_NAMES, "condition"),
+                   help=f"the conditions besides all-off (default: {','.join(CONDITION_NAMES)}); "
+                   f"also the observers, run only when named: 'calibrated' (the fast model "
+                   f"fitted to ArUco, preset detector-calibrated) and 'rendered' (every frame "
+                   f"rendered and read by ArUco: the render extra, about 5 minutes per seed)")
     p.add_argument("--preset", default=DEFAULT_PRESET, choices=PRESETS,
                    help=f"where the other settings stay ({', '.join(PRESETS)}; default "
                    f"{DEFAULT_PRESET})")
@@ -73,6 +77,10 @@ def run(args: argparse.Namespace) -> int:
     if len(args.seeds) < 2:
         raise EvalInputError(f"--seeds: give at least 2 seeds for the intervals, got "
                              f"{len(args.seeds)}")
+    if args.only and "rendered" in args.only:
+        from eval.cli.babble import check_render_extra
+
+        check_render_extra()
     protocol = QUICK if args.quick else Protocol()
     conditions = select_conditions(",".join(args.only) if args.only else None)
     nao = get_body("nao")

@@ -28,6 +28,7 @@ significant change``).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,7 +40,7 @@ from babbling import FrameStatus, Observer, occupied_voxels
 from eval.errors import EvalInputError
 from eval.experiments.metrics import IK_LABEL
 from eval.experiments.pointing import pointing_observation, run_pointing
-from eval.experiments.presets import DEFAULT, Preset
+from eval.experiments.presets import DEFAULT, Preset, get_preset
 from eval.experiments.robots import NAO
 from eval.experiments.seed_run import pointing_means
 from eval.experiments.sensitivity import Protocol, mean_ci, preset_sessions, rows_csv
@@ -95,8 +96,23 @@ SWITCHES: tuple[Switch, ...] = (
            "in the pointing experiment the arm moves to each chosen posture under the "
            "babbling's joint speed and acceleration limits instead of jumping to it"),
 )
-#: The conditions: every switch off, each alone, all together.
-CONDITIONS: tuple[str, ...] = ("none", *(s.name for s in SWITCHES), "all")
+#: The observers compared with the statistical model of ``none``, each alone (not in
+#: ``all``), name -> what (the report's words): the fast model with the fields that
+#: ``calibrate-observer`` fitted to ArUco (the ``detector-calibrated`` preset's), and the
+#: rendered observer itself (every frame rendered and read by ArUco; the ``render``
+#: extra, about 3 minutes per 40-minute session). The person's object in the pointing
+#: experiment carries no printed marker: the statistical model watches it (the
+#: calibrated one under ``calibrated``, the default one under ``rendered``).
+OBSERVERS: dict[str, str] = {
+    "calibrated": "the fast observation model with the fields fitted to ArUco on rendered "
+                  "frames (preset detector-calibrated: noise, gates, blur, outliers)",
+    "rendered": "every babbling frame rendered and read by OpenCV's ArUco detector (the "
+                "rendered observer), the head following its detections",
+}
+#: The default conditions: every switch off, each alone, all together.
+DEFAULT_CONDITIONS: tuple[str, ...] = ("none", *(s.name for s in SWITCHES), "all")
+#: Every condition: the default ones, then the observers (run only when named).
+CONDITIONS: tuple[str, ...] = (*DEFAULT_CONDITIONS, *OBSERVERS)
 
 
 def condition_settings(base: Preset, condition: str) -> tuple[Preset, str]:
@@ -117,7 +133,16 @@ def condition_settings(base: Preset, condition: str) -> tuple[Preset, str]:
         raise EvalInputError(f"unknown condition {condition!r}; valid: {','.join(CONDITIONS)}")
     values = {s.field: (s.on if condition in (s.name, "all") else s.off) for s in SWITCHES}
     arm_motion = values.pop("arm_motion")
-    return base.replace(**values), arm_motion
+    preset = base.replace(**values)
+    if condition == "calibrated":
+        fitted = get_preset("detector-calibrated")
+        preset = dataclasses.replace(preset, corner_noise_px=fitted.corner_noise_px,
+                                     outlier_rate=fitted.outlier_rate,
+                                     observation=fitted.observation)
+    elif condition == "rendered":
+        preset = dataclasses.replace(preset, observation=(*preset.observation,
+                                                          ("observer", "rendered")))
+    return preset, arm_motion
 
 
 def select_conditions(only: object = None) -> tuple[str, ...]:
@@ -129,7 +154,7 @@ def select_conditions(only: object = None) -> tuple[str, ...]:
         On an unknown name.
     """
     if only is None:
-        return CONDITIONS
+        return DEFAULT_CONDITIONS
     names = [str(n) for n in comma_list(only, "--only")]
     unknown = [n for n in names if n not in CONDITIONS]
     if unknown:
@@ -178,9 +203,10 @@ def condition_seed(preset: Preset, arm_motion: str, seed: int,
                 out[_cell(row.map, row.fraction, m)] = row.metrics[m].mean
     full = max(protocol.fractions)
     large, small = models[(protocol.maps[-1], full)], models[(protocol.maps[0], full)]
-    # the condition's camera and head; run_pointing watches the object without occlusion
-    observer = Observer(pointing_observation(body, config.observation), config.tracking,
-                        body=body)
+    # the condition's camera and head; run_pointing watches the object without occlusion,
+    # and with the statistical model (the object carries no printed marker: OBSERVERS)
+    watch = config.observation.replace(observer="model")
+    observer = Observer(pointing_observation(body, watch), config.tracking, body=body)
     result = run_pointing(body, large, small, seed=s_pointing, observer=observer,
                           arm_motion=arm_motion)
     means = pointing_means(result, {result.maps[0]: large, result.maps[1]: small})
@@ -221,7 +247,7 @@ class RealismResult:
     rows: list = field(repr=False)
 
 
-def run_realism(conditions: tuple[str, ...] = CONDITIONS,
+def run_realism(conditions: tuple[str, ...] = DEFAULT_CONDITIONS,
                 seeds: tuple[int, ...] = (0, 1, 2, 3, 4), *,
                 protocol: Protocol = PAPER_PROTOCOL, base: Preset = DEFAULT, n_jobs: int = 1,
                 progress: bool = True) -> RealismResult:
@@ -312,6 +338,8 @@ def write_outputs(result: RealismResult, out_dir: str | Path, meta: dict) -> dic
     out = Path(out_dir)
     switches = [{"name": s.name, "field": s.field, "on": s.on, "off": s.off, "what": s.what}
                 for s in SWITCHES]
+    switches += [{"name": name, "field": "observation", "on": name, "off": "model", "what": what}
+                 for name, what in OBSERVERS.items() if name in result.conditions]
     meta = {**meta, "seeds": list(result.seeds), "protocol": result.protocol.to_dict(),
             "preset": result.base.name, "conditions": list(result.conditions)}
     seed_rows = [{"condition": c, "seed": s, "measure": m, "value": v}
@@ -325,6 +353,7 @@ def write_outputs(result: RealismResult, out_dir: str | Path, meta: dict) -> dic
     }
 
 
-__all__ = ["ALPHA", "CONDITIONS", "PAPER_FIGURES", "SWITCHES", "RealismResult", "Switch",
+__all__ = ["ALPHA", "CONDITIONS", "DEFAULT_CONDITIONS", "OBSERVERS", "PAPER_FIGURES", "SWITCHES",
+           "RealismResult", "Switch",
            "condition_settings", "condition_seed", "direction", "run_realism",
            "select_conditions", "summarize", "write_outputs"]

@@ -6,11 +6,12 @@ import math
 
 import pytest
 
-from eval.cli.realism import CONDITION_NAMES
+from eval.cli.realism import CONDITION_NAMES, OBSERVER_NAMES
 from eval.errors import EvalInputError
-from eval.experiments.presets import DEFAULT
+from eval.experiments.presets import DEFAULT, get_preset
 from eval.experiments.realism import (
     CONDITIONS,
+    DEFAULT_CONDITIONS,
     PAPER_FIGURES,
     SWITCHES,
     condition_settings,
@@ -25,7 +26,21 @@ PAPER_CELL = "table1 15x15 100% quantization_mm"
 
 
 def test_the_cli_names_the_same_conditions():
-    assert set(CONDITION_NAMES) == set(CONDITIONS) - {"none"}
+    assert set(CONDITION_NAMES) == set(DEFAULT_CONDITIONS) - {"none"}
+    assert set(CONDITION_NAMES + OBSERVER_NAMES) == set(CONDITIONS) - {"none"}
+
+
+def test_the_observer_conditions_change_the_observation_and_nothing_else():
+    calibrated, motion = condition_settings(DEFAULT, "calibrated")
+    fitted = get_preset("detector-calibrated")
+    assert motion == "instant" and calibrated.values() == {
+        **DEFAULT.values(), "corner_noise_px": fitted.corner_noise_px,
+        "outlier_rate": fitted.outlier_rate}
+    assert calibrated.babbling_config().observation == fitted.babbling_config().observation
+    rendered, _ = condition_settings(DEFAULT, "rendered")
+    assert rendered.values() == DEFAULT.values()
+    assert rendered.babbling_config() == DEFAULT.babbling_config().replace(
+        observation=DEFAULT.babbling_config().observation.replace(observer="rendered"))
 
 
 def test_the_switches_are_the_realism_fields_and_the_arm_motion():
@@ -47,7 +62,8 @@ def test_each_condition_turns_on_exactly_its_switches():
 
 def test_select_conditions_keeps_none_first_and_refuses_unknown_names():
     assert select_conditions("all,occlusion") == ("none", "occlusion", "all")
-    assert select_conditions(None) == CONDITIONS
+    assert select_conditions(None) == DEFAULT_CONDITIONS
+    assert select_conditions("rendered") == ("none", "rendered")
     with pytest.raises(EvalInputError, match="--only"):
         select_conditions("occlusion,wind")
 
