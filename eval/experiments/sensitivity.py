@@ -241,7 +241,7 @@ def run_presets(presets: list[Preset], seeds: tuple[int, ...], protocol: Protoco
     tasks: dict[tuple, tuple[Preset, int]] = {}
     for preset in presets:
         for seed in seeds:
-            tasks.setdefault((tuple(preset.values().items()), seed), (preset, seed))
+            tasks.setdefault((_identity(preset), seed), (preset, seed))
     keys = list(tasks)
     items = [(i, *tasks[k], protocol) for i, k in enumerate(keys)]
     results: dict[int, list[dict]] = {}
@@ -250,7 +250,12 @@ def run_presets(presets: list[Preset], seeds: tuple[int, ...], protocol: Protoco
             results[index] = cells
             bar.update()
     found = {k: results[i] for i, k in enumerate(keys)}
-    return [[c for s in seeds for c in found[(tuple(p.values().items()), s)]] for p in presets]
+    return [[c for s in seeds for c in found[(_identity(p), s)]] for p in presets]
+
+
+def _identity(preset: Preset) -> tuple:
+    """What makes two presets run the same tasks: the tunable fields and the observation's."""
+    return (tuple(preset.values().items()), tuple(preset.observation))
 
 
 def mean_ci(values: list[float], level: float = 0.95) -> tuple[float, float, float]:

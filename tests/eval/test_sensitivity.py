@@ -212,3 +212,15 @@ def test_fit_and_judge_seeds_must_not_overlap():
     with pytest.raises(EvalInputError, match="overlap"):
         fit_paper({"max_speed_rad_s": (0.5,)}, fit_seeds="0-4", judge_seeds="4-9",
                   protocol=TINY, progress=False)
+
+
+def test_presets_that_differ_only_in_their_observation_run_apart():
+    import dataclasses
+
+    from eval.experiments.presets import DEFAULT, get_preset
+    from eval.experiments.sensitivity import _identity
+
+    rendered = dataclasses.replace(DEFAULT, observation=(("observer", "rendered"),))
+    calibrated = get_preset("detector-calibrated")
+    assert len({_identity(DEFAULT), _identity(rendered), _identity(calibrated)}) == 3
+    assert _identity(DEFAULT) == _identity(DEFAULT.replace())
