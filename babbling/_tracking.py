@@ -48,6 +48,7 @@ class TrackingParams(NamedTuple):
     dropout_base: float
     exposure_s: float
     blur_scale_px: float
+    blur_scale_sides: float
     corner_noise_px: float
     lateral_noise_factor: float
     frame_rate_hz: float
@@ -207,7 +208,11 @@ def _frames(
                 if prm.continuous and prev_u == prev_u:  # NaN before the first frame
                     du, dv = u - prev_u, v - prev_v
                     speed = math.sqrt(du * du + dv * dv) * prm.frame_rate_hz
-                blur = speed * prm.exposure_s / prm.blur_scale_px
+                if prm.blur_scale_sides > 0.0:  # against the marker's side in the image
+                    blur = speed * prm.exposure_s * z / (
+                        f * prm.marker_side_m * prm.blur_scale_sides)
+                else:
+                    blur = speed * prm.exposure_s / prm.blur_scale_px
                 p_miss = prm.dropout_base + (1.0 - prm.dropout_base) * (
                     1.0 - math.exp(-blur * blur))
                 if u_drop[i] < p_miss:

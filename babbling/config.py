@@ -80,7 +80,14 @@ class ObservationConfig(Config):
         Exposure time; the blur length is image speed times exposure.
     blur_scale_px : float
         Blur length at which the extra miss probability reaches 1 - 1/e:
-        ``p_miss = base + (1 - base) (1 - exp(-blur/blur_scale))``.
+        ``p_miss = base + (1 - base) (1 - exp(-(blur/blur_scale)^2))``.
+    blur_scale_sides : float
+        When > 0 (default 0: off), the blur is measured against the marker's
+        own size in the image instead: ``blur / (side_px blur_scale_sides)``
+        replaces ``blur / blur_scale_px``, ``side_px = f marker_side_m / z``.
+        A real detector tolerates blur in proportion to the marker's cells
+        (docs/calibration.md: at 200-300 px/s ArUco found 81 % of the frames
+        at 0.12-0.24 m and 1 % at 0.48-0.60 m).
     head_encoder_noise_rad : float
         Standard deviation of the head joint encoders (>= 0).
     outlier_rate : float
@@ -119,7 +126,8 @@ class ObservationConfig(Config):
     #: Fields added after the first release: left out of dataset fingerprints at
     #: their defaults, so that every dataset made before keeps its fingerprint.
     LATER_FIELDS: typing.ClassVar[dict[str, object]] = {
-        "outlier_rate": 0.0, "outlier_scale_m": 0.22, "occlusion": False, "observer": "model"}
+        "outlier_rate": 0.0, "outlier_scale_m": 0.22, "occlusion": False, "observer": "model",
+        "blur_scale_sides": 0.0}
 
     resolution_px: tuple[int, int] = (640, 480)
     marker_side_m: float = 0.030
@@ -137,6 +145,7 @@ class ObservationConfig(Config):
     outlier_scale_m: float = 0.22
     occlusion: bool = False
     observer: str = "model"
+    blur_scale_sides: float = 0.0
 
     def __post_init__(self) -> None:
         self._set("occlusion", check_bool(self.occlusion, "occlusion"))
@@ -170,6 +179,8 @@ class ObservationConfig(Config):
         )
         self._set("exposure_s", check_float(self.exposure_s, "exposure_s", 0, 1, low_open=False))
         self._set("blur_scale_px", check_float(self.blur_scale_px, "blur_scale_px", 0, 1e6))
+        self._set("blur_scale_sides", check_float(self.blur_scale_sides, "blur_scale_sides", 0,
+                                                  1e3, low_open=False))
         self._set(
             "head_encoder_noise_rad",
             check_float(self.head_encoder_noise_rad, "head_encoder_noise_rad", 0, 1,
@@ -192,6 +203,13 @@ class ObservationConfig(Config):
         except NaoKinError as exc:
             raise ConfigError(f"resolution_px {self.resolution_px} does not fit the camera of "
                               f"body {body.name!r}: {exc}") from None
+
+    def blur_ratio(self, blur_px: object, depth_m: object, focal_px: float) -> object:
+        """The blur over its scale (:attr:`blur_scale_px`, or the marker's side times
+        :attr:`blur_scale_sides`), for the miss probability; arrays broadcast."""
+        if self.blur_scale_sides > 0.0:
+            return blur_px * depth_m / (focal_px * self.marker_side_m * self.blur_scale_sides)
+        return blur_px / self.blur_scale_px
 
     def bind(self, body: Body) -> ObservationConfig:
         self.camera(body)

@@ -117,7 +117,7 @@ def babble_frames_per_frame(
             blur_px = (float(np.linalg.norm(uv - prev_uv)) * config.frame_rate_hz
                        * obs_cfg.exposure_s) if moving else 0.0
             miss = obs_cfg.dropout_base + (1 - obs_cfg.dropout_base) * (
-                1 - math.exp(-((blur_px / obs_cfg.blur_scale_px) ** 2)))
+                1 - math.exp(-(obs_cfg.blur_ratio(blur_px, z, f) ** 2)))
             status = FrameStatus.DROPOUT if noise.dropout_u[k] < miss else FrameStatus.DETECTED
         prev_uv = uv
 

@@ -32,7 +32,8 @@ MIN_BIN = 50
 DEFAULT_FRAMES = 4000
 #: The ObservationConfig fields the preset sets.
 FITTED_FIELDS = ("corner_noise_px", "lateral_noise_factor", "max_view_angle_rad", "depth_max_m",
-                 "dropout_base", "blur_scale_px", "outlier_rate", "outlier_scale_m")
+                 "dropout_base", "blur_scale_px", "blur_scale_sides", "outlier_rate",
+                 "outlier_scale_m")
 #: The preset file's format.
 PRESET_VERSION = 1
 #: The factors tabulated, with their bin edges and units.
@@ -217,6 +218,8 @@ def preset_file(result: dict, command: str) -> dict:
         "depth_max_m": f"50 % point of the detection's fall-off with depth, {why}",
         "dropout_base": f"maximum likelihood of the found/missed frames, {why}",
         "blur_scale_px": f"maximum likelihood of the found/missed frames, {why}",
+        "blur_scale_sides": f"maximum likelihood of the found/missed frames with the blur in "
+                            f"marker sides, kept when likelier than in pixels (0: not), {why}",
         "outlier_scale_m": f"4/3 of the outliers' mean error (a uniform ball), {why}"}
     return {"version": PRESET_VERSION, "name": "detector-calibrated",
             "values": {"corner_noise_px": fit["corner_noise_px"],

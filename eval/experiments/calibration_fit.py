@@ -12,9 +12,11 @@ noise of sd ``c z sigma / f`` (``sigma`` = ``corner_noise_px``, ``c`` =
 them anywhere in a ball of radius ``outlier_scale_m``. Fitted here:
 
 - detection: ``max_view_angle_rad`` and ``depth_max_m`` at the 50 % points
-  of a smooth (logistic) fall-off, then ``dropout_base`` and
-  ``blur_scale_px`` under the fast model's own formula, by maximum
-  likelihood of the found / missed outcomes (:func:`fit_detection`), each
+  of a smooth (logistic) fall-off, then ``dropout_base`` and the blur scale
+  under the fast model's own formula, the blur in pixels
+  (``blur_scale_px``) or in marker sides (``blur_scale_sides``), whichever
+  is the likelier, by maximum likelihood of the found / missed outcomes
+  (:func:`fit_detection`), each
   probability clipped to ``[EPS, 1 - EPS]`` so that a hard gate's mistakes
   cost a finite amount;
 - gross outliers: a detection whose error exceeds both
@@ -65,7 +67,7 @@ def gates(data: dict, obs, cam) -> dict:
 def detect_probability(data: dict, obs, cam) -> np.ndarray:
     """The fast model's detection probability of each frame, shape (n,)."""
     g = gates(data, obs, cam)
-    blur = data["speed_px_s"] * obs.exposure_s / obs.blur_scale_px
+    blur = obs.blur_ratio(data["speed_px_s"] * obs.exposure_s, data["depth_m"], cam.f)
     p = (1.0 - obs.dropout_base) * np.exp(-blur * blur)
     return np.where(g["depth"] & g["image"] & g["facing"], p, 0.0)
 
@@ -82,33 +84,51 @@ def _sigmoid(x: np.ndarray) -> np.ndarray:
 def fit_detection(data: dict, obs, cam) -> tuple[object, dict]:
     """Fit the detection parameters on ``data`` (module docstring).
 
-    Two steps. First the smooth form: ``p = [image] (1 - b) exp(-(speed
-    exposure / s)^2) L((a0 - angle) / wa) L((d0 - z) / wd)``, ``L`` the
-    logistic function, all six parameters by maximum likelihood; the fast
-    model's hard gates go at its 50 % points, ``max_view_angle_rad = a0`` and
-    ``depth_max_m = d0`` (kept at the default when ``d0`` lies beyond the
-    sample's largest depth: no fall-off seen). Then ``dropout_base`` and
-    ``blur_scale_px`` again, by maximum likelihood under the fast model's own
-    formula with those gates.
+    Two steps, for each of the two blur forms (in pixels, ``blur_scale_px``;
+    in marker sides, ``blur_scale_sides``); the likelier form is kept. First
+    the smooth form: ``p = [image] (1 - b) exp(-(blur / s)^2) L((a0 - angle) /
+    wa) L((d0 - z) / wd)``, ``L`` the logistic function, all six parameters by
+    maximum likelihood; the fast model's hard gates go at its 50 % points,
+    ``max_view_angle_rad = a0`` and ``depth_max_m = d0`` (kept at the default
+    when ``d0`` lies beyond the sample's largest depth: no fall-off seen).
+    Then ``dropout_base`` and the blur scale again, by maximum likelihood
+    under the fast model's own formula with those gates.
 
     Returns
     -------
     ObservationConfig
         ``obs`` with the fitted ``max_view_angle_rad``, ``depth_max_m``,
-        ``dropout_base``, ``blur_scale_px``.
+        ``dropout_base``, and ``blur_scale_px`` or ``blur_scale_sides``
+        (the likelier of the two blur forms, the other at its default).
     dict
-        The smooth form's parameters (``a0_deg``, ``wa_deg``, ``d0_m``,
-        ``wd_m``, its ``dropout_base`` and ``blur_scale_px``), the fast
-        model's log-likelihood, whether depth fell off in the sample, and
-        whether the blur scale reached its bound (no measurable speed effect).
+        The kept form's smooth parameters (``a0_deg``, ``wa_deg``, ``d0_m``,
+        ``wd_m``, its ``dropout_base`` and blur scale), the fast model's
+        log-likelihood, both forms' log-likelihoods, whether depth fell off
+        in the sample, and whether the blur scale reached its bound (no
+        measurable speed effect).
     """
+    forms = {form: _fit_form(data, obs, cam, form) for form in ("pixels", "sides")}
+    kept = max(forms, key=lambda f: forms[f][1]["log_likelihood"])
+    fitted, info = forms[kept]
+    info["blur_form"] = kept
+    info["blur_forms"] = {f: {"log_likelihood": forms[f][1]["log_likelihood"],
+                              "blur_scale": forms[f][1]["blur_scale"]} for f in forms}
+    return fitted, info
+
+
+def _fit_form(data: dict, obs, cam, form: str) -> tuple[object, dict]:
+    """:func:`fit_detection` with one blur form (``"pixels"`` or ``"sides"``)."""
     from scipy.optimize import minimize
 
     found = data["found"]
     z, angle = data["depth_m"], np.degrees(data["angle_rad"])
     image = gates(data, obs, cam)["image"] & (z >= obs.depth_min_m)
     blur0 = data["speed_px_s"] * obs.exposure_s
-    lo_s, hi_s = 0.3, 1000.0
+    if form == "sides":  # the blur in marker sides (the marker's side in the image, f s / z)
+        blur0 = blur0 * z / (cam.f * obs.marker_side_m)
+        lo_s, hi_s, s0 = 1e-3, 100.0, 0.1
+    else:
+        lo_s, hi_s, s0 = 0.3, 1000.0, obs.blur_scale_px
 
     def rest(b: float, s: float) -> np.ndarray:
         return np.where(image, (1.0 - b) * np.exp(-(blur0 / s) ** 2), 0.0)
@@ -119,7 +139,7 @@ def fit_detection(data: dict, obs, cam) -> tuple[object, dict]:
             * _sigmoid((x[4] - z) / math.exp(x[5]))
         return -_loglik(found, p)
 
-    x0 = [math.log(obs.dropout_base / (1 - obs.dropout_base)), math.log(obs.blur_scale_px),
+    x0 = [math.log(obs.dropout_base / (1 - obs.dropout_base)), math.log(s0),
           math.degrees(obs.max_view_angle_rad), math.log(5.0), 0.8, math.log(0.05)]
     bounds = [(-9.0, 3.0), (math.log(lo_s), math.log(hi_s)), (20.0, 89.9),
               (math.log(0.2), math.log(30.0)), (0.12, 3.0), (math.log(0.005), math.log(1.0))]
@@ -136,11 +156,13 @@ def fit_detection(data: dict, obs, cam) -> tuple[object, dict]:
 
     r2 = minimize(nll, r.x[:2], method="L-BFGS-B", bounds=bounds[:2])
     base, scale = float(_sigmoid(r2.x[0])), math.exp(r2.x[1])
-    fitted = gated.replace(dropout_base=base, blur_scale_px=scale)
+    fitted = gated.replace(dropout_base=base, **(
+        {"blur_scale_sides": scale} if form == "sides" else {"blur_scale_px": scale}))
     info = {"smooth": {"a0_deg": a0, "wa_deg": math.exp(r.x[3]), "d0_m": d0,
                        "wd_m": math.exp(r.x[5]), "dropout_base": float(_sigmoid(r.x[0])),
-                       "blur_scale_px": math.exp(r.x[1]), "log_likelihood": -float(r.fun)},
+                       "blur_scale": math.exp(r.x[1]), "log_likelihood": -float(r.fun)},
             "log_likelihood": _loglik(found, detect_probability(data, fitted, cam)),
+            "blur_scale": scale,
             "depth_falls_off": falls_off, "blur_scale_at_bound": bool(scale >= 0.99 * hi_s)}
     return fitted, info
 

@@ -93,7 +93,10 @@ def readme(result: dict, meta: dict) -> str:
         "", f"Smooth detection form (logistic fall-offs): angle 50 % at {sm['a0_deg']:.1f} deg "
         f"(width {sm['wa_deg']:.2f} deg), depth 50 % at {sm['d0_m']:.3f} m (width "
         f"{sm['wd_m']:.3f} m; depth fall-off inside the sample: {dfit['depth_falls_off']}); "
-        f"blur scale at its bound (no speed effect): {dfit['blur_scale_at_bound']}.", "",
+        f"blur scale at its bound (no speed effect): {dfit['blur_scale_at_bound']}; blur form "
+        f"kept: {dfit['blur_form']} (log-likelihood in pixels "
+        f"{dfit['blur_forms']['pixels']['log_likelihood']:.1f}, in marker sides "
+        f"{dfit['blur_forms']['sides']['log_likelihood']:.1f}).", "",
         f"Noise: sigma from the depth errors {noise['sigma_depth_px']:.3f} px (the preset's "
         f"corner_noise_px), the corners' own residual sd {noise['sigma_corner_px']:.3f} px, "
         f"lateral factor {noise['lateral_noise_factor']:.3f}, median depth error (bias) "
