@@ -19,8 +19,9 @@ A frame the detector misses keeps the geometric reason the loop finds
 those gates say. The statistical model's dropout and pose noise are not used.
 
 A session is one sequential loop (frame ``k``'s head depends on frame
-``k - 1``'s detection); many sessions or many independent poses run in
-parallel (:mod:`babbling.render.sample`). Every frame draws its pixels from its own
+``k - 1``'s detection); many sessions, or many independent frames (the
+calibration's sample, :mod:`eval.experiments.calibration_sample`), run in
+parallel. Every frame draws its pixels from its own
 generator, ``SeedSequence(seed, spawn_key=(RENDER_STREAM, k))``, so the frame
 does not depend on how the session is split.
 """
