@@ -28,7 +28,9 @@ class RenderConfig:
     blur_step_px : float
         Motion blur: the marker is warped at poses this far apart in the image
         (px; at most ``blur_samples`` copies, at least one) and the copies
-        averaged: a box kernel along the motion (our choice: 1 px).
+        averaged: a box kernel along the motion (our choice: 1 px; measured,
+        2 px took half the warps but lowered a 1-minute session's detection
+        rate from 0.90 to 0.79: ArUco sees the steps).
     blur_samples : int
         Most copies per frame (our choice: 8).
     gamma : float
@@ -63,7 +65,8 @@ class RenderConfig:
         of them, 16 px on 7, 24, 32 and 40 px on none; head-on at 0.3 m over
         60 seeds, 16 px missed 2 the full frame found, 24 px and more none:
         ArUco's adaptive threshold and candidate search need context around
-        the marker; 32 keeps a margin over the smallest that agreed).
+        the marker; 32 keeps a margin over the smallest that agreed: at 24 px
+        a 1-minute session's detection rate was 0.889, at 32 px 0.898).
     tile_seed : int
         Seed of the fixed background and noise tiles (:mod:`~babbling.render.tiles`).
 
