@@ -22,7 +22,7 @@ A session is one sequential loop (frame ``k``'s head depends on frame
 ``k - 1``'s detection); many sessions, or many independent frames (the
 calibration's sample, :mod:`eval.experiments.calibration_sample`), run in
 parallel. Every frame draws its pixels from its own
-generator (:func:`frame_generator`), so the frame
+generator, ``SeedSequence(seed, spawn_key=(RENDER_STREAM, k))``, so the frame
 does not depend on how the session is split.
 """
 
@@ -87,14 +87,8 @@ class RenderedSettings:
 
 
 def frame_generator(seed: int, k: int) -> np.random.Generator:
-    """Frame ``k``'s pixel generator of the session seeded ``seed``.
-
-    Philox keyed on ``(seed, RENDER_STREAM << 40 | k)``: a counter-based
-    generator, one stream per frame without hashing a seed sequence (which
-    took a twentieth of a frame's time).
-    """
-    key = np.array([seed, (RENDER_STREAM << 40) | k], dtype=np.uint64)
-    return np.random.Generator(np.random.Philox(key=key))
+    """Frame ``k``'s pixel generator of the session seeded ``seed``."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(RENDER_STREAM, k)))
 
 
 class RenderedObserver:
