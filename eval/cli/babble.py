@@ -110,10 +110,8 @@ def run(args: argparse.Namespace) -> int:
             bar.label = f"babbling: {name:<10}"
 
         def frames(done: int, total: int) -> None:
-            bar.update(done - frames.done)
-            frames.done = done
+            bar.update(done - bar.done)  # the frames are the bar's steps
 
-        frames.done = 0
         t0 = time.perf_counter()
         dataset = babble(args.minutes, args.seed, args.strategy, body, config, progress=stage,
                          frames_progress=frames if rendered else None,
