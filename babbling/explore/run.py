@@ -53,6 +53,8 @@ ARM_ENCODER_NOISE_RAD = field_default(BabblingConfig, "arm_encoder_noise_rad")
 #: Seed of the evaluation set: one fixed set per body and camera configuration, the same
 #: for every strategy and seed, so that learning curves are compared on the same targets.
 EVAL_SEED = 0
+#: What an interest model can be told of an attempt (:attr:`ExploreConfig.competence`).
+COMPETENCES = ("camera", "model_fk")
 
 
 def _params(value: object, name: str) -> tuple:
@@ -120,6 +122,7 @@ class ExploreConfig(Config):
     n_eval_targets: int = 200
     observation: ObservationConfig = ObservationConfig()
     goal_box_scale: float = 1.0
+    competence: str = "camera"
 
     def __post_init__(self) -> None:
         self._set("budget", check_int(self.budget, "budget", 1))
@@ -141,6 +144,9 @@ class ExploreConfig(Config):
                               f"{self.budget}; give checkpoints <= budget")
         self._set("n_eval_targets", check_int(self.n_eval_targets, "n_eval_targets", 1))
         self._set("goal_box_scale", check_float(self.goal_box_scale, "goal_box_scale", 0, 100))
+        if self.competence not in COMPETENCES:
+            raise ConfigError(f"competence must be one of {', '.join(COMPETENCES)}, got "
+                              f"{self.competence!r}")
         check_instance(self.observation, "observation", ObservationConfig)
         if self.observation.observer != "model":
             raise ConfigError("observation.observer must be 'model' (the statistical camera) "
@@ -207,6 +213,7 @@ def run_with_camera(body: Body, config: ExploreConfig, seed: int,
     q_rad, goal_m, detected, outcome_m, outcome_fk_m, error_m = (rec[name] for name in (
         "q_rad", "goal_m", "detected", "outcome_m", "outcome_fk_m", "error_m"))
     lower, upper = body.arm_lower, body.arm_upper
+    told_fk = config.competence == "model_fk"
     c = 0
     for i in range(n + 1):
         while c < len(marks) and marks[c] == i:  # checkpoint c: reach error, coverage, regions
@@ -222,6 +229,9 @@ def run_with_camera(body: Body, config: ExploreConfig, seed: int,
         if interest.space == GOAL:
             q = model.inverse(choice)
             q = blind[i] if q is None else np.asarray(q, dtype=np.float64)
+            if told_fk:
+                q_fk = np.minimum(np.maximum(q, lower), upper)
+                fk_error = float(np.linalg.norm(body.marker_position(q_fk) - choice))
             q = np.minimum(np.maximum(q + noise[i], lower), upper)
             goal_m[i] = choice
         else:
@@ -236,6 +246,8 @@ def run_with_camera(body: Body, config: ExploreConfig, seed: int,
                 error = float(np.linalg.norm(choice - seen.outcome_m))
         elif interest.space == GOAL:
             error = failure_m
+        if told_fk and interest.space == GOAL:
+            error = fk_error
         error_m[i] = error
         interest.record(choice, outcome_m[i].copy(), error)
     return ExplorationRun(body_name=body.name, config=config, seed=seed, executions=marks,
@@ -251,5 +263,5 @@ def _empty_record(n: int, k: int, n_marks: int, n_targets: int) -> dict:
             "coverage_voxels": np.zeros(n_marks, dtype=np.int64), "regions": []}
 
 
-__all__ = ["ARM_ENCODER_NOISE_RAD", "EVAL_SEED", "EXPLORATION_NOISE_RAD", "ExplorationRun",
-           "ExploreConfig", "explore", "run_with_camera"]
+__all__ = ["ARM_ENCODER_NOISE_RAD", "COMPETENCES", "EVAL_SEED", "EXPLORATION_NOISE_RAD",
+           "ExplorationRun", "ExploreConfig", "explore", "run_with_camera"]

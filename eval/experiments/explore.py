@@ -168,13 +168,22 @@ def load_unit(path: str | Path) -> dict:
         If the file cannot be read as a unit.
     """
     try:
-        with np.load(path, allow_pickle=False) as f:
-            out = {k: f[k] for k in f.files}
-        out["meta"] = json.loads(str(out.pop("meta_json")))
+        return _decode(path)
     except (OSError, ValueError, KeyError) as exc:
         raise EvalFileError(f"cannot read the exploration run {str(path)!r}: {exc}; delete it "
                             "to run it again") from exc
+
+
+def _decode(source) -> dict:
+    with np.load(source, allow_pickle=False) as f:
+        out = {k: f[k] for k in f.files}
+    out["meta"] = json.loads(str(out.pop("meta_json")))
     return out
+
+
+def run_arrays(run) -> dict:
+    """An exploration run as the arrays :func:`load_unit` would give for its file."""
+    return _decode(io.BytesIO(unit_bytes(run)))
 
 
 def check_folder(out: Path, comparison: Comparison, flag: str = "--out",
@@ -298,4 +307,4 @@ def load_comparison(comparison: Comparison, out: str | Path) -> dict:
 __all__ = ["BUDGET", "CHECKPOINTS", "DEFAULT_STRATEGIES", "N_EVAL_TARGETS", "QUICK_BUDGET",
            "QUICK_CHECKPOINTS", "QUICK_N_EVAL_TARGETS", "SENSORIMOTOR", "STRATEGIES",
            "Comparison", "RUN_COPIES", "Unit", "check_folder", "done_units", "load_comparison",
-           "load_unit", "run_bytes", "run_comparison", "run_unit", "unit_bytes"]
+           "load_unit", "run_arrays", "run_bytes", "run_comparison", "run_unit", "unit_bytes"]

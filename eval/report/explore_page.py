@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from eval.experiments import explore_diagnostics as diagnostics
 from eval.experiments import explore_summary as summary
 from eval.experiments.sensitivity import rows_csv
 from eval.io import write_json, write_text
@@ -41,7 +42,46 @@ def final_table(rows: list[dict], bodies, strategies) -> list[str]:
     return lines
 
 
-def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict) -> str:
+def _figure(row: dict, key: str) -> str:
+    value = row[key]
+    if not math.isfinite(value):
+        return "n/a"
+    digits = {"target_gap_mm": 1, "coverage_coarse": 0}.get(key, 2)
+    if not math.isfinite(row[f"{key}_ci_low"]):
+        return f"{value:.{digits}f}"
+    low, high = row[f"{key}_ci_low"], row[f"{key}_ci_high"]
+    return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def diagnostics_section(rows: list[dict]) -> list[str]:
+    """Markdown: what the runs show beyond the curves (see :mod:`.explore_diagnostics`)."""
+    if not rows:
+        return []
+    heads = list(diagnostics.FIGURES.values())
+    g = diagnostics.GOAL_CELLS
+    lines = ["## Diagnostics", "",
+             "Per body and strategy, the mean over seeds [95% CI] of: the share of attempts the "
+             f"camera saw; the coefficient of variation of the goals, and of the detected "
+             f"outcomes, over a {g}x{g}x{g} grid of the evaluation targets' box (near 0: "
+             "spread evenly); the mean distance from an evaluation target to the nearest "
+             "detected outcome, and Spearman's rho over the targets between that distance and "
+             "the final reach error; the final 1 cm coverage per detected outcome (near 1: "
+             "nearly every outcome has a voxel of its own, so the coverage counts the outcomes "
+             f"seen); the coverage in {diagnostics.COARSE_VOXEL_M * 100:g} cm voxels; and, for "
+             "the progress models, the regions' progress over the progress of the same "
+             f"competences in random order ({diagnostics.N_PERMUTATIONS} orders per region "
+             "window, every checkpoint; near 1: the progress is what noise alone gives).", "",
+             "| body | strategy | " + " | ".join(heads) + " |",
+             "| --- | --- |" + " ---: |" * len(heads)]
+    for r in rows:
+        cells = " | ".join(_figure(r, key) for key in diagnostics.FIGURES)
+        lines.append(f"| {r['body']} | {r['strategy']} | {cells} |")
+    said = [f"- {r['sentence']}" for r in rows if r["sentence"]]
+    return [*lines, "", *said, *([""] if said else [])]
+
+
+def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict,
+           diagnostic_rows: list[dict] | None = None) -> str:
     """The page (Markdown)."""
     c = meta["comparison"]
     lines = [
@@ -71,7 +111,7 @@ def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict) 
     lines += [f"- {t['sentence']}" for t in tests] or [
         f"- No test: the comparison does not run {summary.TESTED} beside a baseline."]
     lines += ["", "## Final checkpoint", "", *final_table(rows, c["bodies"], c["strategies"]),
-              "", "## Figures", ""]
+              "", *diagnostics_section(diagnostic_rows or []), "## Figures", ""]
     for body in c["bodies"]:
         lines.append(f"![learning and coverage curves, {body}]({figure_names['curves'][body]})")
         if body in figure_names.get("regions", {}):
@@ -79,7 +119,8 @@ def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict) 
             lines.append(f"![learning-progress regions, {body}]"
                          f"({figure_names['regions'][body]})")
         lines.append("")
-    lines += ["Files: `curves.csv` (every checkpoint), `tests.csv`, `explore.json`; the runs "
+    lines += ["Files: `curves.csv` (every checkpoint), `tests.csv`, `diagnostics.csv`, "
+              "`explore.json`; the runs "
               "themselves in `../units/` (one `.npz` per body, strategy and seed).", ""]
     return "\n".join(lines)
 
@@ -99,6 +140,7 @@ def write_report(units: dict, meta: dict, out: str | Path) -> dict[str, Path]:
     bodies, strategies, seeds = c["bodies"], c["strategies"], c["seeds"]
     rows = summary.curves(units, bodies, strategies, seeds)
     tests = summary.tests(units, bodies, strategies, seeds)
+    checks = diagnostics.diagnostics(units, bodies, strategies, seeds)
     names: dict = {"curves": {}, "regions": {}}
     written = {}
     for body in bodies:
@@ -114,10 +156,12 @@ def write_report(units: dict, meta: dict, out: str | Path) -> dict[str, Path]:
     written["curves_csv"] = write_text(out / "curves.csv", rows_csv(rows))
     if tests:
         written["tests_csv"] = write_text(out / "tests.csv", rows_csv(tests))
+    written["diagnostics_csv"] = write_text(out / "diagnostics.csv", rows_csv(checks))
     written["json"] = write_json(out / "explore.json", {**meta, "alpha": summary.ALPHA,
-                                                        "curves": rows, "tests": tests})
-    written["readme"] = write_text(out / "README.md", render(meta, rows, tests, names))
+                                                        "curves": rows, "tests": tests,
+                                                        "diagnostics": checks})
+    written["readme"] = write_text(out / "README.md", render(meta, rows, tests, names, checks))
     return written
 
 
-__all__ = ["final_table", "render", "write_report"]
+__all__ = ["diagnostics_section", "final_table", "render", "write_report"]
