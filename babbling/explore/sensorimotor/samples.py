@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from babbling.errors import DataError
-from babbling.explore.sensorimotor.voxels import VoxelIndex
+from babbling.explore.sensorimotor.voxels import VoxelIndex, scan_k_nearest_rows
 from nao_kin.body import Body
 
 #: Pairs the arrays hold before their first doubling.
@@ -94,6 +94,21 @@ class SampleStore:
         idx = np.empty(k, dtype=np.int64)
         dist2 = np.empty(k)
         self._index.k_nearest(self._x, self._n, x_goal_m, idx, dist2)
+        return idx, dist2
+
+    def k_nearest_postures(self, q_rad: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """The ``k`` (<= n_samples) stored postures nearest ``q_rad`` (n_arm,) rad, nearest
+        first (Euclidean over the joints; ties to the first added; a scan, O(n_samples)).
+
+        Returns
+        -------
+        idx : ndarray of int64, shape (k,)
+        dist2_rad2 : ndarray, shape (k,), rad^2
+        """
+        idx = np.empty(k, dtype=np.int64)
+        dist2 = np.empty(k)
+        scan_k_nearest_rows(self._q, self._n, np.ascontiguousarray(q_rad, dtype=np.float64),
+                            idx, dist2)
         return idx, dist2
 
     def clip(self, q_rad: np.ndarray) -> np.ndarray:

@@ -70,6 +70,24 @@ def scan_k_nearest(X, n, x, idx, dist2):
 
 
 @jit
+def scan_k_nearest_rows(X, n, x, idx, dist2):
+    """:func:`scan_k_nearest` for rows of any width: ``X[:n]`` (n, d), ``x`` (d,).
+
+    For the postures (``d = n_arm``), which have no voxel hash: a scan, O(n d).
+    """
+    _reset(idx, dist2, n)
+    last = idx.shape[0] - 1
+    d = x.shape[0]
+    for i in range(n):
+        s = 0.0
+        for c in range(d):
+            t = X[i, c] - x[c]
+            s += t * t
+        if s <= dist2[last]:
+            _offer(s, i, idx, dist2)
+
+
+@jit
 def _key(cx, cy, cz):
     return ((cx + _OFFSET) << 42) | ((cy + _OFFSET) << 21) | (cz + _OFFSET)
 
@@ -191,4 +209,5 @@ class VoxelIndex:
         k_nearest(self._keys, self._heads, self._links, X, n, x, self.cell_m, idx, dist2)
 
 
-__all__ = ["DEFAULT_CELL_M", "VoxelIndex", "k_nearest", "scan_k_nearest"]
+__all__ = ["DEFAULT_CELL_M", "VoxelIndex", "k_nearest", "scan_k_nearest",
+           "scan_k_nearest_rows"]
