@@ -58,8 +58,8 @@ def curves_figure(rows: list[dict], body: str, strategies, path: Path) -> Path:
 
 
 def regions_figure(series: list[dict], final: tuple, body: str, path: Path,
-                   seeds=None) -> Path:
-    """Learning-progress regions: their count, each one's interest, and the final ones in x-y.
+                   seeds=None, strategy: str = "learning_progress") -> Path:
+    """An interest model's regions: their count, each one's interest, and the final ones in x-y.
 
     Parameters
     ----------
@@ -69,6 +69,8 @@ def regions_figure(series: list[dict], final: tuple, body: str, path: Path,
         The first seed's final regions (:func:`~eval.experiments.explore_summary.final_regions`).
     seeds : sequence of int, optional
         The seeds of ``series``, for the legend (default 0, 1, ...).
+    strategy : str
+        The interest model, for the title.
     """
     from matplotlib import colormaps
     from matplotlib.collections import PatchCollection
@@ -89,7 +91,8 @@ def regions_figure(series: list[dict], final: tuple, body: str, path: Path,
     axes[1].scatter(first["region_executions"], first["region_interest"], s=6, c="tab:blue",
                     alpha=0.5)
     axes[1].set_xlabel("motor executions")
-    axes[1].set_ylabel("interest of each region (learning progress)")
+    axes[1].set_ylabel("interest of each region" + (" (learning progress)" if strategy
+                                                     == "learning_progress" else ""))
     axes[1].set_title(f"each region's interest, seed {seeds[0]}")
     low, high, interest = final
     cmap = colormaps[INTEREST_CMAP]
@@ -110,7 +113,7 @@ def regions_figure(series: list[dict], final: tuple, body: str, path: Path,
     fig.colorbar(patches, ax=axes[2], label="interest")
     for ax in axes[:2]:
         ax.grid(alpha=0.3)
-    fig.suptitle(f"Learning-progress regions on {body}", y=1.02)
+    fig.suptitle(f"{strategy} regions on {body}", y=1.02)
     return save_figure(fig, path)
 
 

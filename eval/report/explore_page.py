@@ -74,14 +74,31 @@ def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict) 
               "", "## Figures", ""]
     for body in c["bodies"]:
         lines.append(f"![learning and coverage curves, {body}]({figure_names['curves'][body]})")
-        if body in figure_names.get("regions", {}):
+        for strategy, name in figure_names.get("regions", {}).get(body, {}).items():
             lines.append("")
-            lines.append(f"![learning-progress regions, {body}]"
-                         f"({figure_names['regions'][body]})")
+            lines.append(f"![{strategy} regions, {body}]({name})")
         lines.append("")
     lines += ["Files: `curves.csv` (every checkpoint), `tests.csv`, `explore.json`; the runs "
               "themselves in `../units/` (one `.npz` per body, strategy and seed).", ""]
     return "\n".join(lines)
+
+
+def has_regions(units: dict, body: str, strategy: str, seeds) -> bool:
+    """Whether ``strategy``'s runs partition goal space: at some checkpoint of some seed more
+    than one region, or one with interest > 0 (``random_goal``'s single box of interest 0
+    and ``random_motor``'s none do not)."""
+    for s in seeds:
+        series = summary.region_series(units[(body, strategy, s)])
+        if (series["n_regions"] > 1).any() or (series["region_interest"] > 0).any():
+            return True
+    return False
+
+
+def regions_name(body: str, strategy: str) -> str:
+    """The regions figure's file: ``regions-BODY.png`` for :data:`summary.TESTED`,
+    ``regions-BODY-STRATEGY.png`` for any other strategy with regions."""
+    return (f"regions-{body}.png" if strategy == summary.TESTED
+            else f"regions-{body}-{strategy}.png")
 
 
 def write_report(units: dict, meta: dict, out: str | Path) -> dict[str, Path]:
@@ -105,12 +122,14 @@ def write_report(units: dict, meta: dict, out: str | Path) -> dict[str, Path]:
         names["curves"][body] = f"curves-{body}.png"
         written[f"curves-{body}"] = figures.curves_figure(rows, body, strategies,
                                                           out / names["curves"][body])
-        if summary.TESTED in strategies:
-            series = [summary.region_series(units[(body, summary.TESTED, s)]) for s in seeds]
-            final = summary.final_regions(units[(body, summary.TESTED, seeds[0])])
-            names["regions"][body] = f"regions-{body}.png"
-            written[f"regions-{body}"] = figures.regions_figure(
-                series, final, body, out / names["regions"][body], seeds)
+        names["regions"][body] = {}
+        for strategy in (st for st in strategies if has_regions(units, body, st, seeds)):
+            series = [summary.region_series(units[(body, strategy, s)]) for s in seeds]
+            final = summary.final_regions(units[(body, strategy, seeds[0])])
+            name = regions_name(body, strategy)
+            names["regions"][body][strategy] = name
+            written[name.removesuffix(".png")] = figures.regions_figure(
+                series, final, body, out / name, seeds, strategy)
     written["curves_csv"] = write_text(out / "curves.csv", rows_csv(rows))
     if tests:
         written["tests_csv"] = write_text(out / "tests.csv", rows_csv(tests))
@@ -120,4 +139,4 @@ def write_report(units: dict, meta: dict, out: str | Path) -> dict[str, Path]:
     return written
 
 
-__all__ = ["final_table", "render", "write_report"]
+__all__ = ["final_table", "has_regions", "regions_name", "render", "write_report"]
