@@ -10,6 +10,7 @@ import pytest
 from babbling.errors import ConfigError, DataError
 from babbling.explore.interest import (
     discretized_progress,
+    gmm_progress,
     learning_progress,
     random_goal,
     random_motor,
@@ -18,7 +19,8 @@ from babbling.explore.protocols import GOAL, INTEREST_MODELS, MOTOR, InterestMod
 from babbling.goal import goal_box
 from nao_kin.bodies import get_body
 
-NAMES = ["random_motor", "random_goal", "learning_progress", "discretized_progress"]
+NAMES = ["random_motor", "random_goal", "learning_progress", "discretized_progress",
+         "gmm_progress"]
 
 
 @pytest.fixture(scope="module")
@@ -173,6 +175,13 @@ BAD = [
     (discretized_progress.make, {"cells_per_axis": 0}, "cells_per_axis"),
     (discretized_progress.make, {"cells_per_axis": 64}, "cells_per_axis"),
     (discretized_progress.make, {"window": 7}, "window"),
+    (gmm_progress.make, {"n_components": 0}, "n_components"),
+    (gmm_progress.make, {"n_samples": 5}, "n_samples"),
+    (gmm_progress.make, {"update_frequency": 0}, "update_frequency"),
+    (gmm_progress.make, {"max_iter": 0}, "max_iter"),
+    (gmm_progress.make, {"tol": -1.0}, "tol"),
+    (gmm_progress.make, {"regularization": 0.0}, "regularization"),
+    (gmm_progress.make, {"n_samples": 2.5}, "n_samples"),
     (random_motor.make, {"ranges_rad": ((0.0, 0.1),)}, "ranges_rad"),
     (random_motor.make, {"ranges_rad": ((-9.0, 0.1),) * 4}, "ranges_rad"),
 ]
@@ -185,7 +194,7 @@ def test_bad_parameters_name_the_parameter(factory, params, word, nao, box):
 
 
 @pytest.mark.parametrize("factory", [random_goal.make, learning_progress.make,
-                                     discretized_progress.make])
+                                     discretized_progress.make, gmm_progress.make])
 @pytest.mark.parametrize("bad_box", [((0, 0, 0), (1, 1)), ((0, 0, 0), (1, 0, 1)),
                                      ((0, 0, math.nan), (1, 1, 1)), "box"])
 def test_bad_goal_box(factory, bad_box, nao):

@@ -18,7 +18,10 @@ competence inside the component in standardized units: above 1 where
 competence rises over time (progress), below 1 where it falls.
 
 A goal is drawn as in Explauto's beta variant: a component with probability
-proportional to its interest, then a point from that component's marginal
+proportional to its interest times its weight (its share of the window's
+attempts, ``mass_weighted``, the default) or to its interest alone
+(``mass_weighted=False``, Explauto's rule, which replaces the mixture's
+weights by the normalized interests), then a point from that component's marginal
 over the goal columns (a full-covariance Gaussian's marginal is its goal
 block: mean and 3 x 3 covariance, back in metres), clipped to the goal box.
 Explauto conditions the mixture on ``t``; we take the marginal, which does
@@ -26,6 +29,16 @@ not depend on where in time the component sits. Components holding less than
 one attempt of responsibility (``N_k < 1``) get interest 0 and are never
 drawn: their covariance is the regularization's, not the data's (our choice).
 Until the first fit, goals are uniform in the box.
+
+Why the default weighs by mass (our choice): with Explauto's rule a part of
+goal space gets goals in proportion to the number of components EM happened
+to spend on it, not to its progress. In the test of
+``tests/babbling/test_explore_gmm_progress.py`` (40 attempts, competence
+rising in one half of the box, flat in the other) EM covers the rising half,
+whose rows lie on a line in (t, competence), with one elongated component of
+interest about 2, and the flat half with five components of interest about
+1: Explauto's rule sends most goals to the flat half; weighing by mass
+sends most to the rising one.
 
 Each choice draws ``rng.random(3)`` before the first fit, then
 ``rng.random()`` (component) and ``rng.standard_normal(3)``.
@@ -38,7 +51,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from babbling._validate import check_float, check_int
+from babbling._validate import check_bool, check_float, check_int
 from babbling.errors import ConfigError
 from babbling.explore.interest import _book, _gmm
 from babbling.explore.protocols import GOAL, Region, register_interest
@@ -69,11 +82,13 @@ class GmmProgress:
     space: ClassVar[str] = GOAL
 
     def __init__(self, box: tuple[np.ndarray, np.ndarray], n_samples: int, n_components: int,
-                 update_frequency: int, max_iter: int, tol: float, regularization: float):
+                 update_frequency: int, max_iter: int, tol: float, regularization: float,
+                 mass_weighted: bool):
         self.low_m, self.high_m = box
         self.n_samples, self.n_components = n_samples, n_components
         self.update_frequency = update_frequency
         self.max_iter, self.tol, self.regularization = max_iter, tol, regularization
+        self.mass_weighted = mass_weighted
         self.rows = np.zeros((n_samples, 5))  # ring buffer, row t % n_samples
         self.t = 0
         self.n_fits = 0
@@ -131,7 +146,8 @@ class GmmProgress:
         self.interest = np.where(supported, np.exp(self._covs[:, 0, 4]), 0.0)
         if not supported.any():  # cannot happen with n_samples >= n_components; be safe
             self.interest[:] = 1.0
-        self.cum_interest = np.cumsum(self.interest)
+        self.cum_interest = np.cumsum(self.interest * self._weights if self.mass_weighted
+                                      else self.interest)
         g_sd = sd[1:4]
         self.goal_means_m = mu[1:4] + self._means[:, 1:4] * g_sd
         cov_m2 = self._covs[:, 1:4, 1:4] * np.outer(g_sd, g_sd)
@@ -156,7 +172,7 @@ class GmmProgress:
 def make(body: Body, goal_box_m: tuple, *, n_samples: int = N_SAMPLES,
          n_components: int = N_COMPONENTS, update_frequency: int = UPDATE_FREQUENCY,
          max_iter: int = MAX_ITER, tol: float = TOL,
-         regularization: float = REGULARIZATION) -> GmmProgress:
+         regularization: float = REGULARIZATION, mass_weighted: bool = True) -> GmmProgress:
     """The ``gmm_progress`` interest model.
 
     Parameters
@@ -176,6 +192,9 @@ def make(body: Body, goal_box_m: tuple, *, n_samples: int = N_SAMPLES,
         EM stopping threshold per row, >= 0 (:data:`TOL`).
     regularization : float
         Covariance regularization ``lambda``, > 0, standardized units (:data:`REGULARIZATION`).
+    mass_weighted : bool
+        Draw components by interest times weight (True) or, as Explauto, by
+        interest alone (False); see the module.
 
     Raises
     ------
@@ -191,7 +210,8 @@ def make(body: Body, goal_box_m: tuple, *, n_samples: int = N_SAMPLES,
     return GmmProgress(box, n, k, check_int(update_frequency, "update_frequency", 1),
                        check_int(max_iter, "max_iter", 1),
                        check_float(tol, "tol", 0.0, math.inf, low_open=False),
-                       check_float(regularization, "regularization", 0.0, math.inf))
+                       check_float(regularization, "regularization", 0.0, math.inf),
+                       check_bool(mass_weighted, "mass_weighted"))
 
 
 register_interest("gmm_progress", make)
