@@ -11,14 +11,14 @@ from babbling.explore.protocols import (
     SensorimotorModel,
     make_sensorimotor,
 )
-from babbling.explore.sensorimotor import local_linear, nearest  # noqa: F401
+from babbling.explore.sensorimotor import local_linear, nearest, weighted_nearest  # noqa: F401
 from babbling.explore.sensorimotor.voxels import VoxelIndex, scan_k_nearest
 from eval.experiments import explore_som  # noqa: F401  (registers som_hebbian)
 from nao_kin.bodies import get_body
 from som.hebbian import HebbianAssociation
 from som.map import SelfOrganizingMap
 
-NAMES = ("nearest", "local_linear", "som_hebbian")
+NAMES = ("nearest", "local_linear", "som_hebbian", "weighted_nearest")
 #: Small settings of som_hebbian for the tests: the schedule over the test's stream.
 SOM_SMALL = {"horizon_samples": 2000, "init_samples": 100}
 
@@ -54,6 +54,10 @@ def test_the_models_are_registered_and_follow_the_protocol(body):
     ("local_linear", {"ridge_m2": -1.0}, "ridge_m2"),
     ("local_linear", {"bandwidth_m": 0.0}, "bandwidth_m"),
     ("local_linear", {"posture_bandwidth_rad": float("nan")}, "posture_bandwidth_rad"),
+    ("weighted_nearest", {"k": 0}, "k must be"),
+    ("weighted_nearest", {"sigma_m": 0.0}, "sigma_m"),
+    ("weighted_nearest", {"sigma_m": float("inf")}, "sigma_m"),
+    ("weighted_nearest", {"bandwidth_m": 0.01}, "takes no parameter"),
     ("som_hebbian", {"horizon_samples": 0}, "horizon_samples"),
     ("som_hebbian", {"init_samples": 1.5}, "init_samples"),
     ("som_hebbian", {"readout": "body"}, "readout"),
@@ -142,6 +146,46 @@ def test_local_linear_recovers_an_affine_map(body):
     for i in range(7):
         few.add(q[i], x[i])
     np.testing.assert_array_equal(few.inverse(x[3] + 1e-6), q[3])
+
+
+def test_weighted_nearest_with_one_neighbour_is_nearest(body, stream):
+    q, x = stream
+    wnn, nn = make_sensorimotor("weighted_nearest", body, k=1), make_sensorimotor("nearest", body)
+    goals = np.random.default_rng(3).uniform(-0.1, 0.3, (50, 3))
+    for i in range(500):
+        wnn.add(q[i], x[i])
+        nn.add(q[i], x[i])
+    for g in (*goals, x[7]):
+        np.testing.assert_array_equal(wnn.inverse(g), nn.inverse(g))
+    np.testing.assert_array_equal(wnn.inverse(x[7]), q[7])
+
+
+def test_weighted_nearest_on_a_linear_map(body):
+    """Symmetric posture neighbours of the guess on a linear map: the guess itself; random
+    pairs: the weighted mean a direct computation gives (Explauto's unshifted weights)."""
+    rng = np.random.default_rng(6)
+    centre = 0.5 * (body.arm_lower + body.arm_upper)
+    B = rng.uniform(-0.1, 0.1, (3, body.n_arm))  # outcome (m) = B (q - centre)
+    steps = 0.05 * np.concatenate([np.eye(body.n_arm), -np.eye(body.n_arm)])
+    q = np.concatenate([centre[None], centre + steps])
+    model = make_sensorimotor("weighted_nearest", body, k=len(q), sigma_m=0.003)
+    for qi in q:
+        model.add(qi, B @ (qi - centre))
+    np.testing.assert_allclose(model.inverse(np.zeros(3)), centre, atol=1e-12)
+    q = centre + rng.uniform(-0.3, 0.3, (300, body.n_arm))
+    x = (q - centre) @ B.T
+    model = make_sensorimotor("weighted_nearest", body, sigma_m=0.02)
+    for qi, xi in zip(q, x, strict=True):
+        model.add(qi, xi)
+    for g in rng.uniform(-0.03, 0.03, (20, 3)):
+        guess = q[np.argmin(((x - g) ** 2).sum(axis=1))]
+        near = np.argsort(((q - guess) ** 2).sum(axis=1), kind="stable")[:10]
+        w = np.exp(-((x[near] - g) ** 2).sum(axis=1) / (2 * 0.02 ** 2))
+        np.testing.assert_allclose(model.inverse(g), w @ q[near] / w.sum(), atol=1e-12)
+    few = make_sensorimotor("weighted_nearest", body, sigma_m=1.0)  # weights ~ equal
+    for i in range(3):
+        few.add(q[i], x[i])
+    np.testing.assert_allclose(few.inverse(x[0]), q[:3].mean(axis=0), atol=1e-3)
 
 
 @pytest.mark.parametrize("name", NAMES)
