@@ -11,13 +11,9 @@ from nao_kin.bodies import get_body
 
 
 @pytest.fixture(scope="module")
-def nao():
-    return get_body("nao")
-
-
-@pytest.fixture(scope="module")
-def box(nao):
-    return tuple(np.array(v) for v in goal_box(nao))
+def box():
+    """The Nao's goal box (the model does not use the body itself)."""
+    return tuple(np.array(v) for v in goal_box(get_body("nao")))
 
 
 def test_em_recovers_well_separated_clusters():
@@ -72,16 +68,16 @@ def feed(model, box, trend_a, seed):
     return (draws[:, 0] < mid).mean()
 
 
-def test_the_half_where_competence_rises_gets_more_goals(nao, box):
+def test_the_half_where_competence_rises_gets_more_goals(box):
     """Over 12 seeds (one fit each is noisy: EM may spend several components on a half)."""
-    rising = np.array([feed(gmm_progress.make(nao, box), box, 1, s) for s in range(12)])
-    flat = np.array([feed(gmm_progress.make(nao, box), box, 0, s) for s in range(12)])
+    rising = np.array([feed(gmm_progress.make(None, box), box, 1, s) for s in range(12)])
+    flat = np.array([feed(gmm_progress.make(None, box), box, 0, s) for s in range(12)])
     assert rising.mean() > 0.52 and abs(flat.mean() - 0.5) < 0.05
     assert (rising - flat).mean() > 0.03 and (rising > flat).sum() >= 9
 
 
-def test_goals_uniform_until_the_first_fit_and_fits_on_schedule(nao, box):
-    model = gmm_progress.make(nao, box)
+def test_goals_uniform_until_the_first_fit_and_fits_on_schedule(box):
+    model = gmm_progress.make(None, box)
     rng = np.random.default_rng(1)
     goals = []
     for t in range(69):
@@ -94,13 +90,13 @@ def test_goals_uniform_until_the_first_fit_and_fits_on_schedule(nao, box):
     assert (np.ptp(first, axis=0) > 0.7 * (box[1] - box[0])).all()  # spread over the box
 
 
-def test_regions_one_box_per_component(nao, box):
-    model = gmm_progress.make(nao, box)
+def test_regions_one_box_per_component(box):
+    model = gmm_progress.make(None, box)
     (whole,) = model.regions()
     assert whole.interest == 0.0 and whole.n_attempts == 0
     np.testing.assert_array_equal(whole.low_m, box[0])
     rng = np.random.default_rng(2)
-    for t in range(57):
+    for _ in range(57):
         model.record(model.choose(rng), np.full(3, np.nan), 0.1 * rng.random())
     regions = model.regions()
     assert len(regions) == gmm_progress.N_COMPONENTS
@@ -114,9 +110,9 @@ def test_regions_one_box_per_component(nao, box):
                                np.where(supported, np.exp(model._covs[:, 0, 4]), 0.0))
 
 
-def test_a_constant_competence_column_is_handled(nao, box):
+def test_a_constant_competence_column_is_handled(box):
     """Every attempt failed: one competence, a column of zeros after standardizing."""
-    model = gmm_progress.make(nao, box)
+    model = gmm_progress.make(None, box)
     rng = np.random.default_rng(3)
     for _ in range(80):
         model.record(model.choose(rng), np.full(3, np.nan), 0.3)

@@ -181,6 +181,8 @@ BAD = [
     (gmm_progress.make, {"max_iter": 0}, "max_iter"),
     (gmm_progress.make, {"tol": -1.0}, "tol"),
     (gmm_progress.make, {"regularization": 0.0}, "regularization"),
+    (gmm_progress.make, {"explore_share": 1.0}, "explore_share"),
+    (gmm_progress.make, {"mass_weighted": 1}, "mass_weighted"),
     (gmm_progress.make, {"n_samples": 2.5}, "n_samples"),
     (random_motor.make, {"ranges_rad": ((0.0, 0.1),)}, "ranges_rad"),
     (random_motor.make, {"ranges_rad": ((-9.0, 0.1),) * 4}, "ranges_rad"),

@@ -28,7 +28,17 @@ Explauto conditions the mixture on ``t``; we take the marginal, which does
 not depend on where in time the component sits. Components holding less than
 one attempt of responsibility (``N_k < 1``) get interest 0 and are never
 drawn: their covariance is the regularization's, not the data's (our choice).
-Until the first fit, goals are uniform in the box.
+Until the first fit, goals are uniform in the box; after it, a share
+``explore_share`` of the goals still is (0.2 by default; Explauto: 0).
+
+Why the uniform share (our choice): the window holds only the last 40
+attempts, so without it every goal comes from the last fit of the model's
+own recent goals; the mixture drifts, and goals clipped to the box pile up on
+its faces, where the arm reaches nothing: on the Nao (20,000 executions,
+seed 0, ``nearest``) the final mean reach error and coverage were 10.9 mm
+and 1,881 voxels with Explauto's rule and no uniform share, 16.5 mm and 635
+voxels weighing by mass without it, 4.6 mm / 3,770 and 4.2 mm / 3,845 with
+the share 0.2 (``random_goal``: 4.4 mm / 3,815).
 
 Why the default weighs by mass (our choice): with Explauto's rule a part of
 goal space gets goals in proportion to the number of components EM happened
@@ -40,8 +50,9 @@ interest about 2, and the flat half with five components of interest about
 1: Explauto's rule sends most goals to the flat half; weighing by mass
 sends most to the rising one.
 
-Each choice draws ``rng.random(3)`` before the first fit, then
-``rng.random()`` (component) and ``rng.standard_normal(3)``.
+Each choice draws ``rng.random(3)`` before the first fit; after it
+``rng.random()`` (below ``explore_share``: a uniform goal, ``rng.random(3)``;
+else, rescaled, the component) and then ``rng.standard_normal(3)``.
 """
 
 from __future__ import annotations
@@ -75,6 +86,12 @@ TOL = 1e-3
 #: of rows invertible.
 REGULARIZATION = 1e-2
 
+#: Our choice: share of goals drawn uniformly in the box after the first fit, as the
+#: other progress models' mode 2 (SAGG-RIAC's 20 %, :data:`._book.EXPLORE_SHARE`).
+#: Explauto's model has none (0): its window then holds only goals drawn from its own
+#: last fit, and the mixture drifts and shrinks onto a few spots (see the module).
+EXPLORE_SHARE = _book.EXPLORE_SHARE
+
 
 class GmmProgress:
     """GMM competence-progress interest model (see the module). Build it with :func:`make`."""
@@ -83,12 +100,12 @@ class GmmProgress:
 
     def __init__(self, box: tuple[np.ndarray, np.ndarray], n_samples: int, n_components: int,
                  update_frequency: int, max_iter: int, tol: float, regularization: float,
-                 mass_weighted: bool):
+                 mass_weighted: bool, explore_share: float):
         self.low_m, self.high_m = box
         self.n_samples, self.n_components = n_samples, n_components
         self.update_frequency = update_frequency
         self.max_iter, self.tol, self.regularization = max_iter, tol, regularization
-        self.mass_weighted = mass_weighted
+        self.mass_weighted, self.explore_share = mass_weighted, explore_share
         self.rows = np.zeros((n_samples, 5))  # ring buffer, row t % n_samples
         self.t = 0
         self.n_fits = 0
@@ -109,8 +126,11 @@ class GmmProgress:
         """A goal, shape (3,), m, inside the goal box."""
         if self.n_fits == 0:
             return self.low_m + rng.random(3) * (self.high_m - self.low_m)
-        k = int(np.searchsorted(self.cum_interest, rng.random() * self.cum_interest[-1],
-                                side="right"))
+        u = rng.random()
+        if u < self.explore_share:
+            return self.low_m + rng.random(3) * (self.high_m - self.low_m)
+        u = (u - self.explore_share) / (1.0 - self.explore_share)
+        k = int(np.searchsorted(self.cum_interest, u * self.cum_interest[-1], side="right"))
         k = min(k, self.n_components - 1)
         g = self.goal_means_m[k] + self.goal_chol_m[k] @ rng.standard_normal(3)
         return np.minimum(np.maximum(g, self.low_m), self.high_m)
@@ -172,7 +192,8 @@ class GmmProgress:
 def make(body: Body, goal_box_m: tuple, *, n_samples: int = N_SAMPLES,
          n_components: int = N_COMPONENTS, update_frequency: int = UPDATE_FREQUENCY,
          max_iter: int = MAX_ITER, tol: float = TOL,
-         regularization: float = REGULARIZATION, mass_weighted: bool = True) -> GmmProgress:
+         regularization: float = REGULARIZATION, mass_weighted: bool = True,
+         explore_share: float = EXPLORE_SHARE) -> GmmProgress:
     """The ``gmm_progress`` interest model.
 
     Parameters
@@ -195,6 +216,9 @@ def make(body: Body, goal_box_m: tuple, *, n_samples: int = N_SAMPLES,
     mass_weighted : bool
         Draw components by interest times weight (True) or, as Explauto, by
         interest alone (False); see the module.
+    explore_share : float
+        Share of goals uniform in the box after the first fit, in [0, 1)
+        (:data:`EXPLORE_SHARE`; 0: Explauto's model).
 
     Raises
     ------
@@ -211,10 +235,12 @@ def make(body: Body, goal_box_m: tuple, *, n_samples: int = N_SAMPLES,
                        check_int(max_iter, "max_iter", 1),
                        check_float(tol, "tol", 0.0, math.inf, low_open=False),
                        check_float(regularization, "regularization", 0.0, math.inf),
-                       check_bool(mass_weighted, "mass_weighted"))
+                       check_bool(mass_weighted, "mass_weighted"),
+                       check_float(explore_share, "explore_share", 0.0, 1.0, low_open=False,
+                                   high_open=True))
 
 
 register_interest("gmm_progress", make)
 
-__all__ = ["MAX_ITER", "N_COMPONENTS", "N_SAMPLES", "REGULARIZATION", "TOL", "UPDATE_FREQUENCY",
-           "GmmProgress", "make"]
+__all__ = ["EXPLORE_SHARE", "MAX_ITER", "N_COMPONENTS", "N_SAMPLES", "REGULARIZATION", "TOL",
+           "UPDATE_FREQUENCY", "GmmProgress", "make"]
