@@ -37,6 +37,9 @@ Computed from a run's stored arrays (a unit of
 Over seeds (:func:`diagnostics`) each is a mean with its 95% t interval,
 and the progress ratio is tested against 1 (a two-sided one-sample t-test
 over the seeds, :func:`ratio_sentence` saying only what it showed).
+:func:`figure_tests` compares learning progress with each baseline on the
+share of attempts seen, the distance from a target to the nearest outcome
+and the coarse coverage (paired t-tests, as the curves' final values).
 """
 
 from __future__ import annotations
@@ -46,6 +49,8 @@ import math
 import numpy as np
 
 from eval.errors import EvalInputError
+from eval.experiments import explore_summary
+from eval.experiments.explore_summary import format_p
 from eval.experiments.stats import PairedTTest, SeedMean
 
 #: The grid of :func:`goal_cell_cv`: cells per side of the targets' box (our choice: 64
@@ -248,8 +253,18 @@ FIGURES = {"seen_share": "attempts seen", "goal_cell_cv": "goal cell CV",
            "progress_null_ratio": "progress / permuted progress"}
 
 
-def diagnostics(units: dict, bodies, strategies, seeds) -> list[dict]:
+def per_run(units: dict) -> dict:
+    """:func:`run_diagnostics` of every unit, by the same keys."""
+    return {key: run_diagnostics(unit) for key, unit in units.items()}
+
+
+def diagnostics(runs: dict, bodies, strategies, seeds) -> list[dict]:
     """Per (body, strategy): each figure's mean over seeds with its 95% CI, and the ratio's test.
+
+    Parameters
+    ----------
+    runs : dict
+        ``{(body, strategy, seed): run_diagnostics(unit)}`` (:func:`per_run`).
 
     Returns
     -------
@@ -262,17 +277,17 @@ def diagnostics(units: dict, bodies, strategies, seeds) -> list[dict]:
     rows = []
     for body in bodies:
         for strategy in strategies:
-            per_run = [run_diagnostics(units[(body, strategy, s)]) for s in seeds]
+            per = [runs[(body, strategy, s)] for s in seeds]
             row: dict = {"body": body, "strategy": strategy}
             for key in FIGURES:
-                values = np.array([d[key] for d in per_run])
+                values = np.array([d[key] for d in per])
                 mean = SeedMean.of(values) if np.isfinite(values).all() else None
                 row[key] = math.nan if mean is None else mean.mean
                 row[f"{key}_ci_low"] = math.nan if mean is None or not mean.has_ci else mean.ci_low
                 row[f"{key}_ci_high"] = (math.nan if mean is None or not mean.has_ci
                                          else mean.ci_high)
             row.update(ratio_t=None, ratio_p=None, sentence="")
-            ratios = np.array([d["progress_null_ratio"] for d in per_run])
+            ratios = np.array([d["progress_null_ratio"] for d in per])
             if strategy in PROGRESS_MODELS:
                 if len(seeds) >= 2 and np.isfinite(ratios).all() and np.ptp(ratios) > 0:
                     test = PairedTTest.of(ratios, np.ones_like(ratios))
@@ -280,6 +295,29 @@ def diagnostics(units: dict, bodies, strategies, seeds) -> list[dict]:
                 row["sentence"] = ratio_sentence(row, len(seeds))
             rows.append(row)
     return rows
+
+
+#: The figures tested between learning progress and each baseline (as the curves' measures
+#: of :mod:`.explore_summary`): key -> (name, unit, lower is better).
+TESTED_FIGURES = {"seen_pct": ("share of attempts seen over the run", "%", False),
+                  "target_gap_mm": ("mean distance from a target to the nearest outcome", "mm",
+                                    True),
+                  "coverage_coarse": ("coverage in 5 cm voxels", "voxels", False)}
+
+
+def _figure_values(runs: dict, body: str, strategy: str, seeds, key: str) -> np.ndarray:
+    if key == "seen_pct":
+        return np.array([100.0 * runs[(body, strategy, s)]["seen_share"] for s in seeds])
+    return np.array([runs[(body, strategy, s)][key] for s in seeds])
+
+
+def figure_tests(runs: dict, bodies, strategies, seeds) -> list[dict]:
+    """Paired tests of learning progress against each baseline on :data:`TESTED_FIGURES`.
+
+    Rows as :func:`eval.experiments.explore_summary.tests`' (a sentence each).
+    """
+    return explore_summary.tests(runs, bodies, strategies, seeds, TESTED_FIGURES,
+                                 _figure_values)
 
 
 def ratio_sentence(row: dict, n_seeds: int, alpha: float = ALPHA) -> str:
@@ -292,7 +330,7 @@ def ratio_sentence(row: dict, n_seeds: int, alpha: float = ALPHA) -> str:
         return (f"{who}: the progress against its permutations ({value}) could not be tested "
                 "(a t-test needs at least 2 seeds with a ratio each and some spread).")
     stats = f"one-sample t-test against 1 over the seeds, t = {row['ratio_t']:.2f}, " \
-            f"p = {row['ratio_p']:.2g}"
+            f"p = {format_p(row['ratio_p'], alpha)}"
     if row["ratio_p"] >= alpha:
         return (f"{who} show progress not significantly different from that of the same "
                 f"competences in random order ({value}; {stats} >= {alpha:g}).")
@@ -302,7 +340,7 @@ def ratio_sentence(row: dict, n_seeds: int, alpha: float = ALPHA) -> str:
 
 
 __all__ = ["ALPHA", "COARSE_VOXEL_M", "FIGURES", "GOAL_CELLS", "N_PERMUTATIONS",
-           "PROGRESS_MODELS", "diagnostics", "gap_error_rho", "goal_cell_cv", "model_window",
-           "outcome_cell_cv", "progress_null_ratio", "ratio_sentence", "region_members",
-           "region_windows", "run_diagnostics", "seen_share", "target_gaps_m",
-           "voxels_per_seen"]
+           "PROGRESS_MODELS", "TESTED_FIGURES", "diagnostics", "figure_tests", "gap_error_rho",
+           "goal_cell_cv", "model_window", "outcome_cell_cv", "per_run", "progress_null_ratio",
+           "ratio_sentence", "region_members", "region_windows", "run_diagnostics",
+           "seen_share", "target_gaps_m", "voxels_per_seen"]

@@ -87,8 +87,13 @@ def final_values(units: dict, body: str, strategy: str, seeds, measure: str) -> 
     return np.array([run_curves(units[(body, strategy, s)])[measure][-1] for s in seeds])
 
 
-def tests(units: dict, bodies, strategies, seeds) -> list[dict]:
+def tests(units: dict, bodies, strategies, seeds, measures: dict | None = None,
+          values=final_values) -> list[dict]:
     """The paired tests of :data:`TESTED` against each baseline run, per body and measure.
+
+    ``measures`` (default :data:`MEASURES`) names the measures as ``key -> (name,
+    unit, lower is better)``; ``values(units, body, strategy, seeds, key)`` gives
+    one value per seed (default :func:`final_values`).
 
     Returns
     -------
@@ -98,14 +103,15 @@ def tests(units: dict, bodies, strategies, seeds) -> list[dict]:
         p`` (None where not testable: fewer than 2 seeds, a value missing, or
         no spread) and ``sentence``.
     """
+    measures = MEASURES if measures is None else measures
     rows = []
     if TESTED not in strategies:
         return rows
     for body in bodies:
         for baseline in (b for b in BASELINES if b in strategies):
-            for measure in MEASURES:
-                a = final_values(units, body, TESTED, seeds, measure)
-                b = final_values(units, body, baseline, seeds, measure)
+            for measure in measures:
+                a = values(units, body, TESTED, seeds, measure)
+                b = values(units, body, baseline, seeds, measure)
                 row = {"body": body, "tested": TESTED, "baseline": baseline,
                        "measure": measure, "n_seeds": len(seeds),
                        "tested_mean": float(np.mean(a)), "baseline_mean": float(np.mean(b)),
@@ -114,14 +120,14 @@ def tests(units: dict, bodies, strategies, seeds) -> list[dict]:
                 if len(seeds) >= 2 and np.isfinite(d).all() and float(np.ptp(d)) > 0.0:
                     test = PairedTTest.of(a, b)
                     row.update(t=test.t, df=test.df, p=test.p)
-                row["sentence"] = sentence(row)
+                row["sentence"] = sentence(row, measures=measures)
                 rows.append(row)
     return rows
 
 
-def sentence(row: dict, alpha: float = ALPHA) -> str:
+def sentence(row: dict, alpha: float = ALPHA, measures: dict | None = None) -> str:
     """What one test showed, and nothing more (no cause, no claim beyond the seeds run)."""
-    name, unit, lower_better = MEASURES[row["measure"]]
+    name, unit, lower_better = (MEASURES if measures is None else measures)[row["measure"]]
     who = f"On {row['body']}, {row['tested']} against {row['baseline']}"
     values = (f"{_num(row['tested_mean'])} vs {_num(row['baseline_mean'])} {unit}, mean over "
               f"{row['n_seeds']} seed(s)")
@@ -129,14 +135,24 @@ def sentence(row: dict, alpha: float = ALPHA) -> str:
         return (f"{who}: the final {name} ({values}) could not be tested (a paired t-test "
                 "needs at least 2 seeds with a value each and some spread in the differences).")
     if row["p"] >= alpha:
+        p = format_p(row["p"], alpha)
         return (f"{who}: no significant difference in the final {name} ({values}; paired "
-                f"t-test over the seeds, t = {row['t']:.2f}, p = {row['p']:.2g} >= {alpha:g}).")
+                f"t-test over the seeds, t = {row['t']:.2f}, p = {p} >= {alpha:g}).")
     better = (row["difference"] < 0) == lower_better
     how = ("lower" if row["difference"] < 0 else "higher")
     verdict = "better" if better else "worse"
     return (f"{who}: the final {name} is {how} ({verdict}) with {row['tested']} ({values}; "
-            f"paired t-test over the seeds, t = {row['t']:.2f}, p = {row['p']:.2g} < "
-            f"{alpha:g}).")
+            f"paired t-test over the seeds, t = {row['t']:.2f}, p = {format_p(row['p'], alpha)} "
+            f"< {alpha:g}).")
+
+
+def format_p(p: float, alpha: float = ALPHA) -> str:
+    """``p`` to two significant digits, or more while fewer would print ``alpha`` itself."""
+    for digits in range(2, 8):
+        text = f"{p:.{digits}g}"
+        if float(text) != alpha or p == alpha:
+            return text
+    return text
 
 
 def _num(v: float) -> str:
@@ -168,5 +184,5 @@ def final_regions(unit: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             np.asarray(unit["region_interest"])[pick])
 
 
-__all__ = ["ALPHA", "BASELINES", "MEASURES", "TESTED", "curves", "final_regions",
+__all__ = ["ALPHA", "BASELINES", "MEASURES", "TESTED", "curves", "final_regions", "format_p",
            "final_values", "region_series", "run_curves", "sentence", "tests"]

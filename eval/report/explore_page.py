@@ -53,7 +53,7 @@ def _figure(row: dict, key: str) -> str:
     return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
-def diagnostics_section(rows: list[dict]) -> list[str]:
+def diagnostics_section(rows: list[dict], figure_tests: list[dict] = ()) -> list[str]:
     """Markdown: what the runs show beyond the curves (see :mod:`.explore_diagnostics`)."""
     if not rows:
         return []
@@ -77,11 +77,14 @@ def diagnostics_section(rows: list[dict]) -> list[str]:
         cells = " | ".join(_figure(r, key) for key in diagnostics.FIGURES)
         lines.append(f"| {r['body']} | {r['strategy']} | {cells} |")
     said = [f"- {r['sentence']}" for r in rows if r["sentence"]]
-    return [*lines, "", *said, *([""] if said else [])]
+    said += [f"- {t['sentence']}" for t in figure_tests]
+    head = ["Tests (two-sided t over the seeds, p < "
+            f"{summary.ALPHA:g} counted as a difference):", ""] if said else []
+    return [*lines, "", *head, *said, *([""] if said else [])]
 
 
 def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict,
-           diagnostic_rows: list[dict] | None = None) -> str:
+           diagnostic_rows: list[dict] | None = None, figure_tests: list[dict] = ()) -> str:
     """The page (Markdown)."""
     c = meta["comparison"]
     lines = [
@@ -111,7 +114,7 @@ def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict,
     lines += [f"- {t['sentence']}" for t in tests] or [
         f"- No test: the comparison does not run {summary.TESTED} beside a baseline."]
     lines += ["", "## Final checkpoint", "", *final_table(rows, c["bodies"], c["strategies"]),
-              "", *diagnostics_section(diagnostic_rows or []), "## Figures", ""]
+              "", *diagnostics_section(diagnostic_rows or [], figure_tests), "## Figures", ""]
     for body in c["bodies"]:
         lines.append(f"![learning and coverage curves, {body}]({figure_names['curves'][body]})")
         for strategy, name in figure_names.get("regions", {}).get(body, {}).items():
@@ -119,8 +122,8 @@ def render(meta: dict, rows: list[dict], tests: list[dict], figure_names: dict,
             lines.append(f"![{strategy} regions, {body}]({name})")
         lines.append("")
     lines += ["Files: `curves.csv` (every checkpoint), `tests.csv`, `diagnostics.csv`, "
-              "`explore.json`; the runs "
-              "themselves in `../units/` (one `.npz` per body, strategy and seed).", ""]
+              "`diagnostic-tests.csv`, `explore.json`; the runs themselves in `../units/` "
+              "(one `.npz` per body, strategy and seed).", ""]
     return "\n".join(lines)
 
 
@@ -157,7 +160,9 @@ def write_report(units: dict, meta: dict, out: str | Path) -> dict[str, Path]:
     bodies, strategies, seeds = c["bodies"], c["strategies"], c["seeds"]
     rows = summary.curves(units, bodies, strategies, seeds)
     tests = summary.tests(units, bodies, strategies, seeds)
-    checks = diagnostics.diagnostics(units, bodies, strategies, seeds)
+    runs = diagnostics.per_run(units)
+    checks = diagnostics.diagnostics(runs, bodies, strategies, seeds)
+    checked = diagnostics.figure_tests(runs, bodies, strategies, seeds)
     names: dict = {"curves": {}, "regions": {}}
     written = {}
     for body in bodies:
@@ -176,10 +181,15 @@ def write_report(units: dict, meta: dict, out: str | Path) -> dict[str, Path]:
     if tests:
         written["tests_csv"] = write_text(out / "tests.csv", rows_csv(tests))
     written["diagnostics_csv"] = write_text(out / "diagnostics.csv", rows_csv(checks))
+    if checked:
+        written["diagnostic_tests_csv"] = write_text(out / "diagnostic-tests.csv",
+                                                     rows_csv(checked))
     written["json"] = write_json(out / "explore.json", {**meta, "alpha": summary.ALPHA,
                                                         "curves": rows, "tests": tests,
-                                                        "diagnostics": checks})
-    written["readme"] = write_text(out / "README.md", render(meta, rows, tests, names, checks))
+                                                        "diagnostics": checks,
+                                                        "diagnostic_tests": checked})
+    written["readme"] = write_text(out / "README.md",
+                                   render(meta, rows, tests, names, checks, checked))
     return written
 
 

@@ -94,12 +94,20 @@ def test_diagnostics_rows_share_keys_and_say_only_the_ratio_test(nao, lp_unit):
     lp3 = run_arrays(explore(nao, LP, seed=3))
     units = {("nao", "learning_progress", 2): lp_unit, ("nao", "learning_progress", 3): lp3,
              ("nao", "random_goal", 2): rg, ("nao", "random_goal", 3): rg}
-    rows = diag.diagnostics(units, ["nao"], ["random_goal", "learning_progress"], [2, 3])
+    runs = diag.per_run(units)
+    rows = diag.diagnostics(runs, ["nao"], ["random_goal", "learning_progress"], [2, 3])
     assert rows[0].keys() == rows[1].keys()
     assert rows[0]["sentence"] == "" and np.isnan(rows[0]["progress_null_ratio"])
     lp = rows[1]
     ratios = [diag.run_diagnostics(u)["progress_null_ratio"] for u in (lp_unit, lp3)]
     assert lp["progress_null_ratio"] == pytest.approx(np.mean(ratios))
+    tests = diag.figure_tests(runs, ["nao"], ["random_goal", "learning_progress"], [2, 3])
+    assert [t["measure"] for t in tests] == list(diag.TESTED_FIGURES)
+    seen = tests[0]
+    assert seen["tested_mean"] == pytest.approx(100 * np.mean([runs[("nao", "learning_progress",
+                                                                      s)]["seen_share"]
+                                                                for s in (2, 3)]))
+    assert "share of attempts seen" in seen["sentence"]
     if lp["ratio_p"] >= diag.ALPHA:
         assert "not significantly different" in lp["sentence"]
     else:
@@ -136,3 +144,10 @@ def test_the_ablations_run_on_a_tiny_budget():
         ("window", 200), ("max_points_per_region", 400))
     with pytest.raises(EvalInputError, match="unknown condition"):
         why.condition_config("no_such", "random_goal", 40)
+
+
+def test_p_values_never_print_as_the_significance_level():
+    from eval.experiments.explore_summary import format_p
+
+    assert format_p(0.04996) == "0.04996" and format_p(0.12) == "0.12"
+    assert float(format_p(0.0499)) < 0.05 < float(format_p(0.0504))
