@@ -32,7 +32,9 @@ Computed from a run's stored arrays (a unit of
   ``N_PERMUTATIONS`` random orders, the progress a region shows when its
   competences have no trend at all; the ratio is the mean progress over the
   mean permuted progress. Near 1 (or below) the regions' progress is what
-  noise alone gives; well above 1 it carries a trend.
+  noise alone gives; well above 1 it carries a trend;
+- ``window_sd_mm`` (the progress models): the mean SD of those windows'
+  competences (mm), the scale of the progress measure's noise.
 
 Over seeds (:func:`diagnostics`) each is a mean with its 95% t interval,
 and the progress ratio is tested against 1 (a two-sided one-sample t-test
@@ -202,17 +204,28 @@ def progress_null_ratio(unit: dict, window: int, n_permutations: int = N_PERMUTA
     seed : int
         Seeds the permutations (the same seed, the same ratio).
     """
-    windows = region_windows(unit, window)
+    return window_figures(region_windows(unit, window), n_permutations, seed)[0]
+
+
+def window_figures(windows: list[tuple[float, np.ndarray]], n_permutations: int = N_PERMUTATIONS,
+                   seed: int = 0) -> tuple[float, float]:
+    """``(progress / permuted progress, mean competence SD in a window (m))`` of the windows.
+
+    The SD (ddof 1) sets the scale of the progress measure's noise: the
+    standard error of a difference of two half-window means is about
+    ``SD * sqrt(4 / window)``. NaN for both when there is no window.
+    """
     if not windows:
-        return math.nan
+        return math.nan, math.nan
     rng = np.random.default_rng(seed)
-    half = window // 2
-    shown = np.array([w[0] for w in windows])
     comps = np.array([w[1] for w in windows])
+    half = comps.shape[1] // 2
+    shown = np.array([w[0] for w in windows])
     permuted = rng.permuted(np.repeat(comps[:, None, :], n_permutations, axis=1), axis=2)
     null = np.abs(permuted[..., half:].mean(axis=2) - permuted[..., :half].mean(axis=2))
     mean_null = float(np.mean(null))
-    return float(np.mean(shown)) / mean_null if mean_null > 0 else math.nan
+    ratio = float(np.mean(shown)) / mean_null if mean_null > 0 else math.nan
+    return ratio, float(np.mean(np.std(comps, axis=1, ddof=1)))
 
 
 def model_window(unit: dict) -> int | None:
@@ -231,6 +244,8 @@ def run_diagnostics(unit: dict) -> dict[str, float]:
     from babbling.explore.coverage import occupied_voxels
 
     window = model_window(unit)
+    ratio, sd_m = (math.nan, math.nan) if window is None else window_figures(
+        region_windows(unit, window), seed=int(unit["meta"]["seed"]))
     gaps = target_gaps_m(unit)
     return {"seen_share": seen_share(unit), "goal_cell_cv": goal_cell_cv(unit),
             "outcome_cell_cv": outcome_cell_cv(unit),
@@ -238,9 +253,7 @@ def run_diagnostics(unit: dict) -> dict[str, float]:
             "gap_error_rho": gap_error_rho(unit), "voxels_per_seen": voxels_per_seen(unit),
             "coverage_coarse": float(occupied_voxels(np.asarray(unit["outcome_m"]),
                                                      COARSE_VOXEL_M)),
-            "progress_null_ratio": (math.nan if window is None else
-                                    progress_null_ratio(unit, window, seed=int(
-                                        unit["meta"]["seed"])))}
+            "progress_null_ratio": ratio, "window_sd_mm": 1000.0 * sd_m}
 
 
 #: The per-run figures, in table order: key -> column heading.
@@ -250,7 +263,8 @@ FIGURES = {"seen_share": "attempts seen", "goal_cell_cv": "goal cell CV",
            "gap_error_rho": "rho(gap, reach error)",
            "voxels_per_seen": "1 cm voxels per seen outcome",
            "coverage_coarse": "5 cm voxels",
-           "progress_null_ratio": "progress / permuted progress"}
+           "progress_null_ratio": "progress / permuted progress",
+           "window_sd_mm": "competence SD in a window (mm)"}
 
 
 def per_run(units: dict) -> dict:
@@ -343,4 +357,4 @@ __all__ = ["ALPHA", "COARSE_VOXEL_M", "FIGURES", "GOAL_CELLS", "N_PERMUTATIONS",
            "PROGRESS_MODELS", "TESTED_FIGURES", "diagnostics", "figure_tests", "gap_error_rho",
            "goal_cell_cv", "model_window", "outcome_cell_cv", "per_run", "progress_null_ratio",
            "ratio_sentence", "region_members", "region_windows", "run_diagnostics",
-           "seen_share", "target_gaps_m", "voxels_per_seen"]
+           "seen_share", "target_gaps_m", "voxels_per_seen", "window_figures"]

@@ -46,7 +46,7 @@ def _figure(row: dict, key: str) -> str:
     value = row[key]
     if not math.isfinite(value):
         return "n/a"
-    digits = {"target_gap_mm": 1, "coverage_coarse": 0}.get(key, 2)
+    digits = {"target_gap_mm": 1, "coverage_coarse": 0, "window_sd_mm": 1}.get(key, 2)
     if not math.isfinite(row[f"{key}_ci_low"]):
         return f"{value:.{digits}f}"
     low, high = row[f"{key}_ci_low"], row[f"{key}_ci_high"]
@@ -70,7 +70,9 @@ def diagnostics_section(rows: list[dict], figure_tests: list[dict] = ()) -> list
              f"seen); the coverage in {diagnostics.COARSE_VOXEL_M * 100:g} cm voxels; and, for "
              "the progress models, the regions' progress over the progress of the same "
              f"competences in random order ({diagnostics.N_PERMUTATIONS} orders per region "
-             "window, every checkpoint; near 1: the progress is what noise alone gives).", "",
+             "window, every checkpoint; near 1: the progress is what noise alone gives) and the "
+             "mean SD of the competences in those windows (the scale of the progress "
+             "measure's noise).", "",
              "| body | strategy | " + " | ".join(heads) + " |",
              "| --- | --- |" + " ---: |" * len(heads)]
     for r in rows:

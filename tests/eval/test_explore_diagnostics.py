@@ -61,6 +61,7 @@ def test_progress_of_noise_is_near_its_permutations_and_of_a_trend_above():
     noise = synthetic_unit(0.05 + 0.02 * rng.standard_normal(20_000), 200)
     ratio = diag.progress_null_ratio(noise, 50)
     assert 0.85 < ratio < 1.15
+    assert diag.window_figures(diag.region_windows(noise, 50))[1] == pytest.approx(0.02, rel=0.1)
     n = 20_000
     trend = synthetic_unit(np.linspace(0.3, 0.0, n) + 1e-4 * rng.standard_normal(n), 200)
     assert diag.progress_null_ratio(trend, 50) > 3.0
