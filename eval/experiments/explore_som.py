@@ -135,6 +135,32 @@ class SomHebbian(StoredPairsModel):
         return self.clip(self.online.predict_one(g))
 
 
+def winner_bound_m(model: SomHebbian, targets_m: np.ndarray) -> np.ndarray:
+    """Per target, the distance to the nearest marker any one motor unit's posture gives, (n,), m.
+
+    The winner readout answers with one output unit's posture (clipped to the
+    limits), so its reach error on a target is at least this bound: what the
+    map's resolution leaves, whatever the Hebbian links choose. Forward
+    kinematics, for analysis only.
+
+    Raises
+    ------
+    ConfigError
+        If the maps are not initialized yet.
+    """
+    if model.online is None:
+        raise ConfigError(f"som_hebbian: the maps exist after {model.init_samples} pairs; "
+                          f"{model.n_samples} were added")
+    a = model.online.sync()
+    postures = a.output_map.weights_
+    if a.standardize:
+        postures = a.y_scaler_.inverse_transform(postures)
+    body = model.store.body
+    markers = body.marker_position(body.check_arm(np.asarray(postures), clip=True))
+    targets = np.asarray(targets_m, dtype=np.float64).reshape(-1, 3)
+    return np.min(np.linalg.norm(targets[:, None, :] - markers[None, :, :], axis=2), axis=1)
+
+
 def make_som_hebbian(body: Body, **params) -> SomHebbian:
     """Factory of ``"som_hebbian"``: the parameters of :class:`SomHebbian`."""
     check_known("som_hebbian", params, ("rows", "cols", "horizon_samples", "init_samples",
@@ -144,4 +170,5 @@ def make_som_hebbian(body: Body, **params) -> SomHebbian:
 
 register_sensorimotor("som_hebbian", make_som_hebbian)
 
-__all__ = ["DEFAULT_INIT_SAMPLES", "DEFAULT_MAP_SIDE", "SomHebbian", "make_som_hebbian"]
+__all__ = ["DEFAULT_INIT_SAMPLES", "DEFAULT_MAP_SIDE", "SomHebbian", "make_som_hebbian",
+           "winner_bound_m"]

@@ -270,3 +270,15 @@ def test_som_hebbian_answers_as_nearest_before_its_maps_exist(body, stream):
     np.testing.assert_array_equal(model.inverse(x[10]), q[10])
     model.add(q[49], x[49])
     assert model.initialized and model.association.n_iter_ == 50
+
+
+def test_som_hebbian_reaches_no_closer_than_its_best_motor_unit(body, stream, runs):
+    model = runs["som_hebbian"][2]
+    goals = stream[1][::40]
+    reached = body.marker_position(np.array([model.inverse(g) for g in goals]))
+    bound = explore_som.winner_bound_m(model, goals)
+    assert bound.shape == (goals.shape[0],) and (bound > 0).any()
+    assert (np.linalg.norm(reached - goals, axis=1) >= bound - 1e-12).all()
+    empty = make_sensorimotor("som_hebbian", body, init_samples=50)
+    with pytest.raises(ConfigError, match="50 pairs"):
+        explore_som.winner_bound_m(empty, goals)
