@@ -32,8 +32,8 @@ from dataclasses import replace
 import numpy as np
 
 from eval.experiments import explore_diagnostics as diagnostics
+from eval.experiments import explore_summary as summary
 from eval.experiments.explore import run_arrays
-from eval.experiments.stats import PairedTTest, SeedMean
 
 #: The strategies compared.
 STRATEGIES = ("random_goal", "learning_progress")
@@ -96,41 +96,38 @@ def compare(body_name: str = "nao", seeds=range(5), budget: int = 20_000,
     body, seeds = get_body(body_name), list(seeds)
     rows, done = [], {}
     for condition in conditions:
-        per: dict = {}
+        units = {}
         for strategy in STRATEGIES:
             config = condition_config(condition, strategy, budget)
             key = json.dumps(config.to_dict(), sort_keys=True, default=str)
             if key not in done:  # a condition may leave a strategy as another left it
                 done[key] = [run_arrays(explore(body, config, seed)) for seed in seeds]
-            units = done[key]
-            per[strategy] = {
-                "reach_mm": np.array([1000.0 * np.mean(u["reach_error_m"][-1]) for u in units]),
-                "coverage": np.array([float(u["coverage_voxels"][-1]) for u in units]),
-                "diag": [diagnostics.run_diagnostics(u) for u in units]}
-        rows.append(_row(condition, per, len(seeds)))
+            units.update({(body_name, strategy, s): u for s, u in zip(seeds, done[key],
+                                                                     strict=True)})
+        rows.append(_row(condition, units, body_name, seeds))
     return rows
 
 
-def _row(condition: str, per: dict, n_seeds: int) -> dict:
-    row: dict = {"condition": condition, "n_seeds": n_seeds}
+def _row(condition: str, units: dict, body_name: str, seeds: list) -> dict:
+    """One condition's row from its runs (the report's summaries and tests, per body)."""
+    per = {d["strategy"]: d for d in diagnostics.diagnostics(diagnostics.per_run(units),
+                                                             [body_name], STRATEGIES, seeds)}
+    row: dict = {"condition": condition, "n_seeds": len(seeds)}
     for short, strategy in (("rg", "random_goal"), ("lp", "learning_progress")):
-        p = per[strategy]
-        row[f"{short}_reach_mm"] = float(np.mean(p["reach_mm"]))
-        row[f"{short}_coverage"] = float(np.mean(p["coverage"]))
+        for name, measure in (("reach_mm", "reach_error_mm"), ("coverage", "coverage_voxels")):
+            values = summary.final_values(units, body_name, strategy, seeds, measure)
+            row[f"{short}_{name}"] = float(np.mean(values))
         for key in ("seen_share", "goal_cell_cv", "outcome_cell_cv", "target_gap_mm",
                     "coverage_coarse"):
-            row[f"{short}_{key}"] = float(np.mean([d[key] for d in p["diag"]]))
-    ratios = np.array([d["progress_null_ratio"] for d in per["learning_progress"]["diag"]])
-    ratio = SeedMean.of(ratios) if np.isfinite(ratios).all() else None
-    row["lp_progress_null_ratio"] = math.nan if ratio is None else ratio.mean
-    row["lp_ratio_ci"] = (None if ratio is None or not ratio.has_ci
-                          else (ratio.ci_low, ratio.ci_high))
-    for measure, key in (("reach", "reach_mm"), ("coverage", "coverage")):
-        a, b = per["learning_progress"][key], per["random_goal"][key]
-        row[f"{measure}_t"] = row[f"{measure}_p"] = None
-        if n_seeds >= 2 and float(np.ptp(a - b)) > 0:
-            test = PairedTTest.of(a, b)
-            row[f"{measure}_t"], row[f"{measure}_p"] = test.t, test.p
+            row[f"{short}_{key}"] = per[strategy][key]
+    lp = per["learning_progress"]
+    row["lp_progress_null_ratio"] = lp["progress_null_ratio"]
+    low, high = lp["progress_null_ratio_ci_low"], lp["progress_null_ratio_ci_high"]
+    row["lp_ratio_ci"] = (low, high) if math.isfinite(low) else None
+    tests = {t["measure"]: t for t in summary.tests(units, [body_name], STRATEGIES, seeds)
+             if t["baseline"] == "random_goal"}
+    for name, measure in (("reach", "reach_error_mm"), ("coverage", "coverage_voxels")):
+        row[f"{name}_t"], row[f"{name}_p"] = tests[measure]["t"], tests[measure]["p"]
     return row
 
 

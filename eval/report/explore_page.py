@@ -17,12 +17,17 @@ from eval.io import write_json, write_text
 from eval.report import explore_figures as figures
 
 
-def _cell(row: dict) -> str:
-    if not math.isfinite(row["mean"]):
+def _interval(value: float, low: float, high: float, digits: int = 1) -> str:
+    """``mean [low, high]``; ``mean`` alone without an interval; ``n/a`` without a value."""
+    if value is None or not math.isfinite(value):
         return "n/a"
-    if not math.isfinite(row["ci_low"]):
-        return f"{row['mean']:.1f}"
-    return f"{row['mean']:.1f} [{row['ci_low']:.1f}, {row['ci_high']:.1f}]"
+    if low is None or not math.isfinite(low):
+        return f"{value:.{digits}f}"
+    return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def _cell(row: dict) -> str:
+    return _interval(row["mean"], row["ci_low"], row["ci_high"])
 
 
 def final_table(rows: list[dict], bodies, strategies) -> list[str]:
@@ -43,14 +48,8 @@ def final_table(rows: list[dict], bodies, strategies) -> list[str]:
 
 
 def _figure(row: dict, key: str) -> str:
-    value = row[key]
-    if not math.isfinite(value):
-        return "n/a"
     digits = {"target_gap_mm": 1, "coverage_coarse": 0, "window_sd_mm": 1}.get(key, 2)
-    if not math.isfinite(row[f"{key}_ci_low"]):
-        return f"{value:.{digits}f}"
-    low, high = row[f"{key}_ci_low"], row[f"{key}_ci_high"]
-    return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+    return _interval(row[key], row[f"{key}_ci_low"], row[f"{key}_ci_high"], digits)
 
 
 def diagnostics_section(rows: list[dict], figure_tests: list[dict] = ()) -> list[str]:
